@@ -1,0 +1,212 @@
+//! Options shared by several commands, their range checks, and the usage error (exit 2).
+
+use std::path::Path;
+
+use anyhow::Context;
+use gearscope::dynamics::RunConfig;
+use gearscope::gearset::{GearSet, MassMatrixVariant};
+use gearscope::mesh::Breakage;
+
+/// A bad command-line value or input file: the binary exits with status 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+/// Wraps any displayable error as a usage error.
+pub fn usage(e: impl std::fmt::Display) -> anyhow::Error {
+    UsageError(e.to_string()).into()
+}
+
+fn parse_f64(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("`{s}` is not finite"))
+    }
+}
+
+/// A number > 0.
+pub fn positive(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be > 0, got {v}"))
+    }
+}
+
+/// A number >= 0.
+pub fn non_negative(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be >= 0, got {v}"))
+    }
+}
+
+/// A number in [0, 1].
+pub fn unit_interval(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    if (0.0..=1.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("must be in [0, 1], got {v}"))
+    }
+}
+
+/// A set speed in (0, 100000] rpm.
+pub fn speed(s: &str) -> Result<f64, String> {
+    let v = parse_f64(s)?;
+    if v > 0.0 && v <= 100_000.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be in (0, 100000] rpm, got {v}"))
+    }
+}
+
+/// The gear set and the model readings a user can override.
+#[derive(Debug, clap::Args)]
+pub struct PresetArgs {
+    /// Built-in preset (yang2017, yang2017-printed, rig2017) or path to a TOML file.
+    #[arg(long, default_value = "yang2017")]
+    pub preset: String,
+    /// Mass matrix: the paper's diagonal one, or consistent (Lin–Parker cross terms kept).
+    #[arg(long, value_enum)]
+    pub mass_matrix: Option<MassMatrixVariant>,
+    /// Rayleigh α in 1/s (overrides the preset; the paper prints 0.01256, yang2017 uses 0.1256).
+    #[arg(long, value_parser = non_negative)]
+    pub alpha: Option<f64>,
+    /// Rayleigh β in s (overrides the preset; the paper: 2.12e-7).
+    #[arg(long, value_parser = non_negative)]
+    pub beta: Option<f64>,
+}
+
+impl PresetArgs {
+    /// Loads the preset and applies the overrides; a bad preset is a usage error.
+    pub fn load(&self) -> anyhow::Result<GearSet> {
+        let mut gs = GearSet::load(&self.preset).map_err(usage)?;
+        if let Some(m) = self.mass_matrix {
+            gs.mass_matrix = m;
+        }
+        if let Some(a) = self.alpha {
+            gs.damping.alpha_per_s = a;
+        }
+        if let Some(b) = self.beta {
+            gs.damping.beta_s = b;
+        }
+        Ok(gs)
+    }
+}
+
+/// The broken tooth.
+#[derive(Debug, clap::Args)]
+pub struct BreakageArgs {
+    /// Breakage size p in [0, 1]: the lost fraction of the tooth's contact arc (0 = healthy).
+    #[arg(long, default_value_t = 0.0, value_parser = unit_interval)]
+    pub breakage: f64,
+    /// Planet carrying the broken tooth, 1..=N.
+    #[arg(long, default_value_t = 1)]
+    pub planet: usize,
+    /// Broken tooth number on that planet, 1..=z_p.
+    #[arg(long, default_value_t = 1)]
+    pub tooth: u32,
+}
+
+impl BreakageArgs {
+    /// The breakage, validated against `gs` (planet and tooth ranges).
+    pub fn breakage(&self, gs: &GearSet) -> anyhow::Result<Option<Breakage>> {
+        let n = gs.planet_count();
+        if self.planet == 0 || self.planet > n {
+            return Err(usage(format!(
+                "invalid value {} for --planet: allowed 1..={n} (preset `{}` has {n} planets)",
+                self.planet, gs.name
+            )));
+        }
+        if self.tooth == 0 || self.tooth > gs.teeth.planet {
+            return Err(usage(format!(
+                "invalid value {} for --tooth: allowed 1..={} (the planet has {} teeth)",
+                self.tooth, gs.teeth.planet, gs.teeth.planet
+            )));
+        }
+        Ok(Some(Breakage {
+            planet: self.planet - 1,
+            tooth: self.tooth,
+            size: self.breakage,
+        }))
+    }
+}
+
+/// A dynamic run: speed, breakage, duration, step and sample rate.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// Set speed C of the carrier, rpm (the paper: 77, 117, 157, 197, 237, 277, 317).
+    #[arg(long, value_parser = speed)]
+    pub speed: f64,
+    #[command(flatten)]
+    pub breakage: BreakageArgs,
+    /// Simulated time, s (the paper: 5).
+    #[arg(long, default_value_t = 5.0, value_parser = positive)]
+    pub duration: f64,
+    /// Newmark time step, s (the paper: 1e-6).
+    #[arg(long, default_value_t = 1e-6, value_parser = positive)]
+    pub dt: f64,
+    /// Sensor sample rate, Hz; 1/rate must be a whole number of time steps.
+    #[arg(long, default_value_t = 40_000.0, value_parser = positive)]
+    pub sample_rate: f64,
+}
+
+impl RunArgs {
+    /// The validated run configuration and the number of samples to produce.
+    pub fn config(&self, gs: &GearSet) -> anyhow::Result<(RunConfig, u64)> {
+        let config = RunConfig {
+            set_speed_rpm: self.speed,
+            dt_s: self.dt,
+            sample_rate_hz: self.sample_rate,
+            breakage: self.breakage.breakage(gs)?,
+        };
+        config.validate(gs).map_err(usage)?;
+        let samples = (self.duration * self.sample_rate).round();
+        if samples < 1.0 || samples > 1e10 {
+            return Err(usage(format!(
+                "invalid value {} for --duration: allowed at least one sample period ({} s) and at most 1e10 samples",
+                self.duration,
+                1.0 / self.sample_rate
+            )));
+        }
+        Ok((config, samples as u64))
+    }
+}
+
+/// Checks that an output path's folder exists, so a long run does not fail at the end.
+pub fn check_output_dir(path: &Path) -> anyhow::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        return Err(usage(format!(
+            "cannot write `{}`: folder `{}` does not exist",
+            path.display(),
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
+/// A progress bar on stderr (hidden when stderr is not a terminal).
+pub fn progress(len: u64, what: &str) -> anyhow::Result<indicatif::ProgressBar> {
+    let bar = indicatif::ProgressBar::new(len);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(&format!(
+            "{what} [{{bar:40}}] {{percent:>3}}% {{pos}}/{{len}} samples, ETA {{eta}}"
+        ))
+        .context("progress bar template")?
+        .progress_chars("=> "),
+    );
+    Ok(bar)
+}

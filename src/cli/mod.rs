@@ -1,0 +1,49 @@
+//! Command-line interface: one module per command, each `run(args) -> anyhow::Result<()>`.
+
+mod args;
+mod frequencies;
+mod modes;
+mod presets;
+mod simulate;
+mod stiffness;
+
+use clap::{Parser, Subcommand};
+
+pub use args::UsageError;
+
+/// gearscope: see how a broken planet tooth shakes a planetary gearbox.
+///
+/// Reproduces Yang, Jiang & Han (2017): an 18-DOF lumped-parameter planetary stage with
+/// time-varying mesh stiffness and a broken planet tooth of size p, integrated by implicit
+/// Newmark at 1 µs and sampled by a virtual ring sensor at 40 kHz.
+#[derive(Debug, Parser)]
+#[command(name = "gearscope", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Characteristic frequencies (f_c, f_s, f_p, f_m) at a carrier speed (Tables 3, 4).
+    Frequencies(frequencies::Args),
+    /// Natural frequencies at mean mesh stiffness (Table 2) and the rigid-mode inertia.
+    Modes(modes::Args),
+    /// Mesh stiffness of every mesh at constant speed, rigid kinematics (Figs. 3–5), to CSV.
+    Stiffness(stiffness::Args),
+    /// Run the dynamic simulation and write the ring sensor signal (CSV or WAV).
+    Simulate(simulate::Args),
+    /// List the built-in presets, or print one (with its errata).
+    Presets(presets::Args),
+}
+
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Frequencies(a) => frequencies::run(a),
+        Command::Modes(a) => modes::run(a),
+        Command::Stiffness(a) => stiffness::run(a),
+        Command::Simulate(a) => simulate::run(a),
+        Command::Presets(a) => presets::run(a),
+    }
+}

@@ -1,0 +1,63 @@
+//! `gearscope simulate`: the dynamic run, streamed to CSV or WAV.
+
+use std::path::PathBuf;
+
+use gearscope::dynamics::Simulation;
+use gearscope::io::{Format, SampleWriter};
+
+use super::args::{PresetArgs, RunArgs, check_output_dir, progress, usage};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    preset: PresetArgs,
+    #[command(flatten)]
+    run: RunArgs,
+    /// Output file: `.csv` (time_s, signal_m_per_s2, carrier_speed_rpm, then the 2N mesh
+    /// stiffness columns) or `.wav` (32-bit float sensor signal).
+    #[arg(long)]
+    out: PathBuf,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let gs = args.preset.load()?;
+    let (config, samples) = args.run.config(&gs)?;
+    let format = Format::from_path(&args.out).ok_or_else(|| {
+        usage(format!(
+            "invalid value `{}` for --out: allowed a file ending in .csv or .wav",
+            args.out.display()
+        ))
+    })?;
+    check_output_dir(&args.out)?;
+    let mut writer =
+        SampleWriter::create(&args.out, format, gs.planet_count(), config.sample_rate_hz)?;
+    let mut sim = Simulation::new(&gs, &config);
+    let bar = progress(samples, "simulate")?;
+    for i in 0..samples {
+        match sim.next_sample() {
+            Ok(s) => writer.write(&s)?,
+            Err(e) => {
+                bar.abandon();
+                writer.finish_incomplete(&e.to_string())?;
+                anyhow::bail!(
+                    "{e}; the {i} samples before it were written to {} (marked incomplete)",
+                    args.out.display()
+                );
+            }
+        }
+        if i % 4096 == 0 {
+            bar.set_position(i);
+        }
+    }
+    bar.finish_and_clear();
+    writer.finish()?;
+    let t0 = sim
+        .state()
+        .load_on_since_s
+        .map_or("not reached".into(), |t| format!("{t:.4} s"));
+    eprintln!(
+        "wrote {samples} samples to {} (load on at t0 = {t0})",
+        args.out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,66 @@
+//! `gearscope stiffness`: mesh stiffness at constant speed with rigid kinematics.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use gearscope::io::mesh_column_names;
+use gearscope::mesh::{MeshKind, MeshModel};
+
+use super::args::{BreakageArgs, PresetArgs, check_output_dir, positive, speed, usage};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    preset: PresetArgs,
+    /// Carrier speed, rpm (constant).
+    #[arg(long, value_parser = speed)]
+    speed: f64,
+    #[command(flatten)]
+    breakage: BreakageArgs,
+    /// Time span, s.
+    #[arg(long, default_value_t = 1.0, value_parser = positive)]
+    duration: f64,
+    /// Sample rate, Hz.
+    #[arg(long, default_value_t = 40_000.0, value_parser = positive)]
+    sample_rate: f64,
+    /// Output CSV: time_s, k_sp1_n_per_m..k_spN_n_per_m, k_rp1_n_per_m..k_rpN_n_per_m.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let gs = args.preset.load()?;
+    let model = MeshModel::new(&gs, args.breakage.breakage(&gs)?);
+    let samples = (args.duration * args.sample_rate).round();
+    if !(1.0..=1e9).contains(&samples) {
+        return Err(usage(format!(
+            "invalid value {} for --duration: allowed 1 to 1e9 samples at {} Hz",
+            args.duration, args.sample_rate
+        )));
+    }
+    check_output_dir(&args.out)?;
+    let file = std::fs::File::create(&args.out)
+        .with_context(|| format!("cannot write `{}`", args.out.display()))?;
+    let mut w = std::io::BufWriter::new(file);
+    let n = gs.planet_count();
+    writeln!(w, "time_s,{}", mesh_column_names(n).join(","))?;
+    // Rigid train, ring fixed: θ_c = Ω t, φ_n = −(r_br/r_bp) θ_c.
+    let omega = args.speed * std::f64::consts::TAU / 60.0;
+    let spin_ratio = gs.model_planet_ratio();
+    for i in 0..samples as u64 {
+        let t = i as f64 / args.sample_rate;
+        let spin = spin_ratio * omega * t;
+        write!(w, "{t:.7}")?;
+        for kind in [MeshKind::Sun, MeshKind::Ring] {
+            for p in 0..n {
+                write!(w, ",{:.6e}", model.mesh(kind, p, spin).stiffness_n_per_m)?;
+            }
+        }
+        writeln!(w)?;
+    }
+    w.flush()
+        .with_context(|| format!("cannot write `{}`", args.out.display()))?;
+    eprintln!("wrote {} samples to {}", samples as u64, args.out.display());
+    Ok(())
+}

@@ -1,0 +1,118 @@
+//! Run parameters and their validation.
+
+use crate::gearset::GearSet;
+use crate::mesh::Breakage;
+
+/// What one simulation run needs beyond the gear set (rapier-style plain data).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunConfig {
+    /// Set speed C of Eqs. 15–16, rpm.
+    pub set_speed_rpm: f64,
+    /// Newmark time step, s (the paper: 1e-6).
+    pub dt_s: f64,
+    /// Sensor sample rate, Hz (the paper: 40 kHz). 1/rate must be a whole number of steps.
+    pub sample_rate_hz: f64,
+    /// Broken tooth, if any (size 0 is healthy).
+    pub breakage: Option<Breakage>,
+}
+
+impl RunConfig {
+    /// The paper's settings at `set_speed_rpm`, healthy.
+    pub fn paper(set_speed_rpm: f64) -> Self {
+        Self {
+            set_speed_rpm,
+            dt_s: 1e-6,
+            sample_rate_hz: 40_000.0,
+            breakage: None,
+        }
+    }
+
+    /// Checks every value against `gs`; the error names the option, value and range.
+    pub fn validate(&self, gs: &GearSet) -> Result<(), ConfigError> {
+        let bad = |option: &'static str, value: String, allowed: String| ConfigError {
+            option,
+            value,
+            allowed,
+        };
+        if !(self.set_speed_rpm.is_finite()
+            && self.set_speed_rpm > 0.0
+            && self.set_speed_rpm <= 100_000.0)
+        {
+            return Err(bad(
+                "speed",
+                self.set_speed_rpm.to_string(),
+                "(0, 100000] rpm".into(),
+            ));
+        }
+        if !(self.dt_s.is_finite() && self.dt_s > 0.0 && self.dt_s <= 1e-3) {
+            return Err(bad("dt", self.dt_s.to_string(), "(0, 1e-3] s".into()));
+        }
+        if !(self.sample_rate_hz.is_finite() && self.sample_rate_hz > 0.0) {
+            return Err(bad(
+                "sample-rate",
+                self.sample_rate_hz.to_string(),
+                "> 0 Hz".into(),
+            ));
+        }
+        self.steps_per_sample().ok_or_else(|| {
+            bad(
+                "sample-rate",
+                self.sample_rate_hz.to_string(),
+                format!(
+                    "a rate whose period 1/rate is a whole number (>= 1) of time steps dt = {} s, e.g. {} Hz",
+                    self.dt_s,
+                    1.0 / (25.0 * self.dt_s)
+                ),
+            )
+        })?;
+        if let Some(b) = self.breakage {
+            if !(b.size.is_finite() && (0.0..=1.0).contains(&b.size)) {
+                return Err(bad("breakage", b.size.to_string(), "[0, 1]".into()));
+            }
+            let n = gs.planet_count();
+            if b.planet >= n {
+                return Err(bad(
+                    "planet",
+                    (b.planet + 1).to_string(),
+                    format!("1..={n}"),
+                ));
+            }
+            if b.tooth == 0 || b.tooth > gs.teeth.planet {
+                return Err(bad(
+                    "tooth",
+                    b.tooth.to_string(),
+                    format!("1..={}", gs.teeth.planet),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Time steps per sensor sample, if 1/rate is a whole multiple of dt.
+    pub fn steps_per_sample(&self) -> Option<u64> {
+        let ratio = 1.0 / (self.sample_rate_hz * self.dt_s);
+        let r = ratio.round();
+        ((ratio - r).abs() <= 1e-9 * ratio.max(1.0) && r >= 1.0 && r < 1e12).then_some(r as u64)
+    }
+}
+
+/// A run parameter outside its allowed range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("invalid value {value} for --{option}: allowed {allowed}")]
+pub struct ConfigError {
+    /// The option's name (the CLI flag without dashes).
+    pub option: &'static str,
+    pub value: String,
+    pub allowed: String,
+}
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// The state became NaN or infinite.
+    #[error("the simulation diverged (NaN/Inf) at t = {time_s:.6} s, step {step}")]
+    Diverged { time_s: f64, step: u64 },
+    /// The Newmark matrix lost positive definiteness (non-physical parameters).
+    #[error("the Newmark system became singular at t = {time_s:.6} s, step {step}")]
+    Singular { time_s: f64, step: u64 },
+}

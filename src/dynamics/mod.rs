@@ -1,0 +1,12 @@
+//! The dynamic model: assembly, modal analysis, loads and the Newmark stepper.
+
+mod config;
+mod linalg;
+pub mod modal;
+pub mod model;
+mod stepper;
+
+pub use config::{ConfigError, RunConfig, SimError};
+pub use modal::{ModalResult, ModeClass, natural_frequencies};
+pub use model::Model;
+pub use stepper::{MAX_MESHES, Sample, Simulation, StateView};

@@ -1,0 +1,233 @@
+//! Gear sets as data: presets (TOML), validation and kinematics.
+//!
+//! A [`GearSet`] holds every parameter of the paper's Table 1 in SI units, plus the
+//! readings that the paper leaves open (see `../shared/model-notes.md`): each one is a
+//! field here and a commented line in the preset, never a constant in the code.
+
+mod kinematics;
+mod preset;
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+pub use kinematics::Kinematics;
+pub use preset::BUILTIN;
+
+/// Errors from loading or validating a gear set.
+#[derive(Debug, thiserror::Error)]
+pub enum GearSetError {
+    /// The name is neither a built-in preset nor an existing file.
+    #[error("unknown preset `{name}`: not a built-in preset ({available}) and no such file")]
+    Unknown { name: String, available: String },
+    /// The file could not be read.
+    #[error("cannot read preset file `{path}`: {message}")]
+    Io { path: String, message: String },
+    /// The TOML is malformed, has a missing or unknown field, or a field of the wrong type.
+    #[error("preset `{source_name}`: {message}")]
+    Parse {
+        source_name: String,
+        message: String,
+    },
+    /// A field has a value outside its allowed range.
+    #[error("preset `{source_name}`: field `{field}` {reason}")]
+    Invalid {
+        source_name: String,
+        field: String,
+        reason: String,
+    },
+}
+
+/// Tooth counts.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Teeth {
+    pub sun: u32,
+    pub planet: u32,
+    pub ring: u32,
+}
+
+/// One value per body type (carrier, ring, sun, each planet).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Bodies {
+    pub carrier: f64,
+    pub ring: f64,
+    pub sun: f64,
+    pub planet: f64,
+}
+
+/// Bearing stiffnesses in N/m: central members to ground (x and y), and the planet
+/// bearing on its carrier pin (radial and tangential).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Bearings(pub Bodies);
+
+/// Torsional stiffnesses to ground in N m/rad (the paper's k_rτ, k_sw, k_cw, k_pw).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Torsion(pub Bodies);
+
+/// Mesh-stiffness parameters (Eqs. 3–9).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MeshParams {
+    /// Mean sun–planet mesh stiffness, N/m.
+    pub sun_mean_n_per_m: f64,
+    /// Mean ring–planet mesh stiffness, N/m.
+    pub ring_mean_n_per_m: f64,
+    /// Eq. 4's coefficient m for the external (sun) mesh.
+    pub m_external: f64,
+    /// Eq. 4's coefficient m for the internal (ring) mesh.
+    pub m_internal: f64,
+    /// Contact-position offset of the ring mesh against the sun mesh of the same planet,
+    /// in angular pitches (ambiguity A8; the paper uses 0).
+    pub sun_ring_phase_pitch: f64,
+    /// Δκ_p of Eq. 9: planet tooth number in the ring mesh minus the one in the sun mesh
+    /// at the start (default ⌊z_p/2⌋ + 1).
+    pub ring_tooth_offset: u32,
+}
+
+/// Rayleigh damping C = αM + βK(q).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Damping {
+    /// α, 1/s.
+    pub alpha_per_s: f64,
+    /// β, s.
+    pub beta_s: f64,
+}
+
+/// Which mass matrix the dynamic model uses (model-notes §3, A15).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum MassMatrixVariant {
+    /// The paper's simplified, diagonal mass matrix (reproduces Table 2).
+    #[default]
+    Diagonal,
+    /// Frame-transport cross terms kept (Lin–Parker kinetic energy).
+    Consistent,
+}
+
+/// A documented departure from the paper's printed value.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Erratum {
+    pub field: String,
+    pub printed: String,
+    pub used: String,
+    pub reason: String,
+}
+
+/// A planetary gear stage, SI units throughout.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GearSet {
+    pub name: String,
+    pub description: String,
+    pub teeth: Teeth,
+    /// Planet position angles ψ_n, rad (counter-clockwise from +x).
+    pub planet_angles_rad: Vec<f64>,
+    pub mass_kg: Bodies,
+    /// Moments of inertia about the body's own axis, kg m².
+    pub inertia_kg_m2: Bodies,
+    /// Carrier radius r_c (centre distance used for the orbital inertia), m.
+    pub carrier_radius_m: f64,
+    pub ring_base_radius_m: f64,
+    pub sun_base_radius_m: f64,
+    pub planet_base_radius_m: f64,
+    pub pressure_angle_rad: f64,
+    pub contact_ratio: f64,
+    /// Flank sign σ of the line of action (A9): −1 is the flank loaded when the carrier
+    /// drives counter-clockwise with the sun as output.
+    pub flank_sign: f64,
+    /// r_r of Eq. 18, m.
+    pub sensor_radius_m: f64,
+    pub mesh: MeshParams,
+    pub bearings_n_per_m: Bearings,
+    pub torsion_n_m_per_rad: Torsion,
+    pub damping: Damping,
+    pub mass_matrix: MassMatrixVariant,
+    /// Eq. 15: drive torque per set speed, N m per rpm (the paper: 1 N m / 10 rpm).
+    pub drive_torque_n_m_per_rpm: f64,
+    /// "ratio" of Eq. 16.
+    pub load_ratio: f64,
+    pub errata: Vec<Erratum>,
+}
+
+impl GearSet {
+    /// Loads a built-in preset by name, or a TOML file by path.
+    pub fn load(name_or_path: &str) -> Result<Self, GearSetError> {
+        if let Some((_, text)) = BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
+            return Self::from_toml(text, name_or_path);
+        }
+        let path = Path::new(name_or_path);
+        if !path.exists() {
+            return Err(GearSetError::Unknown {
+                name: name_or_path.to_string(),
+                available: BUILTIN
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| GearSetError::Io {
+            path: name_or_path.to_string(),
+            message: e.to_string(),
+        })?;
+        Self::from_toml(&text, name_or_path)
+    }
+
+    /// Parses and validates TOML text; `source` names it in error messages.
+    pub fn from_toml(text: &str, source: &str) -> Result<Self, GearSetError> {
+        preset::PresetFile::parse(text, source)?.into_gear_set(source)
+    }
+
+    /// Number of planets N.
+    pub fn planet_count(&self) -> usize {
+        self.planet_angles_rad.len()
+    }
+
+    /// Number of degrees of freedom of the planar model, 3(N + 3).
+    pub fn dof_count(&self) -> usize {
+        3 * (self.planet_count() + 3)
+    }
+
+    /// Kinematic ratio of the rigid train with the ring fixed, from base radii:
+    /// θ_s/θ_c = 1 + r_br/r_bs (the model's own; the tooth-count ratio is [`Self::load_ratio`]).
+    pub fn model_ratio(&self) -> f64 {
+        1.0 + self.ring_base_radius_m / self.sun_base_radius_m
+    }
+
+    /// Planet spin relative to the carrier per unit carrier rotation in the rigid train,
+    /// from base radii: φ_n/θ_c = −r_br/r_bp.
+    pub fn model_planet_ratio(&self) -> f64 {
+        -self.ring_base_radius_m / self.planet_base_radius_m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtin_presets_load() {
+        for (name, _) in BUILTIN {
+            let gs = GearSet::load(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(gs.name, *name);
+            assert!(gs.planet_count() >= 3);
+        }
+    }
+
+    #[test]
+    fn unknown_preset_lists_builtins() {
+        let e = GearSet::load("no-such-preset").unwrap_err().to_string();
+        assert!(
+            e.contains("yang2017") && e.contains("no-such-preset"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn bad_field_is_named() {
+        let text = BUILTIN[0].1.replace("planet = 0.66", "planet = -0.66");
+        let e = GearSet::from_toml(&text, "x.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("x.toml") && e.contains("mass_kg.planet") && e.contains("-0.66"),
+            "{e}"
+        );
+    }
+}

@@ -1,0 +1,402 @@
+//! The TOML preset format: what a gear-set file looks like on disk.
+//!
+//! Units on disk are the engineer's (mm, degrees) and are named in every key;
+//! [`super::GearSet`] holds SI values. The conversion happens once, in
+//! [`PresetFile::into_gear_set`], which also validates every field.
+
+use serde::Deserialize;
+
+use super::{
+    Bearings, Bodies, Damping, Erratum, GearSet, GearSetError, MassMatrixVariant, MeshParams,
+    Teeth, Torsion,
+};
+
+/// Built-in presets: name, description and TOML text (shipped in `assets/presets/`).
+pub const BUILTIN: &[(&str, &str)] = &[
+    (
+        "yang2017",
+        include_str!("../../assets/presets/yang2017.toml"),
+    ),
+    (
+        "yang2017-printed",
+        include_str!("../../assets/presets/yang2017-printed.toml"),
+    ),
+    ("rig2017", include_str!("../../assets/presets/rig2017.toml")),
+];
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct PresetFile {
+    name: String,
+    #[serde(default)]
+    description: String,
+    teeth: TeethFile,
+    planets: PlanetsFile,
+    mass_kg: BodiesFile,
+    inertia_kg_m2: BodiesFile,
+    geometry: GeometryFile,
+    mesh: MeshFile,
+    bearings_n_per_m: BodiesFile,
+    torsion_n_m_per_rad: BodiesFile,
+    damping: DampingFile,
+    #[serde(default)]
+    model: ModelFile,
+    #[serde(default)]
+    loads: LoadsFile,
+    #[serde(default)]
+    errata: Vec<ErratumFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TeethFile {
+    sun: i64,
+    planet: i64,
+    ring: i64,
+    /// Declares a profile shift (or non-standard centre distance), which allows
+    /// `ring != sun + 2 planet`.
+    #[serde(default)]
+    profile_shift: bool,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PlanetsFile {
+    count: i64,
+    #[serde(default)]
+    angles_deg: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BodiesFile {
+    carrier: f64,
+    ring: f64,
+    sun: f64,
+    planet: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GeometryFile {
+    carrier_radius_mm: f64,
+    ring_base_radius_mm: f64,
+    sun_base_radius_mm: f64,
+    planet_base_radius_mm: f64,
+    pressure_angle_deg: f64,
+    contact_ratio: f64,
+    flank_sign: f64,
+    sensor_radius_mm: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MeshFile {
+    sun_mean_stiffness_n_per_m: f64,
+    ring_mean_stiffness_n_per_m: f64,
+    eq4_m_external: f64,
+    eq4_m_internal: f64,
+    #[serde(default)]
+    sun_ring_phase_pitch: f64,
+    #[serde(default)]
+    ring_tooth_offset: Option<i64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DampingFile {
+    rayleigh_alpha_per_s: f64,
+    rayleigh_beta_s: f64,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ModelFile {
+    #[serde(default)]
+    mass_matrix: MassMatrixVariant,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LoadsFile {
+    #[serde(default = "default_drive")]
+    drive_torque_n_m_per_rpm: f64,
+    #[serde(default)]
+    load_ratio: Option<f64>,
+}
+
+impl Default for LoadsFile {
+    fn default() -> Self {
+        Self {
+            drive_torque_n_m_per_rpm: default_drive(),
+            load_ratio: None,
+        }
+    }
+}
+
+fn default_drive() -> f64 {
+    0.1
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ErratumFile {
+    field: String,
+    printed: String,
+    used: String,
+    reason: String,
+}
+
+/// Checks one field and builds the error that names it.
+struct Checker<'a> {
+    source: &'a str,
+}
+
+impl Checker<'_> {
+    fn fail(&self, field: &str, reason: String) -> GearSetError {
+        GearSetError::Invalid {
+            source_name: self.source.to_string(),
+            field: field.to_string(),
+            reason,
+        }
+    }
+
+    fn positive(&self, field: &str, v: f64) -> Result<f64, GearSetError> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.fail(field, format!("must be a finite number > 0, got {v}")))
+        }
+    }
+
+    fn non_negative(&self, field: &str, v: f64) -> Result<f64, GearSetError> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.fail(field, format!("must be a finite number >= 0, got {v}")))
+        }
+    }
+
+    fn in_range(
+        &self,
+        field: &str,
+        v: f64,
+        lo: f64,
+        hi: f64,
+        hi_open: bool,
+    ) -> Result<f64, GearSetError> {
+        let ok = v.is_finite() && v >= lo && if hi_open { v < hi } else { v <= hi };
+        if ok {
+            Ok(v)
+        } else {
+            let close = if hi_open { ")" } else { "]" };
+            Err(self.fail(field, format!("must be in [{lo}, {hi}{close}, got {v}")))
+        }
+    }
+
+    fn teeth(&self, field: &str, v: i64) -> Result<u32, GearSetError> {
+        if (5..=10_000).contains(&v) {
+            Ok(v as u32)
+        } else {
+            Err(self.fail(
+                field,
+                format!("must be a tooth count in 5..=10000, got {v}"),
+            ))
+        }
+    }
+
+    fn bodies(&self, table: &str, b: &BodiesFile, positive: bool) -> Result<Bodies, GearSetError> {
+        let check = |name: &str, v: f64| {
+            let field = format!("{table}.{name}");
+            if positive {
+                self.positive(&field, v)
+            } else {
+                self.non_negative(&field, v)
+            }
+        };
+        Ok(Bodies {
+            carrier: check("carrier", b.carrier)?,
+            ring: check("ring", b.ring)?,
+            sun: check("sun", b.sun)?,
+            planet: check("planet", b.planet)?,
+        })
+    }
+}
+
+impl PresetFile {
+    /// Parses TOML text; `source` names the file (or built-in preset) in errors.
+    pub(crate) fn parse(text: &str, source: &str) -> Result<Self, GearSetError> {
+        toml::from_str(text).map_err(|e| GearSetError::Parse {
+            source_name: source.to_string(),
+            message: e.to_string(),
+        })
+    }
+
+    /// Validates every field and converts to SI.
+    pub(crate) fn into_gear_set(self, source: &str) -> Result<GearSet, GearSetError> {
+        let c = Checker { source };
+        let teeth = Teeth {
+            sun: c.teeth("teeth.sun", self.teeth.sun)?,
+            planet: c.teeth("teeth.planet", self.teeth.planet)?,
+            ring: c.teeth("teeth.ring", self.teeth.ring)?,
+        };
+        if !self.teeth.profile_shift && teeth.ring != teeth.sun + 2 * teeth.planet {
+            return Err(c.fail(
+                "teeth.ring",
+                format!(
+                    "ring = {} but sun + 2 planet = {}; set `profile_shift = true` in [teeth] \
+                     if the gear set uses profile shift or a non-standard centre distance",
+                    teeth.ring,
+                    teeth.sun + 2 * teeth.planet
+                ),
+            ));
+        }
+        if teeth.ring <= teeth.sun + teeth.planet {
+            return Err(c.fail(
+                "teeth.ring",
+                format!(
+                    "ring ({}) must exceed sun + planet ({})",
+                    teeth.ring,
+                    teeth.sun + teeth.planet
+                ),
+            ));
+        }
+        if !(3..=12).contains(&self.planets.count) {
+            return Err(c.fail(
+                "planets.count",
+                format!("must be in 3..=12, got {}", self.planets.count),
+            ));
+        }
+        let n = self.planets.count as usize;
+        let planet_angles_rad = match &self.planets.angles_deg {
+            None => (0..n)
+                .map(|i| 2.0 * std::f64::consts::PI * i as f64 / n as f64)
+                .collect(),
+            Some(a) => {
+                if a.len() != n {
+                    return Err(c.fail(
+                        "planets.angles_deg",
+                        format!("has {} angles but planets.count = {n}", a.len()),
+                    ));
+                }
+                for (i, &x) in a.iter().enumerate() {
+                    c.in_range(&format!("planets.angles_deg[{i}]"), x, 0.0, 360.0, true)?;
+                }
+                let mut sorted = a.clone();
+                sorted.sort_by(f64::total_cmp);
+                if sorted.windows(2).any(|w| w[1] - w[0] < 1e-6) {
+                    return Err(c.fail("planets.angles_deg", "angles must be distinct".into()));
+                }
+                a.iter().map(|d| d.to_radians()).collect()
+            }
+        };
+        let g = &self.geometry;
+        let mm = 1e-3;
+        let flank_sign = if g.flank_sign == 1.0 || g.flank_sign == -1.0 {
+            g.flank_sign
+        } else {
+            return Err(c.fail(
+                "geometry.flank_sign",
+                format!("must be +1 or -1, got {}", g.flank_sign),
+            ));
+        };
+        let m = &self.mesh;
+        let ring_tooth_offset = match m.ring_tooth_offset {
+            None => teeth.planet / 2 + 1,
+            Some(v) if (0..teeth.planet as i64).contains(&v) => v as u32,
+            Some(v) => {
+                return Err(c.fail(
+                    "mesh.ring_tooth_offset",
+                    format!("must be in 0..{}, got {v}", teeth.planet),
+                ));
+            }
+        };
+        let default_ratio = 1.0 + teeth.ring as f64 / teeth.sun as f64;
+        let gs = GearSet {
+            name: self.name,
+            description: self.description,
+            teeth,
+            planet_angles_rad,
+            mass_kg: c.bodies("mass_kg", &self.mass_kg, true)?,
+            inertia_kg_m2: c.bodies("inertia_kg_m2", &self.inertia_kg_m2, true)?,
+            carrier_radius_m: c.positive("geometry.carrier_radius_mm", g.carrier_radius_mm)? * mm,
+            ring_base_radius_m: c
+                .positive("geometry.ring_base_radius_mm", g.ring_base_radius_mm)?
+                * mm,
+            sun_base_radius_m: c.positive("geometry.sun_base_radius_mm", g.sun_base_radius_mm)?
+                * mm,
+            planet_base_radius_m: c
+                .positive("geometry.planet_base_radius_mm", g.planet_base_radius_mm)?
+                * mm,
+            pressure_angle_rad: c
+                .in_range(
+                    "geometry.pressure_angle_deg",
+                    g.pressure_angle_deg,
+                    5.0,
+                    45.0,
+                    false,
+                )?
+                .to_radians(),
+            contact_ratio: c.in_range("geometry.contact_ratio", g.contact_ratio, 1.0, 2.5, true)?,
+            flank_sign,
+            sensor_radius_m: c.non_negative("geometry.sensor_radius_mm", g.sensor_radius_mm)? * mm,
+            mesh: MeshParams {
+                sun_mean_n_per_m: c.positive(
+                    "mesh.sun_mean_stiffness_n_per_m",
+                    m.sun_mean_stiffness_n_per_m,
+                )?,
+                ring_mean_n_per_m: c.positive(
+                    "mesh.ring_mean_stiffness_n_per_m",
+                    m.ring_mean_stiffness_n_per_m,
+                )?,
+                m_external: c.in_range("mesh.eq4_m_external", m.eq4_m_external, 0.0, 1.0, false)?,
+                m_internal: c.in_range("mesh.eq4_m_internal", m.eq4_m_internal, 0.0, 1.0, false)?,
+                sun_ring_phase_pitch: c.in_range(
+                    "mesh.sun_ring_phase_pitch",
+                    m.sun_ring_phase_pitch,
+                    0.0,
+                    1.0,
+                    true,
+                )?,
+                ring_tooth_offset,
+            },
+            bearings_n_per_m: Bearings(c.bodies(
+                "bearings_n_per_m",
+                &self.bearings_n_per_m,
+                false,
+            )?),
+            torsion_n_m_per_rad: Torsion(c.bodies(
+                "torsion_n_m_per_rad",
+                &self.torsion_n_m_per_rad,
+                false,
+            )?),
+            damping: Damping {
+                alpha_per_s: c.non_negative(
+                    "damping.rayleigh_alpha_per_s",
+                    self.damping.rayleigh_alpha_per_s,
+                )?,
+                beta_s: c.non_negative("damping.rayleigh_beta_s", self.damping.rayleigh_beta_s)?,
+            },
+            mass_matrix: self.model.mass_matrix,
+            drive_torque_n_m_per_rpm: c.positive(
+                "loads.drive_torque_n_m_per_rpm",
+                self.loads.drive_torque_n_m_per_rpm,
+            )?,
+            load_ratio: c.positive(
+                "loads.load_ratio",
+                self.loads.load_ratio.unwrap_or(default_ratio),
+            )?,
+            errata: self
+                .errata
+                .into_iter()
+                .map(|e| Erratum {
+                    field: e.field,
+                    printed: e.printed,
+                    used: e.used,
+                    reason: e.reason,
+                })
+                .collect(),
+        };
+        Ok(gs)
+    }
+}

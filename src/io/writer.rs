@@ -1,0 +1,177 @@
+//! Streaming sample writers: CSV (every column) and WAV (32-bit float sensor signal).
+//!
+//! Samples go to disk as they are produced, so a run never holds its history in memory.
+//! A run that stops early is still flushed and marked incomplete: CSV gets a final
+//! `# incomplete: …` comment line; WAV gets a sidecar file `FILE.incomplete` with the
+//! reason (the WAV itself stays valid and holds every sample written).
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use crate::dynamics::Sample;
+
+/// Output format, chosen by the file extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Csv,
+    Wav,
+}
+
+impl Format {
+    /// The format of `path` by extension (`.csv` or `.wav`, any case).
+    pub fn from_path(path: &Path) -> Option<Self> {
+        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+            "csv" => Some(Self::Csv),
+            "wav" => Some(Self::Wav),
+            _ => None,
+        }
+    }
+}
+
+/// Errors while writing an output file.
+#[derive(Debug, thiserror::Error)]
+pub enum WriteError {
+    #[error("cannot write `{path}`: {message}")]
+    Io { path: String, message: String },
+}
+
+/// CSV header names of the 2N mesh stiffness columns: k_sp1.., then k_rp1...
+pub fn mesh_column_names(planets: usize) -> Vec<String> {
+    (1..=planets)
+        .map(|p| format!("k_sp{p}_n_per_m"))
+        .chain((1..=planets).map(|p| format!("k_rp{p}_n_per_m")))
+        .collect()
+}
+
+enum Inner {
+    Csv(BufWriter<File>),
+    Wav(hound::WavWriter<BufWriter<File>>),
+}
+
+/// Writes [`Sample`]s to a CSV or WAV file.
+pub struct SampleWriter {
+    inner: Inner,
+    path: PathBuf,
+}
+
+impl SampleWriter {
+    /// Creates `path` for a gear set with `planets` planets at `sample_rate_hz`.
+    pub fn create(
+        path: &Path,
+        format: Format,
+        planets: usize,
+        sample_rate_hz: f64,
+    ) -> Result<Self, WriteError> {
+        let err = |e: &dyn std::fmt::Display| WriteError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        };
+        let inner = match format {
+            Format::Csv => {
+                let mut w = BufWriter::new(File::create(path).map_err(|e| err(&e))?);
+                let header = ["time_s", "signal_m_per_s2", "carrier_speed_rpm"]
+                    .into_iter()
+                    .map(String::from)
+                    .chain(mesh_column_names(planets))
+                    .collect::<Vec<_>>()
+                    .join(",");
+                writeln!(w, "{header}").map_err(|e| err(&e))?;
+                Inner::Csv(w)
+            }
+            Format::Wav => {
+                let rate = sample_rate_hz.round();
+                if (rate - sample_rate_hz).abs() > 1e-9 || !(1.0..=u32::MAX as f64).contains(&rate)
+                {
+                    return Err(err(&format!(
+                        "WAV needs a whole-number sample rate in Hz, got {sample_rate_hz}"
+                    )));
+                }
+                let spec = hound::WavSpec {
+                    channels: 1,
+                    sample_rate: rate as u32,
+                    bits_per_sample: 32,
+                    sample_format: hound::SampleFormat::Float,
+                };
+                let file = BufWriter::new(File::create(path).map_err(|e| err(&e))?);
+                Inner::Wav(hound::WavWriter::new(file, spec).map_err(|e| err(&e))?)
+            }
+        };
+        Ok(Self {
+            inner,
+            path: path.to_path_buf(),
+        })
+    }
+
+    fn err(&self, e: &dyn std::fmt::Display) -> WriteError {
+        WriteError::Io {
+            path: self.path.display().to_string(),
+            message: e.to_string(),
+        }
+    }
+
+    /// Appends one sample.
+    pub fn write(&mut self, s: &Sample) -> Result<(), WriteError> {
+        let r = match &mut self.inner {
+            Inner::Csv(w) => write_csv_row(w, s),
+            Inner::Wav(w) => w
+                .write_sample(s.signal_m_per_s2 as f32)
+                .map_err(|e| std::io::Error::other(e.to_string())),
+        };
+        r.map_err(|e| self.err(&e))
+    }
+
+    /// Flushes and closes a complete file.
+    pub fn finish(self) -> Result<(), WriteError> {
+        self.close(None)
+    }
+
+    /// Flushes and closes a file whose run stopped early, marking it incomplete.
+    pub fn finish_incomplete(self, reason: &str) -> Result<(), WriteError> {
+        self.close(Some(reason))
+    }
+
+    fn close(self, incomplete: Option<&str>) -> Result<(), WriteError> {
+        let path = self.path.clone();
+        let err = |e: &dyn std::fmt::Display| WriteError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        };
+        match self.inner {
+            Inner::Csv(mut w) => {
+                if let Some(reason) = incomplete {
+                    writeln!(w, "# incomplete: {reason}").map_err(|e| err(&e))?;
+                }
+                w.flush().map_err(|e| err(&e))?;
+            }
+            Inner::Wav(w) => {
+                w.finalize().map_err(|e| err(&e))?;
+                if let Some(reason) = incomplete {
+                    let side = incomplete_marker(&path);
+                    std::fs::write(&side, format!("incomplete: {reason}\n"))
+                        .map_err(|e| err(&e))?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The sidecar that marks a WAV file as incomplete: `FILE.incomplete`.
+pub fn incomplete_marker(path: &Path) -> PathBuf {
+    let mut s = path.as_os_str().to_owned();
+    s.push(".incomplete");
+    PathBuf::from(s)
+}
+
+fn write_csv_row(w: &mut impl Write, s: &Sample) -> std::io::Result<()> {
+    write!(
+        w,
+        "{:.7},{:e},{:.6}",
+        s.time_s, s.signal_m_per_s2, s.carrier_speed_rpm
+    )?;
+    for k in s.mesh_stiffness_n_per_m() {
+        write!(w, ",{k:.6e}")?;
+    }
+    writeln!(w)
+}

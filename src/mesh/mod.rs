@@ -1,0 +1,192 @@
+//! Time-varying mesh stiffness (Eqs. 2–14, model-notes §6–7): a parabola per tooth pair,
+//! tooth numbering, sun/ring phasing and a broken planet tooth.
+//!
+//! The contact position X of a mesh is measured in angular pitches: a tooth pair is in
+//! contact for 0 ≤ X ≤ e (e the contact ratio). For planet n both meshes are driven by
+//! the planet's spin relative to the carrier, γ = −φ_n / (2π/z_p) plus a phase offset.
+
+mod phasing;
+
+use crate::gearset::GearSet;
+
+pub use phasing::MeshPhasing;
+
+/// Which central gear a mesh is with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeshKind {
+    /// External mesh, sun–planet: the planet is the active gear (contact starts at its root).
+    Sun,
+    /// Internal mesh, ring–planet: the planet is passive in the carrier frame (contact
+    /// starts at its tip).
+    Ring,
+}
+
+/// The stiffness of one tooth pair over its contact, Eq. 3 with k_max, k_min from Eq. 4.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairStiffness {
+    /// k_max, N/m (at X = e/2).
+    pub k_max_n_per_m: f64,
+    /// k_min, N/m (at X = 0 and X = e).
+    pub k_min_n_per_m: f64,
+    /// Contact ratio e.
+    pub contact_ratio: f64,
+    a: f64,
+    b: f64,
+}
+
+impl PairStiffness {
+    /// Eq. 4: k_C = k_mean/(e(2/3 + m/3)) is k_max, k_min = m k_C. With this choice the
+    /// time average of the mesh stiffness equals `k_mean`.
+    pub fn from_mean(k_mean_n_per_m: f64, contact_ratio: f64, m: f64) -> Self {
+        let e = contact_ratio;
+        let k_max = k_mean_n_per_m / (e * (2.0 / 3.0 + m / 3.0));
+        let k_min = m * k_max;
+        let d = k_max - k_min;
+        Self {
+            k_max_n_per_m: k_max,
+            k_min_n_per_m: k_min,
+            contact_ratio: e,
+            a: -4.0 * d / (e * e),
+            b: 4.0 * d / e,
+        }
+    }
+
+    /// Stiffness of a healthy pair at contact position `x` (pitches), N/m; 0 outside [0, e].
+    #[inline]
+    pub fn at(&self, x: f64) -> f64 {
+        if (0.0..=self.contact_ratio).contains(&x) {
+            (self.a * x + self.b) * x + self.k_min_n_per_m
+        } else {
+            0.0
+        }
+    }
+}
+
+/// A broken planet tooth (Eq. 13 and its ring-mesh mirror, A6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Breakage {
+    /// Planet index, 0-based.
+    pub planet: usize,
+    /// Tooth number κ_p on that planet, 1-based (1..=z_p).
+    pub tooth: u32,
+    /// Breakage size p in [0, 1]: the lost fraction of the tooth's contact arc.
+    pub size: f64,
+}
+
+/// The stiffness of a whole mesh (all pairs in contact) at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MeshState {
+    /// k_m, N/m.
+    pub stiffness_n_per_m: f64,
+    /// n_mesh: tooth pairs geometrically in contact (a broken pair still counts).
+    pub pairs_in_contact: u8,
+    /// Contact position X of the newest pair, pitches in [0, 1).
+    pub contact_position: f64,
+    /// Planet tooth number (1-based) of the newest pair.
+    pub newest_tooth: u32,
+}
+
+/// The mesh-stiffness function of one gear set: everything needed to turn planet spins
+/// into the 2N mesh stiffnesses. Order of meshes: sun–planet 1..N, then ring–planet 1..N.
+#[derive(Debug, Clone)]
+pub struct MeshModel {
+    pub sun_pair: PairStiffness,
+    pub ring_pair: PairStiffness,
+    pub planet_teeth: u32,
+    pub phasing: MeshPhasing,
+    pub breakage: Option<Breakage>,
+}
+
+impl MeshModel {
+    /// Builds the mesh model of `gs`, with an optional broken tooth.
+    pub fn new(gs: &GearSet, breakage: Option<Breakage>) -> Self {
+        let e = gs.contact_ratio;
+        Self {
+            sun_pair: PairStiffness::from_mean(gs.mesh.sun_mean_n_per_m, e, gs.mesh.m_external),
+            ring_pair: PairStiffness::from_mean(gs.mesh.ring_mean_n_per_m, e, gs.mesh.m_internal),
+            planet_teeth: gs.teeth.planet,
+            phasing: MeshPhasing::new(gs),
+            breakage: breakage.filter(|b| b.size > 0.0),
+        }
+    }
+
+    /// Number of planets N.
+    pub fn planet_count(&self) -> usize {
+        self.phasing.sun_offset_pitch.len()
+    }
+
+    /// State of one mesh of planet `planet` whose spin relative to the carrier is
+    /// `planet_spin_rad` (φ_n).
+    #[inline]
+    pub fn mesh(&self, kind: MeshKind, planet: usize, planet_spin_rad: f64) -> MeshState {
+        let z = self.planet_teeth;
+        let (pair, offset, kappa0) = match kind {
+            MeshKind::Sun => (&self.sun_pair, self.phasing.sun_offset_pitch[planet], 1),
+            MeshKind::Ring => (
+                &self.ring_pair,
+                self.phasing.ring_offset_pitch[planet],
+                1 + self.phasing.ring_tooth_offset,
+            ),
+        };
+        let gamma = -planet_spin_rad * f64::from(z) / std::f64::consts::TAU + offset;
+        let base = gamma.floor();
+        let x = gamma - base;
+        // Tooth of the newest pair: mod(floor(γ) + κ0 − 1, z) + 1 (Eq. 7, as intended).
+        let newest = (base as i64 + i64::from(kappa0) - 1).rem_euclid(i64::from(z)) as u32 + 1;
+        let broken = self
+            .breakage
+            .filter(|b| b.planet == planet)
+            .map(|b| (b.tooth, b.size));
+        let e = pair.contact_ratio;
+        let mut k = 0.0;
+        let mut pairs = 0u8;
+        let mut xi = x;
+        let mut tooth = newest;
+        while xi <= e {
+            let healthy = pair.at(xi);
+            k += match broken {
+                Some((bt, p)) if bt == tooth => match kind {
+                    MeshKind::Sun if xi > (1.0 - p) * e => 0.0,
+                    MeshKind::Ring if xi < p * e => 0.0,
+                    _ => healthy,
+                },
+                _ => healthy,
+            };
+            pairs += 1;
+            xi += 1.0;
+            tooth = if tooth == 1 { z } else { tooth - 1 };
+        }
+        MeshState {
+            stiffness_n_per_m: k,
+            pairs_in_contact: pairs,
+            contact_position: x,
+            newest_tooth: newest,
+        }
+    }
+
+    /// Fills `out` (length 2N) with the stiffness of every mesh, N/m, for planet spins
+    /// `planet_spin_rad` (length N).
+    #[inline]
+    pub fn all_stiffness(&self, planet_spin_rad: &[f64], out: &mut [f64]) {
+        let n = planet_spin_rad.len();
+        for (p, &phi) in planet_spin_rad.iter().enumerate() {
+            out[p] = self.mesh(MeshKind::Sun, p, phi).stiffness_n_per_m;
+            out[n + p] = self.mesh(MeshKind::Ring, p, phi).stiffness_n_per_m;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn parabola_hits_its_ends_and_peak() {
+        let p = PairStiffness::from_mean(5e8, 1.24, 0.67);
+        assert_relative_eq!(p.at(0.0), p.k_min_n_per_m, max_relative = 1e-12);
+        assert_relative_eq!(p.at(1.24), p.k_min_n_per_m, max_relative = 1e-12);
+        assert_relative_eq!(p.at(0.62), p.k_max_n_per_m, max_relative = 1e-12);
+        assert_eq!(p.at(1.25), 0.0);
+    }
+}
