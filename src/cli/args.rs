@@ -79,10 +79,10 @@ pub struct PresetArgs {
     #[arg(long, value_enum)]
     pub mass_matrix: Option<MassMatrixVariant>,
     /// Rayleigh α in 1/s (overrides the preset; the paper prints 0.01256, yang2017 uses 0.1256).
-    #[arg(long, value_parser = non_negative)]
+    #[arg(long, value_parser = non_negative, allow_negative_numbers = true)]
     pub alpha: Option<f64>,
     /// Rayleigh β in s (overrides the preset; the paper: 2.12e-7).
-    #[arg(long, value_parser = non_negative)]
+    #[arg(long, value_parser = non_negative, allow_negative_numbers = true)]
     pub beta: Option<f64>,
 }
 
@@ -107,7 +107,7 @@ impl PresetArgs {
 #[derive(Debug, clap::Args)]
 pub struct BreakageArgs {
     /// Breakage size p in [0, 1]: the lost fraction of the tooth's contact arc (0 = healthy).
-    #[arg(long, default_value_t = 0.0, value_parser = unit_interval)]
+    #[arg(long, default_value_t = 0.0, value_parser = unit_interval, allow_negative_numbers = true)]
     pub breakage: f64,
     /// Planet carrying the broken tooth, 1..=N.
     #[arg(long, default_value_t = 1)]
@@ -145,18 +145,18 @@ impl BreakageArgs {
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
     /// Set speed C of the carrier, rpm (the paper: 77, 117, 157, 197, 237, 277, 317).
-    #[arg(long, value_parser = speed)]
+    #[arg(long, value_parser = speed, allow_negative_numbers = true)]
     pub speed: f64,
     #[command(flatten)]
     pub breakage: BreakageArgs,
     /// Simulated time, s (the paper: 5).
-    #[arg(long, default_value_t = 5.0, value_parser = positive)]
+    #[arg(long, default_value_t = 5.0, value_parser = positive, allow_negative_numbers = true)]
     pub duration: f64,
     /// Newmark time step, s (the paper: 1e-6).
-    #[arg(long, default_value_t = 1e-6, value_parser = positive)]
+    #[arg(long, default_value_t = 1e-6, value_parser = positive, allow_negative_numbers = true)]
     pub dt: f64,
     /// Sensor sample rate, Hz; 1/rate must be a whole number of time steps.
-    #[arg(long, default_value_t = 40_000.0, value_parser = positive)]
+    #[arg(long, default_value_t = 40_000.0, value_parser = positive, allow_negative_numbers = true)]
     pub sample_rate: f64,
 }
 

@@ -9,7 +9,7 @@ pub struct Args {
     #[command(flatten)]
     preset: PresetArgs,
     /// Carrier speed, rpm.
-    #[arg(long, value_parser = speed)]
+    #[arg(long, value_parser = speed, allow_negative_numbers = true)]
     speed: f64,
     /// Print JSON (keys carrier_hz, sun_hz, planet_hz, mesh_hz, ratio, model_mesh_hz).
     #[arg(long)]

@@ -14,15 +14,15 @@ pub struct Args {
     #[command(flatten)]
     preset: PresetArgs,
     /// Carrier speed, rpm (constant).
-    #[arg(long, value_parser = speed)]
+    #[arg(long, value_parser = speed, allow_negative_numbers = true)]
     speed: f64,
     #[command(flatten)]
     breakage: BreakageArgs,
     /// Time span, s.
-    #[arg(long, default_value_t = 1.0, value_parser = positive)]
+    #[arg(long, default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
     duration: f64,
     /// Sample rate, Hz.
-    #[arg(long, default_value_t = 40_000.0, value_parser = positive)]
+    #[arg(long, default_value_t = 40_000.0, value_parser = positive, allow_negative_numbers = true)]
     sample_rate: f64,
     /// Output CSV: time_s, k_sp1_n_per_m..k_spN_n_per_m, k_rp1_n_per_m..k_rpN_n_per_m.
     #[arg(long)]

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs everything gearscope needs on a fresh Debian machine (idempotent).
+# Rust 1.95 (rustup) is expected to be present: it is the project's only toolchain.
+# The simulation core and headless commands need only the Rust toolchain and a C
+# compiler; the display packages are for the desktop explorer under Xvfb.
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+packages=(build-essential pkg-config ca-certificates xvfb mesa-vulkan-drivers libvulkan1 libegl1
+  libegl-mesa0 libgl1-mesa-dri libxkbcommon-x11-0 libxkbcommon0 libx11-xcb1 libxcursor1
+  libxrandr2 libxi6 x11-utils)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+command -v cargo >/dev/null || { echo "setup.sh: cargo (Rust 1.95) not found; install it with rustup" >&2; exit 1; }
+cargo --version
