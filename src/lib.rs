@@ -9,3 +9,4 @@ pub mod dynamics;
 pub mod gearset;
 pub mod io;
 pub mod mesh;
+pub mod signal;

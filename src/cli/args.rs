@@ -171,7 +171,7 @@ impl RunArgs {
         };
         config.validate(gs).map_err(usage)?;
         let samples = (self.duration * self.sample_rate).round();
-        if samples < 1.0 || samples > 1e10 {
+        if !(1.0..=1e10).contains(&samples) {
             return Err(usage(format!(
                 "invalid value {} for --duration: allowed at least one sample period ({} s) and at most 1e10 samples",
                 self.duration,

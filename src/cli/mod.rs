@@ -1,5 +1,6 @@
 //! Command-line interface: one module per command, each `run(args) -> anyhow::Result<()>`.
 
+mod analyze;
 mod args;
 mod frequencies;
 mod modes;
@@ -33,6 +34,8 @@ enum Command {
     Stiffness(stiffness::Args),
     /// Run the dynamic simulation and write the ring sensor signal (CSV or WAV).
     Simulate(simulate::Args),
+    /// RMS, spectrum and envelope spectrum of a simulated or measured signal (WAV/CSV).
+    Analyze(analyze::Args),
     /// List the built-in presets, or print one (with its errata).
     Presets(presets::Args),
 }
@@ -44,6 +47,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Modes(a) => modes::run(a),
         Command::Stiffness(a) => stiffness::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Analyze(a) => analyze::run(a),
         Command::Presets(a) => presets::run(a),
     }
 }

@@ -92,7 +92,7 @@ impl RunConfig {
     pub fn steps_per_sample(&self) -> Option<u64> {
         let ratio = 1.0 / (self.sample_rate_hz * self.dt_s);
         let r = ratio.round();
-        ((ratio - r).abs() <= 1e-9 * ratio.max(1.0) && r >= 1.0 && r < 1e12).then_some(r as u64)
+        ((ratio - r).abs() <= 1e-9 * ratio.max(1.0) && (1.0..1e12).contains(&r)).then_some(r as u64)
     }
 }
 

@@ -316,8 +316,8 @@ impl Simulation {
                 step: self.step + 1,
             });
         }
-        for j in 0..m {
-            t[j] *= self.s[j];
+        for (tj, sj) in t[..m].iter_mut().zip(&self.s) {
+            *tj *= sj;
         }
         self.z.mul_sub(&t[..m], &mut self.y);
         for b in CENTRAL_TRANSLATIONS {

@@ -25,7 +25,11 @@ pub struct MeshPhasing {
 /// Fractional part in [0, 1), with values within 1e-9 of an integer snapped to 0.
 fn frac(x: f64) -> f64 {
     let f = x - x.floor();
-    if f < 1e-9 || f > 1.0 - 1e-9 { 0.0 } else { f }
+    if (1e-9..=1.0 - 1e-9).contains(&f) {
+        f
+    } else {
+        0.0
+    }
 }
 
 impl MeshPhasing {

@@ -1,0 +1,268 @@
+//! `gearscope analyze`: RMS, spectrum and envelope spectrum of any signal.
+
+use std::path::PathBuf;
+
+use gearscope::gearset::Kinematics;
+use gearscope::io::{Selection, read_signal};
+use gearscope::signal::{Analysis, AnalysisOptions, Analyzer, BandChoice, Window};
+use serde::Serialize;
+
+use super::args::{PresetArgs, positive, speed, usage};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Signal file: .wav (16/24/32-bit integer or 32-bit float) or .csv (header row).
+    #[arg(long)]
+    input: PathBuf,
+    /// WAV channel to analyse, 1-based.
+    #[arg(long)]
+    channel: Option<usize>,
+    /// CSV column to analyse (default: signal_m_per_s2, else the first non-time column).
+    #[arg(long)]
+    column: Option<String>,
+    /// Sample rate, Hz (required for a CSV without a time column; overrides the file's).
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+    fs: Option<f64>,
+    /// Demodulation band `LO:HI` in Hz, or `auto` (fast kurtogram).
+    #[arg(long, default_value = "1700:2500")]
+    band: String,
+    /// Analysed time window `START:END` in s (either may be empty; default: all but the
+    /// first second, as the paper drops the start-up; the whole signal if it is ≤ 1 s).
+    #[arg(long)]
+    window: Option<String>,
+    /// FFT window.
+    #[arg(long, value_enum, default_value_t = Window::Hann)]
+    fft_window: Window,
+    /// Zero-pad the FFTs to at least this many points.
+    #[arg(long, default_value_t = 0)]
+    pad: usize,
+    /// Butterworth prototype order of the band-pass (the band-pass has 2×order poles).
+    #[arg(long, default_value_t = 4)]
+    order: usize,
+    /// Envelope spectrum upper frequency, Hz.
+    #[arg(long, default_value_t = 100.0, value_parser = positive, allow_negative_numbers = true)]
+    envelope_max: f64,
+    #[command(flatten)]
+    preset: PresetArgs,
+    /// Carrier speed for the cursors, rpm (default: the mean of a CSV's carrier_speed_rpm
+    /// column over the window, when present).
+    #[arg(long, value_parser = speed, allow_negative_numbers = true)]
+    speed: Option<f64>,
+    /// Mesh rate of the cursors: `teeth` (the paper's f_m = z_r f_c) or `model` (the
+    /// simulation's z_p (r_br/r_bp) f_c, 0.04 % lower for yang2017). Default: `model` for
+    /// a CSV written by `gearscope simulate`, `teeth` otherwise.
+    #[arg(long, value_enum)]
+    mesh_rate: Option<MeshRate>,
+    /// Number of peaks reported per spectrum.
+    #[arg(long, default_value_t = 10)]
+    peaks: usize,
+    /// Print JSON instead of a summary.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum MeshRate {
+    Teeth,
+    Model,
+}
+
+#[derive(Serialize)]
+struct Json<'a> {
+    fs_hz: f64,
+    n_samples: usize,
+    window_s: [f64; 2],
+    rms: f64,
+    peak: f64,
+    peak_to_peak: f64,
+    crest_factor: f64,
+    kurtosis: f64,
+    band_hz: [f64; 2],
+    kurtogram: Option<gearscope::signal::KurtogramPick>,
+    spectrum_resolution_hz: f64,
+    carrier_rpm: Option<f64>,
+    spectrum_peaks: &'a [gearscope::signal::Peak],
+    envelope_peaks: &'a [gearscope::signal::Peak],
+}
+
+fn parse_pair(s: &str, what: &str) -> anyhow::Result<(Option<f64>, Option<f64>)> {
+    let (a, b) = s.split_once(':').ok_or_else(|| {
+        usage(format!(
+            "invalid value `{s}` for --{what}: expected START:END"
+        ))
+    })?;
+    let num = |x: &str| -> anyhow::Result<Option<f64>> {
+        if x.trim().is_empty() {
+            return Ok(None);
+        }
+        let v: f64 = x.trim().parse().map_err(|_| {
+            usage(format!(
+                "invalid value `{s}` for --{what}: `{x}` is not a number"
+            ))
+        })?;
+        if v.is_finite() {
+            Ok(Some(v))
+        } else {
+            Err(usage(format!(
+                "invalid value `{s}` for --{what}: not finite"
+            )))
+        }
+    };
+    Ok((num(a)?, num(b)?))
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let sel = Selection {
+        channel: args.channel,
+        column: args.column.clone(),
+    };
+    let sig = read_signal(&args.input, &sel).map_err(usage)?;
+    let fs = args.fs.or(sig.fs_hz).ok_or_else(|| {
+        usage(format!(
+            "`{}` has no time column: give the sample rate with --fs",
+            args.input.display()
+        ))
+    })?;
+    let n = sig.samples.len();
+    let duration = n as f64 / fs;
+    let (start, end) = match &args.window {
+        Some(w) => {
+            let (a, b) = parse_pair(w, "window")?;
+            (a.unwrap_or(0.0), b.unwrap_or(duration))
+        }
+        None if duration > 1.0 => (1.0, duration),
+        None => (0.0, duration),
+    };
+    if !(start >= 0.0 && end <= duration + 0.5 / fs && start < end) {
+        return Err(usage(format!(
+            "invalid value {start}:{end} for --window: allowed START < END inside the signal, 0:{duration} s"
+        )));
+    }
+    let (i0, i1) = (
+        (start * fs).round() as usize,
+        ((end * fs).round() as usize).min(n),
+    );
+    let x = &sig.samples[i0..i1];
+    let band = if args.band.trim() == "auto" {
+        BandChoice::Auto
+    } else {
+        match parse_pair(&args.band, "band")? {
+            (Some(lo), Some(hi)) => BandChoice::Fixed(lo, hi),
+            _ => {
+                return Err(usage(format!(
+                    "invalid value `{}` for --band: expected LO:HI in Hz or auto",
+                    args.band
+                )));
+            }
+        }
+    };
+    let carrier_rpm = args.speed.or_else(|| {
+        sig.carrier_speed_rpm.as_ref().map(|r| {
+            let w = &r[i0..i1.min(r.len())];
+            w.iter().sum::<f64>() / w.len().max(1) as f64
+        })
+    });
+    let simulated = sig.carrier_speed_rpm.is_some();
+    let mesh_rate = args.mesh_rate.unwrap_or(if simulated {
+        MeshRate::Model
+    } else {
+        MeshRate::Teeth
+    });
+    let kinematics = match carrier_rpm {
+        Some(rpm) if rpm > 0.0 => {
+            let gs = args.preset.load()?;
+            let mut k = Kinematics::new(&gs, rpm);
+            if mesh_rate == MeshRate::Model {
+                k.mesh_hz = k.model_mesh_hz;
+                k.planet_hz = k.model_mesh_hz / f64::from(gs.teeth.planet);
+            }
+            Some(k)
+        }
+        _ => None,
+    };
+    let opts = AnalysisOptions {
+        window: args.fft_window,
+        min_fft_len: args.pad,
+        band,
+        filter_order: args.order,
+        envelope_max_hz: args.envelope_max,
+        peaks: args.peaks,
+        kinematics,
+    };
+    let a = Analyzer::default().analyze(x, fs, &opts).map_err(usage)?;
+    if args.json {
+        let j = Json {
+            fs_hz: a.fs_hz,
+            n_samples: a.n_samples,
+            window_s: [start, end],
+            rms: a.stats.rms,
+            peak: a.stats.peak,
+            peak_to_peak: a.stats.peak_to_peak,
+            crest_factor: a.stats.crest_factor,
+            kurtosis: a.stats.kurtosis,
+            band_hz: a.band_hz,
+            kurtogram: a.kurtogram,
+            spectrum_resolution_hz: a.spectrum.resolution_hz,
+            carrier_rpm,
+            spectrum_peaks: &a.spectrum_peaks,
+            envelope_peaks: &a.envelope_peaks,
+        };
+        println!("{}", serde_json::to_string_pretty(&j)?);
+    } else {
+        print_summary(&args, &sig.source, &a, [start, end], carrier_rpm);
+    }
+    Ok(())
+}
+
+fn print_summary(args: &Args, source: &str, a: &Analysis, window: [f64; 2], rpm: Option<f64>) {
+    println!(
+        "{} ({source}): {} samples at {} Hz, window {:.3}–{:.3} s",
+        args.input.display(),
+        a.n_samples,
+        a.fs_hz,
+        window[0],
+        window[1]
+    );
+    let s = &a.stats;
+    println!(
+        "  RMS {:.6}  peak {:.6}  peak-to-peak {:.6}  crest factor {:.3}  kurtosis {:.3}",
+        s.rms, s.peak, s.peak_to_peak, s.crest_factor, s.kurtosis
+    );
+    match rpm {
+        Some(r) => println!(
+            "  cursors for carrier speed {r:.3} rpm (preset {})",
+            args.preset.preset
+        ),
+        None => println!("  no carrier speed known: peaks unlabelled (give --speed)"),
+    }
+    println!(
+        "  spectrum (resolution {:.4} Hz), strongest peaks:",
+        a.spectrum.resolution_hz
+    );
+    for p in &a.spectrum_peaks {
+        println!(
+            "    {:>10.3} Hz  {:>12.5e}  {}",
+            p.hz,
+            p.amplitude,
+            p.label.as_deref().unwrap_or("")
+        );
+    }
+    if let Some(k) = &a.kurtogram {
+        println!(
+            "  kurtogram: level {:.1}, centre {:.1} Hz, bandwidth {:.1} Hz, kurtosis {:.3}",
+            k.level, k.centre_hz, k.bandwidth_hz, k.kurtosis
+        );
+    }
+    println!(
+        "  envelope spectrum of band {:.1}–{:.1} Hz, 0–{} Hz, strongest peaks:",
+        a.band_hz[0], a.band_hz[1], args.envelope_max
+    );
+    for p in &a.envelope_peaks {
+        println!(
+            "    {:>10.3} Hz  {:>12.5e}  {}",
+            p.hz,
+            p.amplitude,
+            p.label.as_deref().unwrap_or("")
+        );
+    }
+}

@@ -1,0 +1,233 @@
+//! Signal analysis shared by the CLI, the recorder and the app: statistics, amplitude
+//! spectrum, zero-phase band-pass, Hilbert envelope spectrum, kurtogram band selection and
+//! characteristic-frequency cursors.
+
+mod cursors;
+mod filter;
+mod kurtogram;
+mod spectrum;
+mod stats;
+
+use serde::Serialize;
+
+pub use cursors::{Cursor, Peak, cursors, find_peaks, label_tolerance_hz};
+pub use filter::BandPass;
+pub use kurtogram::{KurtogramPick, kurtogram};
+pub use spectrum::{FftCache, Spectrum, Window};
+pub use stats::Stats;
+
+use crate::gearset::Kinematics;
+
+/// Errors of the analysis; each names the offending value.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SignalError {
+    #[error("signal too short for {what}: {got} samples, need at least {need}")]
+    TooShort {
+        got: usize,
+        need: usize,
+        what: &'static str,
+    },
+    #[error("sample {index} is not finite ({value})")]
+    NonFinite { index: usize, value: f64 },
+    #[error("band {lo_hz}:{hi_hz} Hz is not inside (0, {nyquist_hz}) Hz with low < high")]
+    Band {
+        lo_hz: f64,
+        hi_hz: f64,
+        nyquist_hz: f64,
+    },
+    #[error("filter order {0} is outside 1..=10")]
+    Order(usize),
+    #[error("sample rate {0} Hz must be finite and > 0")]
+    SampleRate(f64),
+}
+
+/// How the demodulation band is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BandChoice {
+    /// [lo, hi] Hz.
+    Fixed(f64, f64),
+    /// By the kurtogram.
+    Auto,
+}
+
+/// Options of [`Analyzer::analyze`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnalysisOptions {
+    pub window: Window,
+    /// Zero-pad the FFT to at least this many points (0: none).
+    pub min_fft_len: usize,
+    pub band: BandChoice,
+    /// Butterworth prototype order.
+    pub filter_order: usize,
+    /// Envelope spectrum shown and searched up to this frequency, Hz.
+    pub envelope_max_hz: f64,
+    /// Peaks reported per spectrum.
+    pub peaks: usize,
+    /// Kinematics for the cursors and labels, if the gear set and speed are known.
+    pub kinematics: Option<Kinematics>,
+}
+
+impl Default for AnalysisOptions {
+    /// The paper's experimental band 1700–2500 Hz, order 4, Hann, 10 peaks, 0–100 Hz.
+    fn default() -> Self {
+        Self {
+            window: Window::Hann,
+            min_fft_len: 0,
+            band: BandChoice::Fixed(1700.0, 2500.0),
+            filter_order: 4,
+            envelope_max_hz: 100.0,
+            peaks: 10,
+            kinematics: None,
+        }
+    }
+}
+
+/// Everything the analysis found.
+#[derive(Debug, Clone, Serialize)]
+pub struct Analysis {
+    pub fs_hz: f64,
+    pub n_samples: usize,
+    pub stats: Stats,
+    /// [lo, hi] Hz actually used for demodulation.
+    pub band_hz: [f64; 2],
+    /// The kurtogram's pick, when the band was chosen automatically.
+    pub kurtogram: Option<KurtogramPick>,
+    #[serde(skip)]
+    pub spectrum: Spectrum,
+    /// Envelope spectrum up to `envelope_max_hz`.
+    #[serde(skip)]
+    pub envelope: Spectrum,
+    pub spectrum_peaks: Vec<Peak>,
+    pub envelope_peaks: Vec<Peak>,
+    /// The cursors used for labels (empty without kinematics).
+    #[serde(skip)]
+    pub cursors: Vec<Cursor>,
+}
+
+/// Runs analyses, reusing FFT plans between calls.
+#[derive(Debug, Default)]
+pub struct Analyzer {
+    fft: FftCache,
+}
+
+impl Analyzer {
+    /// Checks that `x` is analysable at `fs_hz`.
+    pub fn check(x: &[f64], fs_hz: f64) -> Result<(), SignalError> {
+        if !(fs_hz.is_finite() && fs_hz > 0.0) {
+            return Err(SignalError::SampleRate(fs_hz));
+        }
+        if x.len() < 64 {
+            return Err(SignalError::TooShort {
+                got: x.len(),
+                need: 64,
+                what: "analysis",
+            });
+        }
+        if let Some((index, &value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(SignalError::NonFinite { index, value });
+        }
+        Ok(())
+    }
+
+    /// Amplitude spectrum (see [`FftCache::amplitude_spectrum`]).
+    pub fn spectrum(
+        &mut self,
+        x: &[f64],
+        fs_hz: f64,
+        window: Window,
+        min_fft_len: usize,
+    ) -> Spectrum {
+        self.fft.amplitude_spectrum(x, fs_hz, window, min_fft_len)
+    }
+
+    /// The demodulation band for `choice`, with the kurtogram's pick when automatic. The
+    /// automatic band is kept inside (0, fs/2): its edges are clipped to [1 Hz, 0.98 fs/2].
+    pub fn band(
+        &mut self,
+        x: &[f64],
+        fs_hz: f64,
+        choice: BandChoice,
+    ) -> Result<([f64; 2], Option<KurtogramPick>), SignalError> {
+        match choice {
+            BandChoice::Fixed(lo, hi) => Ok(([lo, hi], None)),
+            BandChoice::Auto => {
+                let max_level = ((x.len() as f64 / 64.0).log2().floor() as u32).min(8);
+                let pick =
+                    kurtogram(&mut self.fft, x, fs_hz, max_level).ok_or(SignalError::TooShort {
+                        got: x.len(),
+                        need: 128,
+                        what: "the kurtogram",
+                    })?;
+                let nyq = fs_hz / 2.0;
+                let lo = (pick.centre_hz - pick.bandwidth_hz / 2.0).max(1.0);
+                let hi = (pick.centre_hz + pick.bandwidth_hz / 2.0).min(0.98 * nyq);
+                Ok(([lo, hi], Some(pick)))
+            }
+        }
+    }
+
+    /// Envelope spectrum: zero-phase band-pass, FFT Hilbert transform, envelope with its
+    /// mean removed, amplitude spectrum.
+    pub fn envelope_spectrum(
+        &mut self,
+        x: &[f64],
+        fs_hz: f64,
+        band: [f64; 2],
+        order: usize,
+        window: Window,
+        min_fft_len: usize,
+    ) -> Result<Spectrum, SignalError> {
+        let filtered = BandPass::new(band[0], band[1], order, fs_hz)?.filtfilt(x)?;
+        let analytic = self.fft.analytic(&filtered);
+        let mut env: Vec<f64> = analytic.iter().map(|c| c.norm()).collect();
+        let mean = env.iter().sum::<f64>() / env.len() as f64;
+        env.iter_mut().for_each(|v| *v -= mean);
+        Ok(self
+            .fft
+            .amplitude_spectrum(&env, fs_hz, window, min_fft_len))
+    }
+
+    /// The full analysis of `x` sampled at `fs_hz`.
+    pub fn analyze(
+        &mut self,
+        x: &[f64],
+        fs_hz: f64,
+        opts: &AnalysisOptions,
+    ) -> Result<Analysis, SignalError> {
+        Self::check(x, fs_hz)?;
+        let stats = Stats::of(x);
+        let spectrum = self.spectrum(x, fs_hz, opts.window, opts.min_fft_len);
+        let (band_hz, pick) = self.band(x, fs_hz, opts.band)?;
+        let mut envelope = self.envelope_spectrum(
+            x,
+            fs_hz,
+            band_hz,
+            opts.filter_order,
+            opts.window,
+            opts.min_fft_len,
+        )?;
+        let keep = ((opts.envelope_max_hz / envelope.resolution_hz).floor() as usize + 1)
+            .min(envelope.amplitude.len());
+        envelope.amplitude.truncate(keep);
+        let nyq = fs_hz / 2.0;
+        let cursors = opts
+            .kinematics
+            .map(|k| cursors(&k, nyq))
+            .unwrap_or_default();
+        // Below 0.5 Hz lie the window's DC leakage and speed drift, not gear lines.
+        let spectrum_peaks = find_peaks(&spectrum, 0.5, nyq, opts.peaks, &cursors);
+        let envelope_peaks = find_peaks(&envelope, 0.5, opts.envelope_max_hz, opts.peaks, &cursors);
+        Ok(Analysis {
+            fs_hz,
+            n_samples: x.len(),
+            stats,
+            band_hz,
+            kurtogram: pick,
+            spectrum,
+            envelope,
+            spectrum_peaks,
+            envelope_peaks,
+            cursors,
+        })
+    }
+}

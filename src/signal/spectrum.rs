@@ -1,0 +1,171 @@
+//! Amplitude spectra with reusable FFT plans, and the FFT Hilbert transform.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use realfft::{RealFftPlanner, RealToComplex};
+use rustfft::num_complex::Complex64;
+use rustfft::{Fft, FftPlanner};
+
+/// Window applied before the FFT.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Window {
+    /// Hann (default): good leakage suppression, ±15 % scalloping between bins.
+    #[default]
+    Hann,
+    /// No window: exact on-bin amplitudes, heavy leakage otherwise.
+    Rectangular,
+    /// Flat-top (HFT/SRS 5-term): amplitude accurate to 0.1 dB anywhere, wide peaks.
+    Flattop,
+}
+
+impl Window {
+    /// Window coefficient i of n.
+    fn at(self, i: usize, n: usize) -> f64 {
+        let x = std::f64::consts::TAU * i as f64 / n as f64;
+        match self {
+            Self::Rectangular => 1.0,
+            Self::Hann => 0.5 - 0.5 * x.cos(),
+            Self::Flattop => {
+                1.0 - 1.93 * x.cos() + 1.29 * (2.0 * x).cos() - 0.388 * (3.0 * x).cos()
+                    + 0.028 * (4.0 * x).cos()
+            }
+        }
+    }
+}
+
+/// A one-sided amplitude spectrum: a sine of amplitude A on a bin reads A.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spectrum {
+    /// Bin spacing, Hz (fs / FFT length, after zero-padding).
+    pub resolution_hz: f64,
+    /// Amplitude of bin k (at k · resolution), signal units.
+    pub amplitude: Vec<f64>,
+}
+
+impl Spectrum {
+    /// Frequency of bin k, Hz.
+    pub fn frequency_hz(&self, k: usize) -> f64 {
+        k as f64 * self.resolution_hz
+    }
+}
+
+/// FFT plans, kept and reused across calls of the same length.
+pub struct FftCache {
+    real: RealFftPlanner<f64>,
+    complex: FftPlanner<f64>,
+    real_plans: HashMap<usize, Arc<dyn RealToComplex<f64>>>,
+    forward: HashMap<usize, Arc<dyn Fft<f64>>>,
+    inverse: HashMap<usize, Arc<dyn Fft<f64>>>,
+}
+
+impl Default for FftCache {
+    fn default() -> Self {
+        Self {
+            real: RealFftPlanner::new(),
+            complex: FftPlanner::new(),
+            real_plans: HashMap::new(),
+            forward: HashMap::new(),
+            inverse: HashMap::new(),
+        }
+    }
+}
+
+impl std::fmt::Debug for FftCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FftCache")
+            .field("lengths", &self.real_plans.keys().collect::<Vec<_>>())
+            .finish()
+    }
+}
+
+impl FftCache {
+    fn real(&mut self, n: usize) -> Arc<dyn RealToComplex<f64>> {
+        let planner = &mut self.real;
+        self.real_plans
+            .entry(n)
+            .or_insert_with(|| planner.plan_fft_forward(n))
+            .clone()
+    }
+
+    /// Forward complex FFT plan of length n.
+    pub fn forward(&mut self, n: usize) -> Arc<dyn Fft<f64>> {
+        let planner = &mut self.complex;
+        self.forward
+            .entry(n)
+            .or_insert_with(|| planner.plan_fft_forward(n))
+            .clone()
+    }
+
+    /// Inverse complex FFT plan of length n (unnormalised).
+    pub fn inverse(&mut self, n: usize) -> Arc<dyn Fft<f64>> {
+        let planner = &mut self.complex;
+        self.inverse
+            .entry(n)
+            .or_insert_with(|| planner.plan_fft_inverse(n))
+            .clone()
+    }
+
+    /// Amplitude spectrum of `x` sampled at `fs_hz`, zero-padded to at least `min_len`
+    /// points (0 = no padding). Amplitude-correct for the window's coherent gain.
+    pub fn amplitude_spectrum(
+        &mut self,
+        x: &[f64],
+        fs_hz: f64,
+        window: Window,
+        min_len: usize,
+    ) -> Spectrum {
+        let n = x.len();
+        let len = n.max(min_len).max(2);
+        let plan = self.real(len);
+        let mut input = plan.make_input_vec();
+        let mut gain = 0.0;
+        for (i, (dst, &v)) in input.iter_mut().zip(x).enumerate() {
+            let w = window.at(i, n);
+            gain += w;
+            *dst = v * w;
+        }
+        let mut out = plan.make_output_vec();
+        plan.process(&mut input, &mut out)
+            .expect("buffer lengths come from the plan");
+        let scale = if gain > 0.0 { 2.0 / gain } else { 0.0 };
+        let last = len / 2;
+        let amplitude = out
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                // DC (and Nyquist for even lengths) appear once, not twice.
+                let once = k == 0 || (len.is_multiple_of(2) && k == last);
+                c.norm() * if once { scale / 2.0 } else { scale }
+            })
+            .collect();
+        Spectrum {
+            resolution_hz: fs_hz / len as f64,
+            amplitude,
+        }
+    }
+
+    /// Analytic signal x + i H[x] by FFT (negative frequencies zeroed, positive doubled).
+    pub fn analytic(&mut self, x: &[f64]) -> Vec<Complex64> {
+        let n = x.len();
+        let mut buf: Vec<Complex64> = x.iter().map(|&v| Complex64::new(v, 0.0)).collect();
+        if n < 2 {
+            return buf;
+        }
+        self.forward(n).process(&mut buf);
+        let half = n / 2;
+        for (k, c) in buf.iter_mut().enumerate() {
+            let factor = if k == 0 || (n.is_multiple_of(2) && k == half) {
+                1.0
+            } else if k < n.div_ceil(2) {
+                2.0
+            } else {
+                0.0
+            };
+            *c *= factor / n as f64;
+        }
+        self.inverse(n).process(&mut buf);
+        buf
+    }
+}
