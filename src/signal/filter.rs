@@ -1,10 +1,12 @@
-//! Zero-phase Butterworth band-pass: design and forward–backward filtering by `sci-rs`
-//! (SciPy's `butter(..., output='sos')` and `sosfiltfilt`, odd padding of 3(2n+1) samples).
+//! Zero-phase Butterworth band-pass. The design is `sci-rs`'s (SciPy's
+//! `butter(..., output='sos')`), and so are the steady-state initial conditions
+//! (`sosfilt_zi`). The forward–backward pass is SciPy's `sosfiltfilt` (odd extension of
+//! 3(2n+1) samples at both ends), written here as one allocation-light loop: `sci-rs`'s
+//! version collects through nalgebra vectors and takes twice as long; a unit test checks
+//! the two agree.
 
-use sci_rs::signal::filter::design::{
-    DigitalFilter, FilterBandType, FilterOutputType, Sos, butter_dyn,
-};
-use sci_rs::signal::filter::sosfiltfilt_dyn;
+use sci_rs::signal::filter::design::{DigitalFilter, FilterBandType, FilterOutputType, Sos, butter_dyn};
+use sci_rs::signal::filter::sosfilt_zi_dyn;
 
 use super::SignalError;
 
@@ -16,6 +18,8 @@ pub struct BandPass {
     /// Prototype order (the band-pass has twice as many poles).
     pub order: usize,
     sos: Vec<Sos<f64>>,
+    /// Steady-state initial conditions of each section for a unit step input.
+    zi: Vec<[f64; 2]>,
 }
 
 impl BandPass {
@@ -44,10 +48,14 @@ impl BandPass {
         let DigitalFilter::Sos(sos) = filter else {
             unreachable!("butter_dyn returns the requested SOS form")
         };
+        let mut sos = sos.sos;
+        sosfilt_zi_dyn::<f64, _, Sos<f64>>(sos.iter_mut());
+        let zi = sos.iter().map(|s| [s.zi0, s.zi1]).collect();
         Ok(Self {
             band_hz: [lo_hz, hi_hz],
             order,
-            sos: sos.sos,
+            sos,
+            zi,
         })
     }
 
@@ -65,7 +73,35 @@ impl BandPass {
                 what: "band-pass filtering",
             });
         }
-        Ok(sosfiltfilt_dyn(x.iter(), &self.sos))
+        let n = x.len();
+        let pad = 3 * (2 * self.sos.len() + 1);
+        let mut ext = Vec::with_capacity(n + 2 * pad);
+        ext.extend((1..=pad).rev().map(|i| 2.0 * x[0] - x[i]));
+        ext.extend_from_slice(x);
+        ext.extend((1..=pad).map(|i| 2.0 * x[n - 1] - x[n - 1 - i]));
+        self.pass(ext.iter_mut());
+        self.pass(ext.iter_mut().rev());
+        ext.drain(..pad);
+        ext.truncate(n);
+        Ok(ext)
+    }
+
+    /// Filters the samples in place, in iteration order, from the steady state of the
+    /// first sample (transposed direct form II per section).
+    fn pass<'a>(&self, samples: impl Iterator<Item = &'a mut f64>) {
+        let mut samples = samples.peekable();
+        let Some(first) = samples.peek().map(|v| **v) else { return };
+        let mut state: Vec<[f64; 2]> = self.zi.iter().map(|z| [z[0] * first, z[1] * first]).collect();
+        for v in samples {
+            let mut x = *v;
+            for (s, z) in self.sos.iter().zip(state.iter_mut()) {
+                let y = s.b[0] * x + z[0];
+                z[0] = s.b[1] * x - s.a[1] * y + z[1];
+                z[1] = s.b[2] * x - s.a[2] * y;
+                x = y;
+            }
+            *v = x;
+        }
     }
 
     /// Magnitude of one pass at `f_hz` (|H(e^{jω})|).
@@ -79,5 +115,24 @@ impl BandPass {
                 ((s.b[0] + z1 * s.b[1] + z2 * s.b[2]) / (s.a[0] + z1 * s.a[1] + z2 * s.a[2])).norm()
             })
             .product()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Agrees with `sci-rs`'s `sosfiltfilt` (SciPy's algorithm) to round-off.
+    #[test]
+    fn matches_sci_rs_sosfiltfilt() {
+        let fs = 40_000.0;
+        let f = BandPass::new(1700.0, 2500.0, 4, fs).unwrap();
+        let x: Vec<f64> = (0..5000).map(|i| ((i as f64) * 0.37).sin() + 0.3 * ((i as f64) * 0.051).cos() + 0.2).collect();
+        let ours = f.filtfilt(&x).unwrap();
+        let theirs = sci_rs::signal::filter::sosfiltfilt_dyn(x.iter(), &f.sos);
+        let scale = theirs.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        for (a, b) in ours.iter().zip(&theirs) {
+            assert!((a - b).abs() < 1e-9 * scale, "{a} vs {b}");
+        }
     }
 }

@@ -8,7 +8,7 @@ use rustfft::num_complex::Complex64;
 use rustfft::{Fft, FftPlanner};
 
 /// Window applied before the FFT.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, clap::ValueEnum, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Window {
     /// Hann (default): good leakage suppression, ±15 % scalloping between bins.
@@ -58,6 +58,7 @@ pub struct FftCache {
     real_plans: HashMap<usize, Arc<dyn RealToComplex<f64>>>,
     forward: HashMap<usize, Arc<dyn Fft<f64>>>,
     inverse: HashMap<usize, Arc<dyn Fft<f64>>>,
+    windows: HashMap<(Window, usize), Arc<[f64]>>,
 }
 
 impl Default for FftCache {
@@ -68,6 +69,7 @@ impl Default for FftCache {
             real_plans: HashMap::new(),
             forward: HashMap::new(),
             inverse: HashMap::new(),
+            windows: HashMap::new(),
         }
     }
 }
@@ -107,6 +109,11 @@ impl FftCache {
             .clone()
     }
 
+    /// Window coefficients of length n, computed once per (window, length).
+    fn window(&mut self, window: Window, n: usize) -> Arc<[f64]> {
+        self.windows.entry((window, n)).or_insert_with(|| (0..n).map(|i| window.at(i, n)).collect()).clone()
+    }
+
     /// Amplitude spectrum of `x` sampled at `fs_hz`, zero-padded to at least `min_len`
     /// points (0 = no padding). Amplitude-correct for the window's coherent gain.
     pub fn amplitude_spectrum(
@@ -120,9 +127,9 @@ impl FftCache {
         let len = n.max(min_len).max(2);
         let plan = self.real(len);
         let mut input = plan.make_input_vec();
+        let coeffs = self.window(window, n);
         let mut gain = 0.0;
-        for (i, (dst, &v)) in input.iter_mut().zip(x).enumerate() {
-            let w = window.at(i, n);
+        for ((dst, &v), &w) in input.iter_mut().zip(x).zip(coeffs.iter()) {
             gain += w;
             *dst = v * w;
         }
@@ -137,7 +144,7 @@ impl FftCache {
             .map(|(k, c)| {
                 // DC (and Nyquist for even lengths) appear once, not twice.
                 let once = k == 0 || (len.is_multiple_of(2) && k == last);
-                c.norm() * if once { scale / 2.0 } else { scale }
+                c.norm_sqr().sqrt() * if once { scale / 2.0 } else { scale }
             })
             .collect();
         Spectrum {
@@ -146,24 +153,22 @@ impl FftCache {
         }
     }
 
-    /// Analytic signal x + i H[x] by FFT (negative frequencies zeroed, positive doubled).
+    /// Analytic signal x + i H[x] by FFT (negative frequencies zeroed, positive doubled):
+    /// a real forward FFT, then one complex inverse FFT.
     pub fn analytic(&mut self, x: &[f64]) -> Vec<Complex64> {
         let n = x.len();
-        let mut buf: Vec<Complex64> = x.iter().map(|&v| Complex64::new(v, 0.0)).collect();
         if n < 2 {
-            return buf;
+            return x.iter().map(|&v| Complex64::new(v, 0.0)).collect();
         }
-        self.forward(n).process(&mut buf);
-        let half = n / 2;
-        for (k, c) in buf.iter_mut().enumerate() {
-            let factor = if k == 0 || (n.is_multiple_of(2) && k == half) {
-                1.0
-            } else if k < n.div_ceil(2) {
-                2.0
-            } else {
-                0.0
-            };
-            *c *= factor / n as f64;
+        let plan = self.real(n);
+        let mut input = x.to_vec();
+        let mut half = plan.make_output_vec();
+        plan.process(&mut input, &mut half).expect("buffer lengths come from the plan");
+        let scale = 1.0 / n as f64;
+        let mut buf = vec![Complex64::new(0.0, 0.0); n];
+        for (k, (dst, c)) in buf.iter_mut().zip(&half).enumerate() {
+            let once = k == 0 || (n.is_multiple_of(2) && k == n / 2);
+            *dst = c * if once { scale } else { 2.0 * scale };
         }
         self.inverse(n).process(&mut buf);
         buf
