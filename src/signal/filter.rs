@@ -5,7 +5,9 @@
 //! version collects through nalgebra vectors and takes twice as long; a unit test checks
 //! the two agree.
 
-use sci_rs::signal::filter::design::{DigitalFilter, FilterBandType, FilterOutputType, Sos, butter_dyn};
+use sci_rs::signal::filter::design::{
+    DigitalFilter, FilterBandType, FilterOutputType, Sos, butter_dyn,
+};
 use sci_rs::signal::filter::sosfilt_zi_dyn;
 
 use super::SignalError;
@@ -90,8 +92,14 @@ impl BandPass {
     /// first sample (transposed direct form II per section).
     fn pass<'a>(&self, samples: impl Iterator<Item = &'a mut f64>) {
         let mut samples = samples.peekable();
-        let Some(first) = samples.peek().map(|v| **v) else { return };
-        let mut state: Vec<[f64; 2]> = self.zi.iter().map(|z| [z[0] * first, z[1] * first]).collect();
+        let Some(first) = samples.peek().map(|v| **v) else {
+            return;
+        };
+        let mut state: Vec<[f64; 2]> = self
+            .zi
+            .iter()
+            .map(|z| [z[0] * first, z[1] * first])
+            .collect();
         for v in samples {
             let mut x = *v;
             for (s, z) in self.sos.iter().zip(state.iter_mut()) {
@@ -127,7 +135,9 @@ mod tests {
     fn matches_sci_rs_sosfiltfilt() {
         let fs = 40_000.0;
         let f = BandPass::new(1700.0, 2500.0, 4, fs).unwrap();
-        let x: Vec<f64> = (0..5000).map(|i| ((i as f64) * 0.37).sin() + 0.3 * ((i as f64) * 0.051).cos() + 0.2).collect();
+        let x: Vec<f64> = (0..5000)
+            .map(|i| ((i as f64) * 0.37).sin() + 0.3 * ((i as f64) * 0.051).cos() + 0.2)
+            .collect();
         let ours = f.filtfilt(&x).unwrap();
         let theirs = sci_rs::signal::filter::sosfiltfilt_dyn(x.iter(), &f.sos);
         let scale = theirs.iter().fold(0.0_f64, |m, v| m.max(v.abs()));

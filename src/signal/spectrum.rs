@@ -111,7 +111,10 @@ impl FftCache {
 
     /// Window coefficients of length n, computed once per (window, length).
     fn window(&mut self, window: Window, n: usize) -> Arc<[f64]> {
-        self.windows.entry((window, n)).or_insert_with(|| (0..n).map(|i| window.at(i, n)).collect()).clone()
+        self.windows
+            .entry((window, n))
+            .or_insert_with(|| (0..n).map(|i| window.at(i, n)).collect())
+            .clone()
     }
 
     /// Amplitude spectrum of `x` sampled at `fs_hz`, zero-padded to at least `min_len`
@@ -163,7 +166,8 @@ impl FftCache {
         let plan = self.real(n);
         let mut input = x.to_vec();
         let mut half = plan.make_output_vec();
-        plan.process(&mut input, &mut half).expect("buffer lengths come from the plan");
+        plan.process(&mut input, &mut half)
+            .expect("buffer lengths come from the plan");
         let scale = 1.0 / n as f64;
         let mut buf = vec![Complex64::new(0.0, 0.0); n];
         for (k, (dst, c)) in buf.iter_mut().zip(&half).enumerate() {
