@@ -132,7 +132,8 @@ impl MeshModel {
         let base = gamma.floor();
         let x = gamma - base;
         // Tooth of the newest pair: mod(floor(γ) + κ0 − 1, z) + 1 (Eq. 7, as intended).
-        let newest = (base as i64 + i64::from(kappa0) - 1).rem_euclid(i64::from(z)) as u32 + 1;
+        // In f64, so a diverged (huge or NaN) spin cannot overflow an integer.
+        let newest = (base + f64::from(kappa0) - 1.0).rem_euclid(f64::from(z)) as u32 + 1;
         let broken = self
             .breakage
             .filter(|b| b.planet == planet)
