@@ -59,7 +59,6 @@ pub struct StateView<'a> {
 /// A simulation run: parameters, constant operators and state.
 #[derive(Debug, Clone)]
 pub struct Simulation {
-    dof: usize,
     meshes: usize,
     dt: f64,
     steps_per_sample: u64,
@@ -137,7 +136,6 @@ impl Simulation {
 
         let drive = gs.drive_torque_n_m_per_rpm * config.set_speed_rpm;
         let mut sim = Self {
-            dof,
             meshes,
             dt,
             steps_per_sample: config.steps_per_sample().unwrap_or(1),
@@ -261,24 +259,35 @@ impl Simulation {
             0.0
         };
         // Predictor.
-        for i in 0..self.dof {
-            self.qt[i] = self.q[i] + dt * self.v[i] + h4 * self.a[i];
-            self.vt[i] = self.v[i] + h2 * self.a[i];
+        for ((qt, vt), ((q, v), a)) in self
+            .qt
+            .iter_mut()
+            .zip(&mut self.vt)
+            .zip(self.q.iter().zip(&self.v).zip(&self.a))
+        {
+            *qt = q + dt * v + h4 * a;
+            *vt = v + h2 * a;
         }
         self.update_mesh_stiffness_from(StateSource::Predictor);
         // Carrier frame at the predicted carrier angle: u = T(q̃ + β ṽ), vr = T ṽ.
         let (sn, cs) = self.qt[th_c].sin_cos();
-        for i in 0..self.dof {
-            self.u[i] = self.qt[i] + self.beta * self.vt[i];
-            self.vr[i] = self.vt[i];
+        let beta = self.beta;
+        for ((u, vr), (qt, vt)) in self
+            .u
+            .iter_mut()
+            .zip(&mut self.vr)
+            .zip(self.qt.iter().zip(&self.vt))
+        {
+            *u = qt + beta * vt;
+            *vr = *vt;
         }
         for b in CENTRAL_TRANSLATIONS {
             rotate_into(&mut self.u, b, cs, sn);
             rotate_into(&mut self.vr, b, cs, sn);
         }
         // Right-hand side b = F − αM ṽ − K(q̃ + β ṽ), K applied element by element.
-        for i in 0..self.dof {
-            self.b[i] = -self.diag_k[i] * self.u[i];
+        for ((b, k), u) in self.b.iter_mut().zip(&self.diag_k).zip(&self.u) {
+            *b = -k * u;
         }
         self.b[th_c] += self.drive_torque_n_m;
         self.b[model::SUN + 2] += sun_torque;
@@ -324,10 +333,15 @@ impl Simulation {
             rotate_into(&mut self.y, b, cs, -sn);
         }
         // Corrector.
-        for i in 0..self.dof {
-            self.a[i] = self.y[i];
-            self.q[i] = self.qt[i] + h4 * self.a[i];
-            self.v[i] = self.vt[i] + h2 * self.a[i];
+        for ((a, (q, v)), (y, (qt, vt))) in self
+            .a
+            .iter_mut()
+            .zip(self.q.iter_mut().zip(&mut self.v))
+            .zip(self.y.iter().zip(self.qt.iter().zip(&self.vt)))
+        {
+            *a = *y;
+            *q = qt + h4 * y;
+            *v = vt + h2 * y;
         }
         self.step += 1;
         Ok(())

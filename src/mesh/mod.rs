@@ -119,6 +119,25 @@ impl MeshModel {
     /// `planet_spin_rad` (φ_n).
     #[inline]
     pub fn mesh(&self, kind: MeshKind, planet: usize, planet_spin_rad: f64) -> MeshState {
+        self.evaluate(kind, planet, planet_spin_rad, true)
+    }
+
+    /// k_m of one mesh, N/m: [`Self::mesh`] without the tooth numbering where no tooth of
+    /// this planet is broken (the step loop's fast path).
+    #[inline]
+    pub fn stiffness(&self, kind: MeshKind, planet: usize, planet_spin_rad: f64) -> f64 {
+        self.evaluate(kind, planet, planet_spin_rad, false)
+            .stiffness_n_per_m
+    }
+
+    #[inline]
+    fn evaluate(
+        &self,
+        kind: MeshKind,
+        planet: usize,
+        planet_spin_rad: f64,
+        number_teeth: bool,
+    ) -> MeshState {
         let z = self.planet_teeth;
         let (pair, offset, kappa0) = match kind {
             MeshKind::Sun => (&self.sun_pair, self.phasing.sun_offset_pitch[planet], 1),
@@ -131,13 +150,17 @@ impl MeshModel {
         let gamma = -planet_spin_rad * f64::from(z) / std::f64::consts::TAU + offset;
         let base = gamma.floor();
         let x = gamma - base;
-        // Tooth of the newest pair: mod(floor(γ) + κ0 − 1, z) + 1 (Eq. 7, as intended).
-        // In f64, so a diverged (huge or NaN) spin cannot overflow an integer.
-        let newest = (base + f64::from(kappa0) - 1.0).rem_euclid(f64::from(z)) as u32 + 1;
         let broken = self
             .breakage
             .filter(|b| b.planet == planet)
             .map(|b| (b.tooth, b.size));
+        // Tooth of the newest pair: mod(floor(γ) + κ0 − 1, z) + 1 (Eq. 7, as intended), in
+        // f64 so that a diverged (huge or NaN) spin cannot overflow an integer.
+        let newest = if number_teeth || broken.is_some() {
+            (base + f64::from(kappa0) - 1.0).rem_euclid(f64::from(z)) as u32 + 1
+        } else {
+            0
+        };
         let e = pair.contact_ratio;
         let mut k = 0.0;
         let mut pairs = 0u8;
@@ -155,7 +178,7 @@ impl MeshModel {
             };
             pairs += 1;
             xi += 1.0;
-            tooth = if tooth == 1 { z } else { tooth - 1 };
+            tooth = if tooth <= 1 { z } else { tooth - 1 };
         }
         MeshState {
             stiffness_n_per_m: k,
@@ -171,8 +194,8 @@ impl MeshModel {
     pub fn all_stiffness(&self, planet_spin_rad: &[f64], out: &mut [f64]) {
         let n = planet_spin_rad.len();
         for (p, &phi) in planet_spin_rad.iter().enumerate() {
-            out[p] = self.mesh(MeshKind::Sun, p, phi).stiffness_n_per_m;
-            out[n + p] = self.mesh(MeshKind::Ring, p, phi).stiffness_n_per_m;
+            out[p] = self.stiffness(MeshKind::Sun, p, phi);
+            out[n + p] = self.stiffness(MeshKind::Ring, p, phi);
         }
     }
 }
