@@ -1,18 +1,10 @@
 //! End-to-end tests of the headless commands: outputs, and bad input (exit status 2).
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn gearscope(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{gearscope, stderr};
 
 fn json(o: &Output) -> serde_json::Value {
     assert!(o.status.success(), "{}", stderr(o));

@@ -3,20 +3,14 @@
 
 use std::f64::consts::TAU;
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn gearscope(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+mod common;
+use common::{gearscope, stderr};
 
 fn analyze_json(path: &Path, extra: &[&str]) -> serde_json::Value {
     let mut args = vec!["analyze", "--input", path.to_str().unwrap(), "--json"];
     args.extend_from_slice(extra);
     let o = gearscope(&args);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "{}", stderr(&o));
     serde_json::from_slice(&o.stdout).unwrap()
 }
 
@@ -76,7 +70,7 @@ fn wav_formats_round_trip() {
     write_wav(&p, 8, false, 1, fs, &x);
     let o = gearscope(&["analyze", "--input", p.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("8-bit"));
+    assert!(stderr(&o).contains("8-bit"));
 }
 
 /// The simulate → analyze path on CSV and WAV gives the same statistics, and a broken
@@ -128,14 +122,14 @@ fn csv_without_time_needs_fs_and_bad_cells_name_row_and_column() {
     std::fs::write(&p, format!("accel\n{body}")).unwrap();
     let o = gearscope(&["analyze", "--input", p.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("--fs"));
+    assert!(stderr(&o).contains("--fs"));
     let v = analyze_json(&p, &["--fs", "1000", "--band", "20:200"]);
     assert_eq!(v["n_samples"], 500);
 
     std::fs::write(&p, format!("time_s,accel\n0,1\n0.001,2\n0.002,abc\n{body}")).unwrap();
     let o = gearscope(&["analyze", "--input", p.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
-    let e = String::from_utf8_lossy(&o.stderr);
+    let e = stderr(&o);
     assert!(
         e.contains("row 4") && e.contains("accel") && e.contains("abc"),
         "{e}"
@@ -163,7 +157,7 @@ fn bad_band_window_and_files_exit_2() {
         let mut a = vec!["analyze", "--input", path];
         a.extend(args.iter());
         let o = gearscope(&a);
-        let e = String::from_utf8_lossy(&o.stderr);
+        let e = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
         assert!(
             e.contains(needle) && !e.contains("panicked"),
@@ -178,5 +172,5 @@ fn bad_band_window_and_files_exit_2() {
     std::fs::write(&short, "time_s,a\n0,1\n0.1,2\n").unwrap();
     let o = gearscope(&["analyze", "--input", short.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("too short"));
+    assert!(stderr(&o).contains("too short"));
 }

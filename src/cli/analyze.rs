@@ -239,14 +239,7 @@ fn print_summary(args: &Args, source: &str, a: &Analysis, window: [f64; 2], rpm:
         "  spectrum (resolution {:.4} Hz), strongest peaks:",
         a.spectrum.resolution_hz
     );
-    for p in &a.spectrum_peaks {
-        println!(
-            "    {:>10.3} Hz  {:>12.5e}  {}",
-            p.hz,
-            p.amplitude,
-            p.label.as_deref().unwrap_or("")
-        );
-    }
+    print_peaks(&a.spectrum_peaks);
     if let Some(k) = &a.kurtogram {
         println!(
             "  kurtogram: level {:.1}, centre {:.1} Hz, bandwidth {:.1} Hz, kurtosis {:.3}",
@@ -257,12 +250,12 @@ fn print_summary(args: &Args, source: &str, a: &Analysis, window: [f64; 2], rpm:
         "  envelope spectrum of band {:.1}–{:.1} Hz, 0–{} Hz, strongest peaks:",
         a.band_hz[0], a.band_hz[1], args.envelope_max
     );
-    for p in &a.envelope_peaks {
-        println!(
-            "    {:>10.3} Hz  {:>12.5e}  {}",
-            p.hz,
-            p.amplitude,
-            p.label.as_deref().unwrap_or("")
-        );
+    print_peaks(&a.envelope_peaks);
+}
+
+fn print_peaks(peaks: &[gearscope::signal::Peak]) {
+    for p in peaks {
+        let label = p.label.as_deref().unwrap_or("");
+        println!("    {:>10.3} Hz  {:>12.5e}  {label}", p.hz, p.amplitude);
     }
 }

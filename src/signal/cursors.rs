@@ -52,34 +52,21 @@ pub fn cursors(k: &Kinematics, max_hz: f64) -> Vec<Cursor> {
     } else {
         0
     };
+    // Sidebands base ± n f_c, n = 1..3, of the harmonic `h` of `name` at `base` Hz.
+    let sidebands = |push: &mut dyn FnMut(f64, String), base: f64, h: u32, name: &str| {
+        for n in 1..=3 {
+            let side = f64::from(n) * k.carrier_hz;
+            push(base + side, format!("{}+{}", term(h, name), term(n, "f_c")));
+            push(base - side, format!("{}-{}", term(h, name), term(n, "f_c")));
+        }
+    };
     for h in 1..=mesh_harmonics.min(1000) {
         let base = f64::from(h) * k.mesh_hz;
         push(base, term(h, "f_m"));
-        for n in 1..=3 {
-            let side = f64::from(n) * k.carrier_hz;
-            push(
-                base + side,
-                format!("{}+{}", term(h, "f_m"), term(n, "f_c")),
-            );
-            push(
-                base - side,
-                format!("{}-{}", term(h, "f_m"), term(n, "f_c")),
-            );
-        }
+        sidebands(&mut push, base, h, "f_m");
     }
     for h in 1..=3 {
-        let base = f64::from(h) * k.planet_hz;
-        for n in 1..=3 {
-            let side = f64::from(n) * k.carrier_hz;
-            push(
-                base + side,
-                format!("{}+{}", term(h, "f_p"), term(n, "f_c")),
-            );
-            push(
-                base - side,
-                format!("{}-{}", term(h, "f_p"), term(n, "f_c")),
-            );
-        }
+        sidebands(&mut push, f64::from(h) * k.planet_hz, h, "f_p");
     }
     out.sort_by(|a, b| a.hz.total_cmp(&b.hz));
     out

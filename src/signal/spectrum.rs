@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use realfft::{RealFftPlanner, RealToComplex};
 use rustfft::num_complex::Complex64;
-use rustfft::{Fft, FftPlanner};
+use rustfft::{Fft, FftDirection, FftPlanner};
 
 /// Window applied before the FFT.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, clap::ValueEnum, serde::Serialize)]
@@ -93,19 +93,23 @@ impl FftCache {
 
     /// Forward complex FFT plan of length n.
     pub fn forward(&mut self, n: usize) -> Arc<dyn Fft<f64>> {
-        let planner = &mut self.complex;
-        self.forward
-            .entry(n)
-            .or_insert_with(|| planner.plan_fft_forward(n))
-            .clone()
+        self.complex_plan(n, FftDirection::Forward)
     }
 
     /// Inverse complex FFT plan of length n (unnormalised).
     pub fn inverse(&mut self, n: usize) -> Arc<dyn Fft<f64>> {
+        self.complex_plan(n, FftDirection::Inverse)
+    }
+
+    fn complex_plan(&mut self, n: usize, direction: FftDirection) -> Arc<dyn Fft<f64>> {
         let planner = &mut self.complex;
-        self.inverse
+        let cache = match direction {
+            FftDirection::Forward => &mut self.forward,
+            FftDirection::Inverse => &mut self.inverse,
+        };
+        cache
             .entry(n)
-            .or_insert_with(|| planner.plan_fft_inverse(n))
+            .or_insert_with(|| planner.plan_fft(n, direction))
             .clone()
     }
 
