@@ -85,3 +85,20 @@ fn speed_grows_linearly_before_the_load() {
     let want = 7.7 * t / j * 60.0 / std::f64::consts::TAU;
     assert!((rpm - want).abs() < 0.01 * want, "{rpm} vs {want}");
 }
+
+/// Every planet count has its own fixed-size kernel: each accelerates the rigid train as
+/// T₁ t / J_lss (J from its own mass matrix) before t₀, within 1 % (the α drag).
+#[test]
+fn every_planet_count_runs() {
+    for n in [4, 7, 12] {
+        let text = gearscope::gearset::BUILTIN[0]
+            .1
+            .replace("count = 3", &format!("count = {n}"));
+        let gs = GearSet::from_toml(&text, "test").unwrap();
+        let j = gearscope::dynamics::Model::new(&gs, gs.mass_matrix).rigid_inertia_kg_m2(&gs);
+        let (_, out) = run(&gs, &RunConfig::paper(77.0), 2_000);
+        let (t, _, rpm) = out[1_999];
+        let want = 7.7 * t / j * 60.0 / std::f64::consts::TAU;
+        assert!((rpm - want).abs() < 0.01 * want, "N = {n}: {rpm} vs {want}");
+    }
+}

@@ -1,7 +1,7 @@
 //! The dynamic model: assembly, modal analysis, loads and the Newmark stepper.
 
 mod config;
-mod linalg;
+mod kernel;
 pub mod modal;
 pub mod model;
 mod stepper;

@@ -48,28 +48,12 @@ impl SparseVec {
         v
     }
 
-    /// v·x.
-    #[inline]
-    pub fn dot(&self, x: &[f64]) -> f64 {
-        let mut s = 0.0;
-        for k in 0..self.len {
-            s += self.val[k] * x[self.idx[k]];
-        }
-        s
-    }
-
-    /// y += a v.
-    #[inline]
-    pub fn axpy(&self, a: f64, y: &mut [f64]) {
-        for k in 0..self.len {
-            y[self.idx[k]] += a * self.val[k];
-        }
-    }
-
     /// Dense copy of length `n`.
     pub fn to_dense(&self, n: usize) -> Vec<f64> {
         let mut d = vec![0.0; n];
-        self.axpy(1.0, &mut d);
+        for k in 0..self.len {
+            d[self.idx[k]] += self.val[k];
+        }
         d
     }
 }

@@ -1,0 +1,403 @@
+//! The Newmark step for a model of D = 3(N + 3) degrees of freedom and M = 2N meshes,
+//! with both sizes known at compile time (one instance per planet count, 3..=12), so the
+//! step loop runs on fixed-size arrays: unrolled, bounds-check free, no allocation.
+//!
+//! Each step solves [M + dt/2 C + dt²/4 K] a⁺ = F⁺ − C ṽ − K q̃ with K and
+//! C = αM + βK evaluated once at the predictor q̃ (model-notes §15). In the carrier frame
+//! the matrix is a constant part A0 (mass, bearings, supports) plus M rank-one mesh terms
+//! c_k k_j w_j w_jᵀ, so the step uses the precomputed A0⁻¹, Z = A0⁻¹W and G = WᵀZ and a
+//! small Sherman–Morrison–Woodbury system (I + S G S) t = S Wᵀ A0⁻¹ b, S = √(c_k k),
+//! solved by LDLᵀ.
+
+// The step walks several fixed-size arrays in lockstep; index loops say that more plainly
+// than nested zips and compile to the same unrolled code.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::DMatrix;
+
+use super::config::SimError;
+use super::model::{self, CENTRAL_TRANSLATIONS, Model};
+use crate::mesh::MeshModel;
+
+/// Constants of the step that do not depend on the state.
+#[derive(Debug, Clone)]
+pub struct StepParams {
+    pub dt: f64,
+    pub alpha: f64,
+    pub beta: f64,
+    pub drive_torque_n_m: f64,
+    pub sun_load_n_m: f64,
+    pub omega_set: f64,
+}
+
+/// What the simulation needs from a kernel, whatever its sizes.
+pub trait Kernel: std::fmt::Debug + Send {
+    /// Advances `steps` time steps.
+    fn advance(&mut self, mesh: &MeshModel, steps: u64) -> Result<(), SimError>;
+    fn displacement(&self) -> &[f64];
+    fn velocity(&self) -> &[f64];
+    fn acceleration(&self) -> &[f64];
+    /// Mesh stiffness used in the last step, N/m.
+    fn mesh_stiffness(&self) -> &[f64];
+    fn step_count(&self) -> u64;
+    /// t₀ once the load is on, s.
+    fn load_on_since(&self) -> Option<f64>;
+    fn set_state(&mut self, mesh: &MeshModel, q: &[f64], v: &[f64], a: &[f64]);
+}
+
+/// A spring with three entries (a planet bearing), constant stiffness.
+#[derive(Debug, Clone, Copy)]
+struct Spring3 {
+    idx: [usize; 3],
+    val: [f64; 3],
+    k: f64,
+}
+
+/// A mesh direction (seven entries), carrier frame.
+#[derive(Debug, Clone, Copy)]
+struct MeshVec {
+    idx: [usize; 7],
+    val: [f64; 7],
+}
+
+impl MeshVec {
+    #[inline(always)]
+    fn dot<const D: usize>(&self, x: &[f64; D]) -> f64 {
+        let mut s = 0.0;
+        for k in 0..7 {
+            s += self.val[k] * x[self.idx[k]];
+        }
+        s
+    }
+
+    #[inline(always)]
+    fn axpy<const D: usize>(&self, a: f64, y: &mut [f64; D]) {
+        for k in 0..7 {
+            y[self.idx[k]] += a * self.val[k];
+        }
+    }
+}
+
+/// The fixed-size kernel.
+#[derive(Debug, Clone)]
+pub struct Core<const D: usize, const M: usize> {
+    p: StepParams,
+    c_k: f64,
+    mass_diag: [f64; D],
+    /// Off-diagonal mass entries (the consistent variant only).
+    mass_off: Vec<(usize, usize, f64)>,
+    diag_k: [f64; D],
+    springs: Vec<Spring3>,
+    w: [MeshVec; M],
+    /// A0⁻¹ by columns.
+    a0_inv_cols: [[f64; D]; D],
+    /// Z = A0⁻¹ W by columns.
+    z_cols: [[f64; D]; M],
+    g: [[f64; M]; M],
+    q: [f64; D],
+    v: [f64; D],
+    a: [f64; D],
+    mesh_k: [f64; M],
+    step: u64,
+    t0: Option<f64>,
+}
+
+impl<const D: usize, const M: usize> Core<D, M> {
+    /// Builds the kernel for `model` (which must have D DOFs and M meshes).
+    pub fn new(model: &Model, p: StepParams) -> Self {
+        assert_eq!(
+            (model.dof, model.mesh_vectors.len()),
+            (D, M),
+            "kernel sizes"
+        );
+        let dt = p.dt;
+        let c_k = p.beta * dt / 2.0 + dt * dt / 4.0;
+        let a_m = 1.0 + p.alpha * dt / 2.0;
+        let mut diag_k = [0.0; D];
+        let mut springs = Vec::new();
+        for s in &model.springs {
+            match s.v.len {
+                1 => diag_k[s.v.idx[0]] += s.k * s.v.val[0] * s.v.val[0],
+                3 => springs.push(Spring3 {
+                    idx: [s.v.idx[0], s.v.idx[1], s.v.idx[2]],
+                    val: [s.v.val[0], s.v.val[1], s.v.val[2]],
+                    k: s.k,
+                }),
+                n => unreachable!("the model has no {n}-entry supports"),
+            }
+        }
+        let mut w = [MeshVec {
+            idx: [0; 7],
+            val: [0.0; 7],
+        }; M];
+        for (dst, v) in w.iter_mut().zip(&model.mesh_vectors) {
+            assert_eq!(v.len, 7, "mesh vectors have seven entries");
+            dst.idx.copy_from_slice(&v.idx[..7]);
+            dst.val.copy_from_slice(&v.val[..7]);
+        }
+        let k_fixed = model.stiffness_carrier_frame(&[0.0; M]);
+        let a0_inv = (&model.mass * a_m + k_fixed * c_k)
+            .cholesky()
+            .expect("M is positive definite and the supports positive semi-definite")
+            .inverse();
+        let wd = DMatrix::from_fn(D, M, |i, j| model.mesh_vectors[j].to_dense(D)[i]);
+        let z = &a0_inv * &wd;
+        let g = wd.transpose() * &z;
+        let mut mass_diag = [0.0; D];
+        let mut mass_off = Vec::new();
+        for i in 0..D {
+            for j in 0..D {
+                let m = model.mass[(i, j)];
+                if i == j {
+                    mass_diag[i] = m;
+                } else if m != 0.0 {
+                    mass_off.push((i, j, m));
+                }
+            }
+        }
+        Self {
+            p,
+            c_k,
+            mass_diag,
+            mass_off,
+            diag_k,
+            springs,
+            w,
+            a0_inv_cols: std::array::from_fn(|j| std::array::from_fn(|i| a0_inv[(i, j)])),
+            z_cols: std::array::from_fn(|j| std::array::from_fn(|i| z[(i, j)])),
+            g: std::array::from_fn(|i| std::array::from_fn(|j| g[(i, j)])),
+            q: [0.0; D],
+            v: [0.0; D],
+            a: [0.0; D],
+            mesh_k: [0.0; M],
+            step: 0,
+            t0: None,
+        }
+    }
+
+    fn update_mesh(&mut self, mesh: &MeshModel, x: &[f64; D]) {
+        let n = M / 2;
+        let mut spins = [0.0; M];
+        for (p, s) in spins[..n].iter_mut().enumerate() {
+            *s = x[model::planet(p) + 2];
+        }
+        mesh.all_stiffness(&spins[..n], &mut self.mesh_k);
+    }
+
+    #[inline(always)]
+    fn step_once(&mut self, mesh: &MeshModel) -> Result<(), SimError> {
+        let p = &self.p;
+        let dt = p.dt;
+        let (h2, h4) = (dt / 2.0, dt * dt / 4.0);
+        let th_c = model::CARRIER + 2;
+        // Load switching at the start of the step (Eq. 16), with θ̇_c(t_n).
+        let wc = self.v[th_c];
+        if self.t0.is_none() && wc >= p.omega_set {
+            self.t0 = Some(self.step as f64 * dt);
+        }
+        let sun_torque = if self.t0.is_some() {
+            let r = wc / p.omega_set;
+            -p.sun_load_n_m * r * r
+        } else {
+            0.0
+        };
+        // Predictor.
+        let mut qt = [0.0; D];
+        let mut vt = [0.0; D];
+        for i in 0..D {
+            qt[i] = self.q[i] + dt * self.v[i] + h4 * self.a[i];
+            vt[i] = self.v[i] + h2 * self.a[i];
+        }
+        self.update_mesh(mesh, &qt);
+        let p = &self.p;
+        // Carrier frame at the predicted carrier angle: u = T(q̃ + β ṽ), vr = T ṽ.
+        let (sn, cs) = qt[th_c].sin_cos();
+        let mut u = [0.0; D];
+        let mut vr = vt;
+        for i in 0..D {
+            u[i] = qt[i] + p.beta * vt[i];
+        }
+        for b in CENTRAL_TRANSLATIONS {
+            rotate(&mut u, b, cs, sn);
+            rotate(&mut vr, b, cs, sn);
+        }
+        // b = F − αM ṽ − K(q̃ + β ṽ), K applied element by element.
+        let mut rhs = [0.0; D];
+        for i in 0..D {
+            rhs[i] = -self.diag_k[i] * u[i] - p.alpha * self.mass_diag[i] * vr[i];
+        }
+        rhs[th_c] += p.drive_torque_n_m;
+        rhs[model::SUN + 2] += sun_torque;
+        for &(i, j, m) in &self.mass_off {
+            rhs[i] -= p.alpha * m * vr[j];
+        }
+        for s in &self.springs {
+            let f =
+                s.k * (s.val[0] * u[s.idx[0]] + s.val[1] * u[s.idx[1]] + s.val[2] * u[s.idx[2]]);
+            for k in 0..3 {
+                rhs[s.idx[k]] -= f * s.val[k];
+            }
+        }
+        for (w, &k) in self.w.iter().zip(&self.mesh_k) {
+            w.axpy(-k * w.dot(&u), &mut rhs);
+        }
+        // y = A0⁻¹ b, column by column (vectorisable).
+        let mut y = [0.0; D];
+        for (col, &bj) in self.a0_inv_cols.iter().zip(&rhs) {
+            for i in 0..D {
+                y[i] += col[i] * bj;
+            }
+        }
+        // (I + S G S) t = S Wᵀ y, S = √(c_k k): LDLᵀ, no square roots on the chain.
+        let mut s = [0.0; M];
+        let mut t = [0.0; M];
+        for j in 0..M {
+            s[j] = (self.c_k * self.mesh_k[j]).sqrt();
+            t[j] = s[j] * self.w[j].dot(&y);
+        }
+        if !ldlt_solve(&self.g, &s, &mut t) {
+            return Err(SimError::Singular {
+                time_s: (self.step + 1) as f64 * dt,
+                step: self.step + 1,
+            });
+        }
+        for (col, (tj, sj)) in self.z_cols.iter().zip(t.iter().zip(&s)) {
+            let f = tj * sj;
+            for i in 0..D {
+                y[i] -= col[i] * f;
+            }
+        }
+        for b in CENTRAL_TRANSLATIONS {
+            rotate(&mut y, b, cs, -sn);
+        }
+        // Corrector.
+        for i in 0..D {
+            self.a[i] = y[i];
+            self.q[i] = qt[i] + h4 * y[i];
+            self.v[i] = vt[i] + h2 * y[i];
+        }
+        self.step += 1;
+        Ok(())
+    }
+}
+
+impl<const D: usize, const M: usize> Kernel for Core<D, M> {
+    fn advance(&mut self, mesh: &MeshModel, steps: u64) -> Result<(), SimError> {
+        for _ in 0..steps {
+            self.step_once(mesh)?;
+        }
+        Ok(())
+    }
+
+    fn displacement(&self) -> &[f64] {
+        &self.q
+    }
+
+    fn velocity(&self) -> &[f64] {
+        &self.v
+    }
+
+    fn acceleration(&self) -> &[f64] {
+        &self.a
+    }
+
+    fn mesh_stiffness(&self) -> &[f64] {
+        &self.mesh_k
+    }
+
+    fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    fn load_on_since(&self) -> Option<f64> {
+        self.t0
+    }
+
+    fn set_state(&mut self, mesh: &MeshModel, q: &[f64], v: &[f64], a: &[f64]) {
+        self.q.copy_from_slice(q);
+        self.v.copy_from_slice(v);
+        self.a.copy_from_slice(a);
+        let q = self.q;
+        self.update_mesh(mesh, &q);
+    }
+}
+
+/// Solves (I + S G S) t = rhs in place by LDLᵀ (the matrix is symmetric positive
+/// definite: G is a Gram matrix and S ≥ 0). Returns false if a pivot is not positive.
+#[inline(always)]
+fn ldlt_solve<const M: usize>(g: &[[f64; M]; M], s: &[f64; M], t: &mut [f64; M]) -> bool {
+    let mut l = [[0.0; M]; M];
+    let mut d = [0.0; M];
+    let mut d_inv = [0.0; M];
+    for j in 0..M {
+        let mut dj = 1.0 + s[j] * g[j][j] * s[j];
+        for k in 0..j {
+            dj -= l[j][k] * l[j][k] * d[k];
+        }
+        if !(dj > 0.0 && dj.is_finite()) {
+            return false;
+        }
+        d[j] = dj;
+        d_inv[j] = 1.0 / dj;
+        for i in j + 1..M {
+            let mut x = s[i] * g[i][j] * s[j];
+            for k in 0..j {
+                x -= l[i][k] * l[j][k] * d[k];
+            }
+            l[i][j] = x * d_inv[j];
+        }
+    }
+    for i in 0..M {
+        for k in 0..i {
+            t[i] -= l[i][k] * t[k];
+        }
+    }
+    for i in 0..M {
+        t[i] *= d_inv[i];
+    }
+    for i in (0..M).rev() {
+        for k in i + 1..M {
+            t[i] -= l[k][i] * t[k];
+        }
+    }
+    true
+}
+
+/// Rotates the (x, y) pair at `b` by −Θ when s = sin Θ, c = cos Θ:
+/// x' = c x + s y, y' = −s x + c y.
+#[inline(always)]
+fn rotate<const D: usize>(x: &mut [f64; D], b: usize, c: f64, s: f64) {
+    let (px, py) = (x[b], x[b + 1]);
+    x[b] = c * px + s * py;
+    x[b + 1] = -s * px + c * py;
+}
+
+/// A kernel for a model with `planets` planets (3..=12).
+pub fn for_model(model: &Model, p: StepParams) -> Box<dyn Kernel> {
+    macro_rules! dispatch {
+        ($($n:literal),*) => {
+            match model.planets {
+                $($n => Box::new(Core::<{ 3 * $n + 9 }, { 2 * $n }>::new(model, p)),)*
+                n => unreachable!("presets allow 3..=12 planets, got {n}"),
+            }
+        };
+    }
+    dispatch!(3, 4, 5, 6, 7, 8, 9, 10, 11, 12)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ldlt_solves_the_smw_system() {
+        // G = [[2, 1], [1, 3]], S = diag(1, 2): H = [[3, 2], [2, 13]]; H x = [5, 15] → x = [1, 1].
+        let g = [[2.0, 1.0], [1.0, 3.0]];
+        let mut t = [5.0, 15.0];
+        assert!(ldlt_solve(&g, &[1.0, 2.0], &mut t));
+        assert!(
+            (t[0] - 1.0).abs() < 1e-14 && (t[1] - 1.0).abs() < 1e-14,
+            "{t:?}"
+        );
+    }
+}
