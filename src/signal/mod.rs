@@ -108,6 +108,10 @@ pub struct Analysis {
 #[derive(Debug, Default)]
 pub struct Analyzer {
     fft: FftCache,
+    // Scratch buffers of the envelope path, kept between calls.
+    filtered: Vec<f64>,
+    analytic: Vec<rustfft::num_complex::Complex64>,
+    envelope: Vec<f64>,
 }
 
 impl Analyzer {
@@ -177,15 +181,17 @@ impl Analyzer {
         window: Window,
         min_fft_len: usize,
     ) -> Result<Spectrum, SignalError> {
-        let filtered = BandPass::new(band[0], band[1], order, fs_hz)?.filtfilt(x)?;
-        let analytic = self.fft.analytic(&filtered);
+        BandPass::new(band[0], band[1], order, fs_hz)?.filtfilt_into(x, &mut self.filtered)?;
+        self.fft.analytic_into(&self.filtered, &mut self.analytic);
         // |z| as √(re² + im²): no overflow is possible here, and it is 3× faster than hypot.
-        let mut env: Vec<f64> = analytic.iter().map(|c| c.norm_sqr().sqrt()).collect();
-        let mean = env.iter().sum::<f64>() / env.len() as f64;
-        env.iter_mut().for_each(|v| *v -= mean);
+        self.envelope.clear();
+        self.envelope
+            .extend(self.analytic.iter().map(|c| c.norm_sqr().sqrt()));
+        let mean = self.envelope.iter().sum::<f64>() / self.envelope.len() as f64;
+        self.envelope.iter_mut().for_each(|v| *v -= mean);
         Ok(self
             .fft
-            .amplitude_spectrum(&env, fs_hz, window, min_fft_len))
+            .amplitude_spectrum(&self.envelope, fs_hz, window, min_fft_len))
     }
 
     /// The full analysis of `x` sampled at `fs_hz`.

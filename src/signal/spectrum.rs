@@ -59,6 +59,10 @@ pub struct FftCache {
     forward: HashMap<usize, Arc<dyn Fft<f64>>>,
     inverse: HashMap<usize, Arc<dyn Fft<f64>>>,
     windows: HashMap<(Window, usize), Arc<[f64]>>,
+    // Scratch buffers, kept between calls: large allocations cost page faults each time.
+    real_buf: Vec<f64>,
+    half_buf: Vec<Complex64>,
+    scratch: Vec<Complex64>,
 }
 
 impl Default for FftCache {
@@ -70,6 +74,9 @@ impl Default for FftCache {
             forward: HashMap::new(),
             inverse: HashMap::new(),
             windows: HashMap::new(),
+            real_buf: Vec::new(),
+            half_buf: Vec::new(),
+            scratch: Vec::new(),
         }
     }
 }
@@ -133,16 +140,16 @@ impl FftCache {
         let n = x.len();
         let len = n.max(min_len).max(2);
         let plan = self.real(len);
-        let mut input = plan.make_input_vec();
         let coeffs = self.window(window, n);
+        self.real_buf.clear();
+        self.real_buf.resize(len, 0.0);
         let mut gain = 0.0;
-        for ((dst, &v), &w) in input.iter_mut().zip(x).zip(coeffs.iter()) {
+        for ((dst, &v), &w) in self.real_buf.iter_mut().zip(x).zip(coeffs.iter()) {
             gain += w;
             *dst = v * w;
         }
-        let mut out = plan.make_output_vec();
-        plan.process(&mut input, &mut out)
-            .expect("buffer lengths come from the plan");
+        self.forward_real(&plan);
+        let out = &self.half_buf;
         let scale = if gain > 0.0 { 2.0 / gain } else { 0.0 };
         let last = len / 2;
         let amplitude = out
@@ -160,25 +167,45 @@ impl FftCache {
         }
     }
 
-    /// Analytic signal x + i H[x] by FFT (negative frequencies zeroed, positive doubled):
-    /// a real forward FFT, then one complex inverse FFT.
+    /// Real forward FFT of `real_buf` into `half_buf`.
+    fn forward_real(&mut self, plan: &Arc<dyn RealToComplex<f64>>) {
+        self.half_buf
+            .resize(plan.complex_len(), Complex64::new(0.0, 0.0));
+        self.scratch
+            .resize(plan.get_scratch_len(), Complex64::new(0.0, 0.0));
+        plan.process_with_scratch(&mut self.real_buf, &mut self.half_buf, &mut self.scratch)
+            .expect("buffer lengths come from the plan");
+    }
+
+    /// Analytic signal x + i H[x] by FFT (negative frequencies zeroed, positive doubled).
     pub fn analytic(&mut self, x: &[f64]) -> Vec<Complex64> {
+        let mut out = Vec::new();
+        self.analytic_into(x, &mut out);
+        out
+    }
+
+    /// [`Self::analytic`] into a caller's buffer: a real forward FFT, then one complex
+    /// inverse FFT.
+    pub fn analytic_into(&mut self, x: &[f64], out: &mut Vec<Complex64>) {
         let n = x.len();
+        out.clear();
         if n < 2 {
-            return x.iter().map(|&v| Complex64::new(v, 0.0)).collect();
+            out.extend(x.iter().map(|&v| Complex64::new(v, 0.0)));
+            return;
         }
         let plan = self.real(n);
-        let mut input = x.to_vec();
-        let mut half = plan.make_output_vec();
-        plan.process(&mut input, &mut half)
-            .expect("buffer lengths come from the plan");
+        self.real_buf.clear();
+        self.real_buf.extend_from_slice(x);
+        self.forward_real(&plan);
         let scale = 1.0 / n as f64;
-        let mut buf = vec![Complex64::new(0.0, 0.0); n];
-        for (k, (dst, c)) in buf.iter_mut().zip(&half).enumerate() {
+        out.resize(n, Complex64::new(0.0, 0.0));
+        for (k, (dst, c)) in out.iter_mut().zip(&self.half_buf).enumerate() {
             let once = k == 0 || (n.is_multiple_of(2) && k == n / 2);
             *dst = c * if once { scale } else { 2.0 * scale };
         }
-        self.inverse(n).process(&mut buf);
-        buf
+        let inverse = self.inverse(n);
+        self.scratch
+            .resize(inverse.get_inplace_scratch_len(), Complex64::new(0.0, 0.0));
+        inverse.process_with_scratch(out, &mut self.scratch);
     }
 }
