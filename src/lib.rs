@@ -9,4 +9,6 @@ pub mod dynamics;
 pub mod gearset;
 pub mod io;
 pub mod mesh;
+pub mod report;
 pub mod signal;
+pub mod sweep;

@@ -4,10 +4,11 @@ use std::path::PathBuf;
 
 use gearscope::gearset::Kinematics;
 use gearscope::io::{Selection, read_signal};
-use gearscope::signal::{Analysis, AnalysisOptions, Analyzer, BandChoice, Window};
+use gearscope::signal::{Analysis, AnalysisOptions, Analyzer, Window};
 use serde::Serialize;
 
 use super::args::{PresetArgs, positive, speed, usage};
+use super::parse::band_choice;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -143,19 +144,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ((end * fs).round() as usize).min(n),
     );
     let x = &sig.samples[i0..i1];
-    let band = if args.band.trim() == "auto" {
-        BandChoice::Auto
-    } else {
-        match parse_pair(&args.band, "band")? {
-            (Some(lo), Some(hi)) => BandChoice::Fixed(lo, hi),
-            _ => {
-                return Err(usage(format!(
-                    "invalid value `{}` for --band: expected LO:HI in Hz or auto",
-                    args.band
-                )));
-            }
-        }
-    };
+    let band = band_choice(&args.band)?;
     let carrier_rpm = args.speed.or_else(|| {
         sig.carrier_speed_rpm.as_ref().map(|r| {
             let w = &r[i0..i1.min(r.len())];

@@ -4,9 +4,12 @@ mod analyze;
 mod args;
 mod frequencies;
 mod modes;
+mod parse;
 mod presets;
+mod reproduce;
 mod simulate;
 mod stiffness;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -36,6 +39,10 @@ enum Command {
     Simulate(simulate::Args),
     /// RMS, spectrum and envelope spectrum of a simulated or measured signal (WAV/CSV).
     Analyze(analyze::Args),
+    /// Run a breakage × speed grid in parallel (the paper's 56 runs by default), or merge shards.
+    Sweep(sweep::Args),
+    /// Rerun the paper's study: figures (PNG), Tables 2-3 and a claim-by-claim report.md.
+    Reproduce(reproduce::Args),
     /// List the built-in presets, or print one (with its errata).
     Presets(presets::Args),
 }
@@ -48,6 +55,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Stiffness(a) => stiffness::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Analyze(a) => analyze::run(a),
+        Command::Sweep(a) => sweep::run(a),
+        Command::Reproduce(a) => reproduce::run(a),
         Command::Presets(a) => presets::run(a),
     }
 }

@@ -45,12 +45,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut w = std::io::BufWriter::new(file);
     let n = gs.planet_count();
     writeln!(w, "time_s,{}", mesh_column_names(n).join(","))?;
-    // Rigid train, ring fixed: θ_c = Ω t, φ_n = −(r_br/r_bp) θ_c.
-    let omega = args.speed * std::f64::consts::TAU / 60.0;
-    let spin_ratio = gs.model_planet_ratio();
     for i in 0..samples as u64 {
         let t = i as f64 / args.sample_rate;
-        let spin = spin_ratio * omega * t;
+        let spin = gs.rigid_planet_spin_rad(args.speed, t);
         write!(w, "{t:.7}")?;
         for kind in [MeshKind::Sun, MeshKind::Ring] {
             for p in 0..n {

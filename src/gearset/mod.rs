@@ -197,6 +197,12 @@ impl GearSet {
     pub fn model_planet_ratio(&self) -> f64 {
         -self.ring_base_radius_m / self.planet_base_radius_m
     }
+
+    /// Planet spin relative to the carrier (rad) at time `t_s` of a rigid train turning at a
+    /// constant `carrier_rpm` from θ_c = 0: φ_n = −(r_br/r_bp) Ω t.
+    pub fn rigid_planet_spin_rad(&self, carrier_rpm: f64, t_s: f64) -> f64 {
+        self.model_planet_ratio() * carrier_rpm * std::f64::consts::TAU / 60.0 * t_s
+    }
 }
 
 #[cfg(test)]

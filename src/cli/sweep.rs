@@ -1,0 +1,276 @@
+//! `gearscope sweep`: the breakage × speed grid in parallel, shards, and `sweep merge`.
+
+use std::path::{Path, PathBuf};
+
+use gearscope::sweep::{
+    FORMAT_VERSION, Grid, Shard, SweepFile, SweepSettings, merge, read_csv, run_sweep, write_csv,
+    write_json,
+};
+
+use super::args::{PresetArgs, check_output_dir, positive, usage};
+use super::parse::{band_choice, float_list};
+
+#[derive(Debug, clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct Args {
+    #[command(subcommand)]
+    merge: Option<MergeCommand>,
+    #[command(flatten)]
+    run: RunSweep,
+}
+
+#[derive(Debug, clap::Subcommand)]
+enum MergeCommand {
+    /// Combine the CSV files of a sharded sweep (same grid, settings and version).
+    Merge(MergeArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct MergeArgs {
+    /// Shard files written by `gearscope sweep --shard K/N --out PART.csv`.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Merged output: .csv or .json.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct RunSweep {
+    #[command(flatten)]
+    preset: PresetArgs,
+    /// Breakage sizes, comma-separated, each in [0, 1] (default: the paper's 8).
+    #[arg(long, default_value = "0,0.1,0.2,0.5,0.7,0.8,0.9,1")]
+    breakage: String,
+    /// Set speeds in rpm, comma-separated (default: the paper's 7).
+    #[arg(long, default_value = "77,117,157,197,237,277,317")]
+    speed: String,
+    /// Simulated time per point, s.
+    #[arg(long, default_value_t = 5.0, value_parser = positive, allow_negative_numbers = true)]
+    duration: f64,
+    /// Start of the analysed window, s (default 1: the last 4 s of the paper's 5).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    analyze_from: f64,
+    /// Demodulation band `LO:HI` in Hz, or `auto`.
+    #[arg(long, default_value = "1700:2500")]
+    band: String,
+    /// Planet carrying the broken tooth, 1..=N.
+    #[arg(long, default_value_t = 1)]
+    planet: usize,
+    /// Broken tooth number, 1..=z_p.
+    #[arg(long, default_value_t = 1)]
+    tooth: u32,
+    /// Parallel simulations (default: one per core).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Run only every N-th grid point starting at K (0 <= K < N), e.g. a Slurm array task.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Output: .csv (with the sweep's settings in its header, mergeable) or .json.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    match args.merge {
+        Some(MergeCommand::Merge(m)) => run_merge(m),
+        None => run_grid(args.run),
+    }
+}
+
+fn out_format(path: &Path) -> anyhow::Result<bool> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("csv") => Ok(false),
+        Some("json") => Ok(true),
+        _ => Err(usage(format!(
+            "invalid value `{}` for --out: allowed a .csv or .json file",
+            path.display()
+        ))),
+    }
+}
+
+fn write(path: &Path, file: &SweepFile) -> anyhow::Result<()> {
+    if out_format(path)? {
+        write_json(path, &file.rows)?;
+    } else {
+        write_csv(path, file)?;
+    }
+    Ok(())
+}
+
+fn run_grid(a: RunSweep) -> anyhow::Result<()> {
+    let gs = a.preset.load()?;
+    let grid = Grid::new(
+        float_list(&a.breakage, "breakage")?,
+        float_list(&a.speed, "speed")?,
+    )
+    .map_err(usage)?;
+    let shard = match &a.shard {
+        Some(s) => Shard::parse(s).map_err(usage)?,
+        None => Shard::all(),
+    };
+    if !(a.analyze_from >= 0.0 && a.analyze_from < a.duration) {
+        return Err(usage(format!(
+            "invalid value {} for --analyze-from: allowed [0, {}) s (before the end of the run)",
+            a.analyze_from, a.duration
+        )));
+    }
+    let n = gs.planet_count();
+    if a.planet == 0 || a.planet > n {
+        return Err(usage(format!(
+            "invalid value {} for --planet: allowed 1..={n}",
+            a.planet
+        )));
+    }
+    if a.tooth == 0 || a.tooth > gs.teeth.planet {
+        return Err(usage(format!(
+            "invalid value {} for --tooth: allowed 1..={}",
+            a.tooth, gs.teeth.planet
+        )));
+    }
+    let settings = SweepSettings {
+        duration_s: a.duration,
+        analyze_from_s: a.analyze_from,
+        band: band_choice(&a.band)?,
+        planet: a.planet - 1,
+        tooth: a.tooth,
+        ..SweepSettings::paper()
+    };
+    if let Some(out) = &a.out {
+        out_format(out)?;
+        check_output_dir(out)?;
+    }
+    let jobs = a
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if jobs == 0 {
+        return Err(usage("invalid value 0 for --jobs: allowed 1 or more"));
+    }
+    let points = grid.points().iter().filter(|p| shard.contains(p)).count();
+    let per_point = (settings.duration_s * settings.sample_rate_hz).round() as u64;
+    let bar = indicatif::ProgressBar::new(points as u64 * per_point);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(&format!(
+            "sweep {points} points on {jobs} threads [{{bar:40}}] {{percent:>3}}% ETA {{eta}}"
+        ))?
+        .progress_chars("=> "),
+    );
+    let start = std::time::Instant::now();
+    let (rows, failures) = run_sweep(&gs, &grid, &settings, shard, jobs, &|k| bar.inc(k))?;
+    bar.finish_and_clear();
+    let secs = start.elapsed().as_secs_f64();
+    let steps = points as f64 * settings.duration_s / settings.dt_s;
+    eprintln!(
+        "{points} points in {secs:.1} s ({:.2} M steps/s per thread)",
+        steps / secs / jobs.min(points.max(1)) as f64 / 1e6
+    );
+    let file = SweepFile {
+        version: FORMAT_VERSION,
+        settings: format!(
+            "preset={} mass_matrix={:?} alpha={} beta={} duration_s={} analyze_from_s={} band={} dt_s={} sample_rate_hz={} planet={} tooth={}",
+            gs.name,
+            gs.mass_matrix,
+            gs.damping.alpha_per_s,
+            gs.damping.beta_s,
+            settings.duration_s,
+            settings.analyze_from_s,
+            a.band.trim(),
+            settings.dt_s,
+            settings.sample_rate_hz,
+            a.planet,
+            a.tooth
+        ),
+        grid: format!(
+            "breakages={} speeds_rpm={}",
+            join(&grid.breakages),
+            join(&grid.speeds_rpm)
+        ),
+        shard: format!("{}/{}", shard.k, shard.n),
+        rows,
+        failures,
+    };
+    print_table(&file);
+    if let Some(out) = &a.out {
+        write(out, &file)?;
+        eprintln!("wrote {}", out.display());
+    }
+    report_failures(&file)
+}
+
+fn join(v: &[f64]) -> String {
+    v.iter().map(f64::to_string).collect::<Vec<_>>().join(",")
+}
+
+fn print_table(f: &SweepFile) {
+    println!(
+        "{:>5} {:>8} {:>9} {:>11} {:>10} {:>10} {:>7} {:>8} {:>9} {:>11} {:>11}",
+        "index",
+        "breakage",
+        "speed_rpm",
+        "carrier_rpm",
+        "rms",
+        "peak",
+        "crest",
+        "kurtosis",
+        "env_fp",
+        "env_fp-fc",
+        "env_fp+fc"
+    );
+    for r in &f.rows {
+        println!(
+            "{:>5} {:>8} {:>9} {:>11.3} {:>10.4} {:>10.3} {:>7.3} {:>8.3} {:>9.4} {:>11.4} {:>11.4}",
+            r.index,
+            r.breakage,
+            r.speed_rpm,
+            r.carrier_rpm_mean,
+            r.rms,
+            r.peak,
+            r.crest_factor,
+            r.kurtosis,
+            r.env_fp,
+            r.env_fp_minus_fc,
+            r.env_fp_plus_fc
+        );
+    }
+}
+
+fn report_failures(f: &SweepFile) -> anyhow::Result<()> {
+    if f.failures.is_empty() {
+        return Ok(());
+    }
+    for x in &f.failures {
+        eprintln!(
+            "failed: point {} (breakage {}, {} rpm): {}",
+            x.point.index, x.point.breakage, x.point.speed_rpm, x.error
+        );
+    }
+    anyhow::bail!(
+        "{} of {} points failed (the others were written)",
+        f.failures.len(),
+        f.failures.len() + f.rows.len()
+    )
+}
+
+fn run_merge(m: MergeArgs) -> anyhow::Result<()> {
+    out_format(&m.out)?;
+    check_output_dir(&m.out)?;
+    let mut parts = Vec::new();
+    for f in &m.files {
+        parts.push((f.display().to_string(), read_csv(f).map_err(usage)?));
+    }
+    let merged = merge(&parts).map_err(usage)?;
+    write(&m.out, &merged)?;
+    eprintln!(
+        "merged {} files: {} rows, {} failures -> {}",
+        m.files.len(),
+        merged.rows.len(),
+        merged.failures.len(),
+        m.out.display()
+    );
+    report_failures(&merged)
+}

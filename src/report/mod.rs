@@ -1,0 +1,238 @@
+//! `reproduce`: rerun the paper's study, draw its figures and write a claim-by-claim report.
+
+mod claims;
+mod figures;
+mod plot;
+
+use std::path::{Path, PathBuf};
+
+use crate::dynamics::{ModalResult, RunConfig, natural_frequencies};
+use crate::gearset::{GearSet, Kinematics};
+use crate::mesh::Breakage;
+use crate::signal::{Analysis, AnalysisOptions, Analyzer, BandChoice};
+use crate::sweep::{self, Grid, Shard, SweepFile, SweepRow, SweepSettings};
+
+pub use plot::{Panel, Series, decimate, draw};
+
+/// How much of the study to rerun.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Study {
+    pub grid: Grid,
+    pub sweep: SweepSettings,
+    /// Duration and analysis start of the three 237-rpm runs of Figs. 7–9, s.
+    pub detail_duration_s: f64,
+    pub detail_from_s: f64,
+    pub jobs: usize,
+}
+
+impl Study {
+    /// The paper's: 56 five-second runs, last 4 s analysed.
+    pub fn paper(jobs: usize) -> Self {
+        Self {
+            grid: Grid::paper(),
+            sweep: SweepSettings::paper(),
+            detail_duration_s: 5.0,
+            detail_from_s: 1.0,
+            jobs,
+        }
+    }
+
+    /// A short version for CI: 4 breakages × 3 speeds of 1.2 s, analysed from 0.4 s.
+    pub fn quick(jobs: usize) -> Self {
+        Self {
+            grid: Grid {
+                breakages: vec![0.0, 0.2, 0.5, 1.0],
+                speeds_rpm: vec![117.0, 197.0, 237.0],
+            },
+            sweep: SweepSettings {
+                duration_s: 1.2,
+                analyze_from_s: 0.4,
+                ..SweepSettings::paper()
+            },
+            detail_duration_s: 1.5,
+            detail_from_s: 0.5,
+            jobs,
+        }
+    }
+
+    /// Whether this is the paper's full study.
+    pub fn is_full(&self) -> bool {
+        self.grid == Grid::paper() && self.sweep == SweepSettings::paper()
+    }
+}
+
+/// One of the three detailed 237-rpm runs (Figs. 7–9).
+pub struct DetailRun {
+    pub breakage: f64,
+    pub signal: Vec<f64>,
+    pub from_s: f64,
+    pub carrier_rpm_mean: f64,
+    pub paper_band: Analysis,
+    pub auto_band: Analysis,
+    pub t0_s: Option<f64>,
+}
+
+/// Everything the figures and the report are drawn from.
+pub struct Results {
+    pub gs: GearSet,
+    pub study: Study,
+    pub modes: ModalResult,
+    pub sweep: SweepFile,
+    pub details: Vec<DetailRun>,
+    pub sweep_seconds: f64,
+}
+
+/// Errors of `reproduce`.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error("cannot write `{path}`: {message}")]
+    Io { path: String, message: String },
+    #[error("{0}")]
+    Run(String),
+}
+
+/// What `reproduce` wrote.
+#[derive(Debug, Clone)]
+pub struct Summary {
+    pub files: Vec<PathBuf>,
+    pub reproduced: usize,
+    pub differs: usize,
+    pub sweep_seconds: f64,
+}
+
+const DETAIL_SPEED_RPM: f64 = 237.0;
+const DETAIL_BREAKAGES: [f64; 3] = [0.0, 0.2, 1.0];
+
+fn detail_run(gs: &GearSet, study: &Study, breakage: f64) -> Result<DetailRun, String> {
+    let config = RunConfig {
+        breakage: Some(Breakage {
+            planet: 0,
+            tooth: 1,
+            size: breakage,
+        }),
+        ..RunConfig::paper(DETAIL_SPEED_RPM)
+    };
+    let mut sim = crate::dynamics::Simulation::new(gs, &config);
+    let samples = (study.detail_duration_s * config.sample_rate_hz).round() as usize;
+    let (mut signal, mut rpm) = (Vec::new(), 0.0);
+    for _ in 0..samples {
+        let s = sim.next_sample().map_err(|e| e.to_string())?;
+        if s.time_s > study.detail_from_s + 1e-12 {
+            signal.push(s.signal_m_per_s2);
+            rpm += s.carrier_speed_rpm;
+        }
+    }
+    let carrier_rpm_mean = rpm / signal.len().max(1) as f64;
+    let mut k = Kinematics::new(gs, carrier_rpm_mean);
+    k.mesh_hz = k.model_mesh_hz;
+    k.planet_hz = k.model_mesh_hz / f64::from(gs.teeth.planet);
+    let mut opts = AnalysisOptions {
+        kinematics: Some(k),
+        peaks: 12,
+        ..AnalysisOptions::default()
+    };
+    let mut an = Analyzer::default();
+    let fs = config.sample_rate_hz;
+    let paper_band = an.analyze(&signal, fs, &opts).map_err(|e| e.to_string())?;
+    opts.band = BandChoice::Auto;
+    let auto_band = an.analyze(&signal, fs, &opts).map_err(|e| e.to_string())?;
+    Ok(DetailRun {
+        breakage,
+        signal,
+        from_s: study.detail_from_s,
+        carrier_rpm_mean,
+        paper_band,
+        auto_band,
+        t0_s: sim.state().load_on_since_s,
+    })
+}
+
+/// Runs `study`, writes the figures, `sweep.csv`, `tables.md` and `report.md` into `dir`.
+pub fn reproduce(
+    dir: &Path,
+    study: Study,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Summary, ReportError> {
+    let io = |p: &Path, e: &dyn std::fmt::Display| ReportError::Io {
+        path: p.display().to_string(),
+        message: e.to_string(),
+    };
+    std::fs::create_dir_all(dir).map_err(|e| io(dir, &e))?;
+    let gs = GearSet::load("yang2017").map_err(|e| ReportError::Run(e.to_string()))?;
+    let modes = natural_frequencies(&gs, gs.mass_matrix, 0.0)
+        .map_err(|e| ReportError::Run(e.to_string()))?;
+    let start = std::time::Instant::now();
+    let (rows, failures) = sweep::run_sweep(
+        &gs,
+        &study.grid,
+        &study.sweep,
+        Shard::all(),
+        study.jobs,
+        progress,
+    )
+    .map_err(|e| ReportError::Run(e.to_string()))?;
+    let sweep_seconds = start.elapsed().as_secs_f64();
+    if let Some(f) = failures.first() {
+        return Err(ReportError::Run(format!(
+            "sweep point {} failed: {}",
+            f.point.index, f.error
+        )));
+    }
+    let details = {
+        use rayon::prelude::*;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(study.jobs.max(1))
+            .build()
+            .map_err(|e| ReportError::Run(e.to_string()))?;
+        pool.install(|| {
+            DETAIL_BREAKAGES
+                .par_iter()
+                .map(|&p| detail_run(&gs, &study, p))
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .map_err(ReportError::Run)?
+    };
+    let sweep_file = SweepFile {
+        version: sweep::FORMAT_VERSION,
+        settings: format!("preset=yang2017 reproduce quick={}", !study.is_full()),
+        grid: format!(
+            "breakages={:?} speeds_rpm={:?}",
+            study.grid.breakages, study.grid.speeds_rpm
+        ),
+        shard: "0/1".into(),
+        rows,
+        failures,
+    };
+    let results = Results {
+        gs,
+        study,
+        modes,
+        sweep: sweep_file,
+        details,
+        sweep_seconds,
+    };
+    let mut files = figures::write_all(dir, &results).map_err(ReportError::Run)?;
+    let csv = dir.join("sweep.csv");
+    sweep::write_csv(&csv, &results.sweep).map_err(|e| ReportError::Run(e.to_string()))?;
+    files.push(csv);
+    let claims = claims::evaluate(&results);
+    let report = dir.join("report.md");
+    std::fs::write(&report, claims::markdown(&results, &claims)).map_err(|e| io(&report, &e))?;
+    files.push(report);
+    let reproduced = claims
+        .iter()
+        .filter(|c| c.verdict.starts_with("reproduced"))
+        .count();
+    Ok(Summary {
+        files,
+        reproduced,
+        differs: claims.len() - reproduced,
+        sweep_seconds,
+    })
+}
+
+/// The sweep row at (breakage, speed), if the grid has it.
+pub fn row(rows: &[SweepRow], breakage: f64, speed_rpm: f64) -> Option<&SweepRow> {
+    rows.iter()
+        .find(|r| r.breakage == breakage && r.speed_rpm == speed_rpm)
+}

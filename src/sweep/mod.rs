@@ -1,0 +1,346 @@
+//! Parameter sweeps: a grid of breakage sizes × set speeds, one simulation per point,
+//! run in parallel (rayon), each reduced to the paper's indicators (RMS, peak, crest
+//! factor, kurtosis, envelope amplitudes at f_p and f_p ± f_c). Shards and merges let a
+//! large grid spread over a batch scheduler.
+
+mod table;
+
+use serde::Serialize;
+
+use crate::dynamics::{RunConfig, Simulation};
+use crate::gearset::{GearSet, Kinematics};
+use crate::mesh::Breakage;
+use crate::signal::{Analyzer, BandChoice, Spectrum, Stats, Window};
+
+pub use table::{FORMAT_VERSION, SweepFile, TableError, merge, read_csv, write_csv, write_json};
+
+/// The paper's breakage sizes.
+pub const PAPER_BREAKAGES: [f64; 8] = [0.0, 0.1, 0.2, 0.5, 0.7, 0.8, 0.9, 1.0];
+/// The paper's set speeds, rpm (Table 3).
+pub const PAPER_SPEEDS_RPM: [f64; 7] = [77.0, 117.0, 157.0, 197.0, 237.0, 277.0, 317.0];
+
+/// One grid point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct GridPoint {
+    /// Position in the full grid (breakage-major), 0-based.
+    pub index: usize,
+    pub breakage: f64,
+    pub speed_rpm: f64,
+}
+
+/// Breakage sizes × set speeds, breakage-major.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    pub breakages: Vec<f64>,
+    pub speeds_rpm: Vec<f64>,
+}
+
+/// A bad grid or shard.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GridError {
+    #[error("--{option} is empty: give a comma-separated list")]
+    Empty { option: &'static str },
+    #[error("invalid value {value} in --{option}: allowed {allowed}")]
+    Range {
+        option: &'static str,
+        value: f64,
+        allowed: &'static str,
+    },
+    #[error("--{option} lists {value} twice")]
+    Duplicate { option: &'static str, value: f64 },
+    #[error("invalid shard `{0}`: expected K/N with N >= 1 and 0 <= K < N")]
+    Shard(String),
+}
+
+impl Grid {
+    /// Validates the lists: non-empty, in range, no duplicates.
+    pub fn new(breakages: Vec<f64>, speeds_rpm: Vec<f64>) -> Result<Self, GridError> {
+        check_list(
+            "breakage",
+            &breakages,
+            |p| (0.0..=1.0).contains(&p),
+            "[0, 1]",
+        )?;
+        check_list(
+            "speed",
+            &speeds_rpm,
+            |s| s > 0.0 && s <= 100_000.0,
+            "(0, 100000] rpm",
+        )?;
+        Ok(Self {
+            breakages,
+            speeds_rpm,
+        })
+    }
+
+    /// The paper's 8 × 7 grid.
+    pub fn paper() -> Self {
+        Self {
+            breakages: PAPER_BREAKAGES.to_vec(),
+            speeds_rpm: PAPER_SPEEDS_RPM.to_vec(),
+        }
+    }
+
+    /// Every point, breakage-major.
+    pub fn points(&self) -> Vec<GridPoint> {
+        let mut out = Vec::with_capacity(self.breakages.len() * self.speeds_rpm.len());
+        for &breakage in &self.breakages {
+            for &speed_rpm in &self.speeds_rpm {
+                out.push(GridPoint {
+                    index: out.len(),
+                    breakage,
+                    speed_rpm,
+                });
+            }
+        }
+        out
+    }
+}
+
+fn check_list(
+    option: &'static str,
+    v: &[f64],
+    ok: impl Fn(f64) -> bool,
+    allowed: &'static str,
+) -> Result<(), GridError> {
+    if v.is_empty() {
+        return Err(GridError::Empty { option });
+    }
+    for (i, &x) in v.iter().enumerate() {
+        if !(x.is_finite() && ok(x)) {
+            return Err(GridError::Range {
+                option,
+                value: x,
+                allowed,
+            });
+        }
+        if v[..i].contains(&x) {
+            return Err(GridError::Duplicate { option, value: x });
+        }
+    }
+    Ok(())
+}
+
+/// Every N-th point starting at K: `K/N`, 0 <= K < N.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub k: usize,
+    pub n: usize,
+}
+
+impl Shard {
+    /// Parses `K/N`.
+    pub fn parse(s: &str) -> Result<Self, GridError> {
+        let bad = || GridError::Shard(s.to_string());
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (k, n): (usize, usize) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if n == 0 || k >= n {
+            return Err(bad());
+        }
+        Ok(Self { k, n })
+    }
+
+    /// The whole grid.
+    pub fn all() -> Self {
+        Self { k: 0, n: 1 }
+    }
+
+    /// Whether `point` belongs to this shard.
+    pub fn contains(&self, point: &GridPoint) -> bool {
+        point.index % self.n == self.k
+    }
+}
+
+/// Run settings shared by every point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSettings {
+    pub duration_s: f64,
+    /// Start of the analysed window, s (the paper: 1, i.e. the last 4 s of 5).
+    pub analyze_from_s: f64,
+    pub band: BandChoice,
+    pub dt_s: f64,
+    pub sample_rate_hz: f64,
+    /// Planet (0-based) and tooth of the breakage.
+    pub planet: usize,
+    pub tooth: u32,
+}
+
+impl SweepSettings {
+    /// The paper's settings: 5-s runs, last 4 s analysed, 1700–2500 Hz, 1 µs, 40 kHz.
+    pub fn paper() -> Self {
+        Self {
+            duration_s: 5.0,
+            analyze_from_s: 1.0,
+            band: BandChoice::Fixed(1700.0, 2500.0),
+            dt_s: 1e-6,
+            sample_rate_hz: 40_000.0,
+            planet: 0,
+            tooth: 1,
+        }
+    }
+
+    /// The run configuration of `point`.
+    pub fn config(&self, point: &GridPoint) -> RunConfig {
+        RunConfig {
+            set_speed_rpm: point.speed_rpm,
+            dt_s: self.dt_s,
+            sample_rate_hz: self.sample_rate_hz,
+            breakage: Some(Breakage {
+                planet: self.planet,
+                tooth: self.tooth,
+                size: point.breakage,
+            }),
+        }
+    }
+}
+
+/// The indicators of one grid point.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepRow {
+    pub index: usize,
+    pub breakage: f64,
+    pub speed_rpm: f64,
+    /// Mean carrier speed over the analysed window, rpm.
+    pub carrier_rpm_mean: f64,
+    pub rms: f64,
+    pub peak: f64,
+    pub crest_factor: f64,
+    pub kurtosis: f64,
+    /// Envelope-spectrum amplitude at f_p (model mesh rate, mean carrier speed).
+    pub env_fp: f64,
+    /// … at f_p − f_c.
+    pub env_fp_minus_fc: f64,
+    /// … at f_p + f_c.
+    pub env_fp_plus_fc: f64,
+}
+
+/// A point that failed, and why.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Failure {
+    pub point: GridPoint,
+    pub error: String,
+}
+
+/// The simulated signal of one run, from `from_s` on, and the mean carrier speed there.
+pub fn simulate_signal(
+    gs: &GearSet,
+    config: &RunConfig,
+    duration_s: f64,
+    from_s: f64,
+    mut progress: impl FnMut(u64),
+) -> Result<(Vec<f64>, f64), String> {
+    config.validate(gs).map_err(|e| e.to_string())?;
+    let samples = (duration_s * config.sample_rate_hz).round() as u64;
+    let mut sim = Simulation::new(gs, config);
+    let mut signal = Vec::new();
+    let mut rpm_sum = 0.0;
+    for i in 0..samples {
+        let s = sim.next_sample().map_err(|e| e.to_string())?;
+        if s.time_s > from_s + 1e-12 {
+            signal.push(s.signal_m_per_s2);
+            rpm_sum += s.carrier_speed_rpm;
+        }
+        if i % 4096 == 4095 {
+            progress(4096);
+        }
+    }
+    progress(samples % 4096);
+    if signal.is_empty() {
+        return Err(format!(
+            "the analysed window starts at {from_s} s, after the run's end at {duration_s} s"
+        ));
+    }
+    let mean = rpm_sum / signal.len() as f64;
+    Ok((signal, mean))
+}
+
+/// Envelope amplitude near `hz`: the largest bin within ±1 bin (the line may fall between
+/// bins), 0 outside the spectrum.
+pub fn amplitude_at(s: &Spectrum, hz: f64) -> f64 {
+    let k = (hz / s.resolution_hz).round() as i64;
+    (k - 1..=k + 1)
+        .filter(|&i| i >= 0 && (i as usize) < s.amplitude.len())
+        .map(|i| s.amplitude[i as usize])
+        .fold(0.0, f64::max)
+}
+
+/// Simulates and analyses one grid point.
+pub fn run_point(
+    gs: &GearSet,
+    settings: &SweepSettings,
+    point: &GridPoint,
+    progress: impl FnMut(u64),
+) -> Result<SweepRow, String> {
+    let config = settings.config(point);
+    let (x, carrier_rpm_mean) = simulate_signal(
+        gs,
+        &config,
+        settings.duration_s,
+        settings.analyze_from_s,
+        progress,
+    )?;
+    let fs = settings.sample_rate_hz;
+    let mut an = Analyzer::default();
+    Analyzer::check(&x, fs).map_err(|e| e.to_string())?;
+    let stats = Stats::of(&x);
+    let (band, _) = an.band(&x, fs, settings.band).map_err(|e| e.to_string())?;
+    let env = an
+        .envelope_spectrum(&x, fs, band, 4, Window::Hann, 0)
+        .map_err(|e| e.to_string())?;
+    let k = Kinematics::new(gs, carrier_rpm_mean);
+    let fp = k.model_mesh_hz / f64::from(gs.teeth.planet);
+    Ok(SweepRow {
+        index: point.index,
+        breakage: point.breakage,
+        speed_rpm: point.speed_rpm,
+        carrier_rpm_mean,
+        rms: stats.rms,
+        peak: stats.peak,
+        crest_factor: stats.crest_factor,
+        kurtosis: stats.kurtosis,
+        env_fp: amplitude_at(&env, fp),
+        env_fp_minus_fc: amplitude_at(&env, fp - k.carrier_hz),
+        env_fp_plus_fc: amplitude_at(&env, fp + k.carrier_hz),
+    })
+}
+
+/// Runs every point of `grid` in `shard` on `jobs` threads; `progress` receives sample
+/// counts as they are simulated (from several threads). Rows come back in grid order,
+/// with the failures beside them.
+pub fn run_sweep(
+    gs: &GearSet,
+    grid: &Grid,
+    settings: &SweepSettings,
+    shard: Shard,
+    jobs: usize,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<(Vec<SweepRow>, Vec<Failure>), rayon::ThreadPoolBuildError> {
+    use rayon::prelude::*;
+    let points: Vec<GridPoint> = grid
+        .points()
+        .into_iter()
+        .filter(|p| shard.contains(p))
+        .collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .thread_name(|i| format!("gearscope-sweep-{i}"))
+        .build()?;
+    let results: Vec<(GridPoint, Result<SweepRow, String>)> = pool.install(|| {
+        points
+            .par_iter()
+            .map(|p| (*p, run_point(gs, settings, p, progress)))
+            .collect()
+    });
+    let mut rows = Vec::new();
+    let mut failures = Vec::new();
+    for (point, r) in results {
+        match r {
+            Ok(row) => rows.push(row),
+            Err(error) => failures.push(Failure { point, error }),
+        }
+    }
+    Ok((rows, failures))
+}

@@ -1,0 +1,283 @@
+//! Sweep result files: CSV with a self-describing header (format version, settings,
+//! grid, shard), so that shards can be merged safely; and JSON (a list of row objects).
+//!
+//! ```text
+//! # gearscope-sweep v1
+//! # settings: preset=yang2017 duration_s=5 analyze_from_s=1 band=1700:2500 ...
+//! # grid: breakages=0,0.1,... speeds_rpm=77,117,...
+//! # shard: 0/1
+//! index,breakage,speed_rpm,carrier_rpm_mean,rms,peak,crest_factor,kurtosis,env_fp,...
+//! # failed: index=3 breakage=0.1 speed_rpm=197 error=...
+//! ```
+
+use std::io::Write;
+use std::path::Path;
+
+use super::{Failure, GridPoint, SweepRow};
+
+/// Version of the CSV layout; merge refuses files of another version.
+pub const FORMAT_VERSION: u32 = 1;
+
+const COLUMNS: [&str; 11] = [
+    "index",
+    "breakage",
+    "speed_rpm",
+    "carrier_rpm_mean",
+    "rms",
+    "peak",
+    "crest_factor",
+    "kurtosis",
+    "env_fp",
+    "env_fp_minus_fc",
+    "env_fp_plus_fc",
+];
+
+/// A sweep's results with what identifies the sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepFile {
+    pub version: u32,
+    /// `key=value` pairs of everything that changes results (preset, durations, band…).
+    pub settings: String,
+    /// The full grid: `breakages=… speeds_rpm=…`.
+    pub grid: String,
+    /// `K/N`, or `merged`.
+    pub shard: String,
+    pub rows: Vec<SweepRow>,
+    pub failures: Vec<Failure>,
+}
+
+/// Errors reading, writing or merging sweep files.
+#[derive(Debug, thiserror::Error)]
+pub enum TableError {
+    #[error("cannot access `{path}`: {message}")]
+    Io { path: String, message: String },
+    #[error("`{path}` line {line}: {message}")]
+    Format {
+        path: String,
+        line: usize,
+        message: String,
+    },
+    #[error("cannot merge `{a}` and `{b}`: {what} differ (`{va}` vs `{vb}`)")]
+    Mismatch {
+        a: String,
+        b: String,
+        what: &'static str,
+        va: String,
+        vb: String,
+    },
+    #[error("cannot merge: grid point {index} appears in `{a}` and in `{b}`")]
+    Duplicate { index: usize, a: String, b: String },
+    #[error("nothing to merge: give at least one file")]
+    NoFiles,
+}
+
+fn io_err(path: &Path, e: impl std::fmt::Display) -> TableError {
+    TableError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// Writes `file` as CSV to `path`.
+pub fn write_csv(path: &Path, file: &SweepFile) -> Result<(), TableError> {
+    let mut out = String::new();
+    out.push_str(&format!("# gearscope-sweep v{}\n", file.version));
+    out.push_str(&format!("# settings: {}\n", file.settings));
+    out.push_str(&format!("# grid: {}\n", file.grid));
+    out.push_str(&format!("# shard: {}\n", file.shard));
+    out.push_str(&COLUMNS.join(","));
+    out.push('\n');
+    for r in &file.rows {
+        out.push_str(&format!(
+            "{},{},{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e}\n",
+            r.index,
+            r.breakage,
+            r.speed_rpm,
+            r.carrier_rpm_mean,
+            r.rms,
+            r.peak,
+            r.crest_factor,
+            r.kurtosis,
+            r.env_fp,
+            r.env_fp_minus_fc,
+            r.env_fp_plus_fc
+        ));
+    }
+    for f in &file.failures {
+        let error = f.error.replace('\n', " ");
+        out.push_str(&format!(
+            "# failed: index={} breakage={} speed_rpm={} error={error}\n",
+            f.point.index, f.point.breakage, f.point.speed_rpm
+        ));
+    }
+    let mut w = std::fs::File::create(path).map_err(|e| io_err(path, e))?;
+    w.write_all(out.as_bytes()).map_err(|e| io_err(path, e))?;
+    w.flush().map_err(|e| io_err(path, e))
+}
+
+/// Writes the rows as a JSON list of objects.
+pub fn write_json(path: &Path, rows: &[SweepRow]) -> Result<(), TableError> {
+    let text = serde_json::to_string_pretty(rows).map_err(|e| io_err(path, e))?;
+    std::fs::write(path, text + "\n").map_err(|e| io_err(path, e))
+}
+
+/// Reads a CSV written by [`write_csv`].
+pub fn read_csv(path: &Path) -> Result<SweepFile, TableError> {
+    let p = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| io_err(path, e))?;
+    let fmt = |line: usize, message: String| TableError::Format {
+        path: p.clone(),
+        line,
+        message,
+    };
+    let mut lines = text.lines().enumerate();
+    let mut header = |prefix: &str| -> Result<String, TableError> {
+        let (i, l) = lines.next().ok_or_else(|| {
+            fmt(
+                0,
+                format!("missing `{prefix}` line: not a gearscope sweep file"),
+            )
+        })?;
+        l.strip_prefix(prefix)
+            .map(|s| s.trim().to_string())
+            .ok_or_else(|| {
+                fmt(
+                    i + 1,
+                    format!("expected `{prefix}…`, found `{l}`: not a gearscope sweep file"),
+                )
+            })
+    };
+    let version_text = header("# gearscope-sweep v")?;
+    let version: u32 = version_text
+        .parse()
+        .map_err(|_| fmt(1, format!("bad version `{version_text}`")))?;
+    let settings = header("# settings:")?;
+    let grid = header("# grid:")?;
+    let shard = header("# shard:")?;
+    let columns = header("")?;
+    if columns != COLUMNS.join(",") {
+        return Err(fmt(5, format!("unexpected columns `{columns}`")));
+    }
+    let mut rows = Vec::new();
+    let mut failures = Vec::new();
+    for (i, l) in lines {
+        if let Some(f) = l.strip_prefix("# failed:") {
+            failures.push(
+                parse_failure(f).ok_or_else(|| fmt(i + 1, format!("bad failure line `{l}`")))?,
+            );
+            continue;
+        }
+        let cells: Vec<&str> = l.split(',').collect();
+        if cells.len() != COLUMNS.len() {
+            return Err(fmt(
+                i + 1,
+                format!("{} cells, expected {}", cells.len(), COLUMNS.len()),
+            ));
+        }
+        let mut v = [0.0; 11];
+        for (j, c) in cells.iter().enumerate() {
+            v[j] = c.trim().parse().map_err(|_| {
+                fmt(
+                    i + 1,
+                    format!("column `{}`: `{c}` is not a number", COLUMNS[j]),
+                )
+            })?;
+        }
+        rows.push(SweepRow {
+            index: v[0] as usize,
+            breakage: v[1],
+            speed_rpm: v[2],
+            carrier_rpm_mean: v[3],
+            rms: v[4],
+            peak: v[5],
+            crest_factor: v[6],
+            kurtosis: v[7],
+            env_fp: v[8],
+            env_fp_minus_fc: v[9],
+            env_fp_plus_fc: v[10],
+        });
+    }
+    Ok(SweepFile {
+        version,
+        settings,
+        grid,
+        shard,
+        rows,
+        failures,
+    })
+}
+
+fn parse_failure(s: &str) -> Option<Failure> {
+    let s = s.trim();
+    let (head, error) = s.split_once(" error=")?;
+    let mut it = head
+        .split_whitespace()
+        .map(|kv| kv.split_once('=').map(|(_, v)| v));
+    let index = it.next()??.parse().ok()?;
+    let breakage = it.next()??.parse().ok()?;
+    let speed_rpm = it.next()??.parse().ok()?;
+    Some(Failure {
+        point: GridPoint {
+            index,
+            breakage,
+            speed_rpm,
+        },
+        error: error.to_string(),
+    })
+}
+
+/// Merges shards of one sweep: same version, settings and grid; no point twice. Rows and
+/// failures come out in grid order.
+pub fn merge(parts: &[(String, SweepFile)]) -> Result<SweepFile, TableError> {
+    let (first_name, first) = parts.first().ok_or(TableError::NoFiles)?;
+    let mut seen: std::collections::HashMap<usize, &str> = Default::default();
+    let mut rows = Vec::new();
+    let mut failures = Vec::new();
+    for (name, f) in parts {
+        for (what, a, b) in [
+            (
+                "format versions",
+                first.version.to_string(),
+                f.version.to_string(),
+            ),
+            ("settings", first.settings.clone(), f.settings.clone()),
+            ("grids", first.grid.clone(), f.grid.clone()),
+        ] {
+            if a != b {
+                return Err(TableError::Mismatch {
+                    a: first_name.clone(),
+                    b: name.clone(),
+                    what,
+                    va: a,
+                    vb: b,
+                });
+            }
+        }
+        let indices = f
+            .rows
+            .iter()
+            .map(|r| r.index)
+            .chain(f.failures.iter().map(|x| x.point.index));
+        for index in indices {
+            if let Some(prev) = seen.insert(index, name) {
+                return Err(TableError::Duplicate {
+                    index,
+                    a: prev.to_string(),
+                    b: name.clone(),
+                });
+            }
+        }
+        rows.extend(f.rows.iter().cloned());
+        failures.extend(f.failures.iter().cloned());
+    }
+    rows.sort_by_key(|r| r.index);
+    failures.sort_by_key(|f| f.point.index);
+    Ok(SweepFile {
+        version: first.version,
+        settings: first.settings.clone(),
+        grid: first.grid.clone(),
+        shard: "merged".into(),
+        rows,
+        failures,
+    })
+}

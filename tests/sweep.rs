@@ -1,0 +1,306 @@
+//! The sweep, shards and merge, `reproduce --quick`, and their bad input.
+
+mod common;
+
+use common::{gearscope, stderr};
+use gearscope::gearset::GearSet;
+use gearscope::signal::BandChoice;
+use gearscope::sweep::{Grid, Shard, SweepSettings, run_sweep};
+
+fn short() -> SweepSettings {
+    SweepSettings {
+        duration_s: 0.6,
+        analyze_from_s: 0.3,
+        ..SweepSettings::paper()
+    }
+}
+
+/// 2 × 2 grid of short runs: four rows in grid order (breakage-major), and the broken
+/// tooth raises the RMS over the healthy gear at each speed.
+#[test]
+fn small_sweep_shape_order_and_fault_effect() {
+    let gs = GearSet::load("yang2017").unwrap();
+    let grid = Grid::new(vec![0.0, 1.0], vec![117.0, 237.0]).unwrap();
+    let (rows, failures) = run_sweep(&gs, &grid, &short(), Shard::all(), 2, &|_| {}).unwrap();
+    assert!(failures.is_empty(), "{failures:?}");
+    let keys: Vec<(usize, f64, f64)> = rows
+        .iter()
+        .map(|r| (r.index, r.breakage, r.speed_rpm))
+        .collect();
+    assert_eq!(
+        keys,
+        vec![
+            (0, 0.0, 117.0),
+            (1, 0.0, 237.0),
+            (2, 1.0, 117.0),
+            (3, 1.0, 237.0)
+        ]
+    );
+    for s in 0..2 {
+        assert!(
+            rows[2 + s].rms > rows[s].rms,
+            "{:?} vs {:?}",
+            rows[2 + s],
+            rows[s]
+        );
+        assert!(rows[2 + s].env_fp > rows[s].env_fp);
+    }
+    // Mean carrier speed: Table 3's 0.992 slip, already in 0.3–0.6 s (within 0.5 %).
+    for r in &rows {
+        assert!(
+            (r.carrier_rpm_mean / r.speed_rpm - 0.992).abs() < 0.005,
+            "{r:?}"
+        );
+    }
+}
+
+/// A point that fails (here: a speed outside the validated range, put in the grid
+/// directly) does not lose the others.
+#[test]
+fn a_failed_point_does_not_lose_the_others() {
+    let gs = GearSet::load("yang2017").unwrap();
+    let grid = Grid {
+        breakages: vec![0.5],
+        speeds_rpm: vec![117.0, 2e6, 237.0],
+    };
+    let settings = SweepSettings {
+        band: BandChoice::Fixed(1700.0, 2500.0),
+        ..short()
+    };
+    let (rows, failures) = run_sweep(&gs, &grid, &settings, Shard::all(), 2, &|_| {}).unwrap();
+    assert_eq!(rows.iter().map(|r| r.index).collect::<Vec<_>>(), vec![0, 2]);
+    assert_eq!(failures.len(), 1);
+    assert_eq!(failures[0].point.index, 1);
+    assert!(
+        failures[0].error.contains("--speed"),
+        "{}",
+        failures[0].error
+    );
+}
+
+fn csv_rows(path: &std::path::Path) -> Vec<String> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(String::from)
+        .collect()
+}
+
+/// Shards 0/2 and 1/2, merged, equal the unsharded sweep row for row (runs are
+/// deterministic); JSON output has the documented keys.
+#[test]
+fn shard_and_merge_equal_the_unsharded_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let base = [
+        "sweep",
+        "--breakage",
+        "0,1",
+        "--speed",
+        "117,237,317",
+        "--duration",
+        "0.5",
+        "--analyze-from",
+        "0.25",
+    ];
+    let run = |extra: &[&str]| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend_from_slice(extra);
+        let o = gearscope(&a);
+        assert!(o.status.success(), "{a:?}: {}", stderr(&o));
+    };
+    let (all, s0, s1, merged, json) = (
+        p("all.csv"),
+        p("s0.csv"),
+        p("s1.csv"),
+        p("merged.csv"),
+        p("all.json"),
+    );
+    run(&["--out", &all]);
+    run(&["--shard", "0/2", "--out", &s0]);
+    run(&["--shard", "1/2", "--out", &s1, "--jobs", "1"]);
+    let o = gearscope(&["sweep", "merge", &s1, &s0, "--out", &merged]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        csv_rows(std::path::Path::new(&merged)),
+        csv_rows(std::path::Path::new(&all))
+    );
+    assert_eq!(
+        csv_rows(std::path::Path::new(&s0)).len(),
+        1 + 3,
+        "header + points 0, 2, 4"
+    );
+    let o = gearscope(&["sweep", "merge", &s0, &s1, "--out", &json]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let list = v.as_array().unwrap();
+    assert_eq!(list.len(), 6);
+    for key in [
+        "breakage",
+        "speed_rpm",
+        "carrier_rpm_mean",
+        "rms",
+        "peak",
+        "crest_factor",
+        "kurtosis",
+        "env_fp",
+        "env_fp_minus_fc",
+        "env_fp_plus_fc",
+    ] {
+        assert!(list[0].get(key).is_some(), "{key}");
+    }
+}
+
+fn assert_usage(args: &[&str], needle: &str) {
+    let o = gearscope(args);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+    assert!(
+        e.contains(needle) && !e.contains("panicked"),
+        "{args:?}: `{needle}` not in {e}"
+    );
+}
+
+#[test]
+fn bad_lists_shards_and_merges_exit_2() {
+    assert_usage(&["sweep", "--breakage", ""], "--breakage is empty");
+    assert_usage(&["sweep", "--breakage", "0,1.5"], "1.5");
+    assert_usage(&["sweep", "--breakage", "0,0.5,0.5"], "twice");
+    assert_usage(&["sweep", "--speed", "77,-5"], "-5");
+    assert_usage(&["sweep", "--speed", "77,x"], "`x`");
+    assert_usage(&["sweep", "--shard", "2/2"], "2/2");
+    assert_usage(&["sweep", "--shard", "0/0"], "0/0");
+    assert_usage(&["sweep", "--shard", "a/b"], "a/b");
+    assert_usage(&["sweep", "--analyze-from", "6"], "--analyze-from");
+    assert_usage(&["sweep", "--out", "/tmp/x.txt"], "--out");
+    let dir = tempfile::tempdir().unwrap();
+    let p = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let mk = |speeds: &str, out: &str| {
+        let o = gearscope(&[
+            "sweep",
+            "--breakage",
+            "0",
+            "--speed",
+            speeds,
+            "--duration",
+            "0.1",
+            "--analyze-from",
+            "0.05",
+            "--out",
+            out,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    };
+    let (a, b) = (p("a.csv"), p("b.csv"));
+    mk("117", &a);
+    mk("237", &b);
+    assert_usage(
+        &["sweep", "merge", &a, &b, "--out", &p("m.csv")],
+        "grids differ",
+    );
+    assert_usage(
+        &["sweep", "merge", &a, &a, "--out", &p("m.csv")],
+        "appears in",
+    );
+    let v2 = p("v2.csv");
+    std::fs::write(
+        &v2,
+        std::fs::read_to_string(&a)
+            .unwrap()
+            .replace("# gearscope-sweep v1", "# gearscope-sweep v2"),
+    )
+    .unwrap();
+    assert_usage(
+        &["sweep", "merge", &a, &v2, "--out", &p("m.csv")],
+        "format versions differ",
+    );
+    let junk = p("junk.csv");
+    std::fs::write(&junk, "time_s,x\n0,1\n").unwrap();
+    assert_usage(
+        &["sweep", "merge", &junk, "--out", &p("m.csv")],
+        "not a gearscope sweep file",
+    );
+}
+
+/// Every point of a diverging preset fails: the sweep still finishes, writes the failures
+/// into the file and exits 1.
+#[test]
+fn failing_points_are_reported_and_the_sweep_exits_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = dir.path().join("wild.toml");
+    let text = gearscope::gearset::BUILTIN[0].1.replace(
+        "drive_torque_n_m_per_rpm = 0.1",
+        "drive_torque_n_m_per_rpm = 1e300",
+    );
+    std::fs::write(&preset, text).unwrap();
+    let out = dir.path().join("w.csv");
+    let o = gearscope(&[
+        "sweep",
+        "--preset",
+        preset.to_str().unwrap(),
+        "--breakage",
+        "0",
+        "--speed",
+        "77,117",
+        "--duration",
+        "0.01",
+        "--analyze-from",
+        "0.005",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("2 of 2 points failed"));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("# failed:")).count(),
+        2,
+        "{text}"
+    );
+}
+
+/// `reproduce --quick` writes every figure (valid PNGs), the sweep table and a report
+/// whose every claim has a verdict.
+#[test]
+fn reproduce_quick_writes_every_figure_and_verdict() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r");
+    let o = gearscope(&["reproduce", "--quick", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "fig3_mesh_stiffness.png",
+        "fig4_5_stiffness_breakage.png",
+        "fig6a_rms_vs_breakage.png",
+        "fig6b_rms_vs_speed.png",
+        "fig7_waveforms.png",
+        "fig8_spectra.png",
+        "fig9_envelope.png",
+        "fig9_envelope_auto_band.png",
+    ] {
+        let bytes = std::fs::read(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(bytes.len() > 10_000 && bytes.starts_with(b"\x89PNG"), "{f}");
+    }
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let claims: Vec<&str> = report
+        .lines()
+        .filter(|l| {
+            l.starts_with("| ")
+                && l.split('|')
+                    .nth(1)
+                    .is_some_and(|c| c.trim().parse::<u32>().is_ok())
+                && l.contains(", ")
+        })
+        .collect();
+    assert!(claims.len() >= 20, "{report}");
+    for c in &claims {
+        let verdict = c.split('|').nth(6).unwrap().trim();
+        assert!(
+            verdict.starts_with("reproduced") || verdict.starts_with("differs"),
+            "{c}"
+        );
+    }
+    assert!(report.contains("Table 2") && report.contains("Table 3"));
+    assert!(out.join("sweep.csv").exists());
+}
