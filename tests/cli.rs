@@ -260,3 +260,48 @@ fn diverging_run_is_reported_and_output_marked_incomplete() {
         }
     }
 }
+
+/// Ctrl-C (SIGINT) stops a long run cleanly: exit 130, everything written so far is
+/// flushed and marked incomplete, and a WAV stays valid.
+#[test]
+fn interrupted_run_keeps_its_output() {
+    let dir = tempfile::tempdir().unwrap();
+    for ext in ["csv", "wav"] {
+        let out = dir.path().join(format!("long.{ext}"));
+        let child = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
+            .args([
+                "simulate",
+                "--speed",
+                "237",
+                "--duration",
+                "120",
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(1500));
+        let killed = std::process::Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+        assert!(stderr(&o).contains("interrupted at t = "), "{}", stderr(&o));
+        if ext == "csv" {
+            let t = std::fs::read_to_string(&out).unwrap();
+            let last = t.lines().last().unwrap();
+            assert!(last.starts_with("# incomplete: interrupted"), "{last}");
+            assert!(
+                t.lines().count() > 1000,
+                "samples were written before the signal"
+            );
+        } else {
+            let r = hound::WavReader::open(&out).unwrap();
+            assert!(r.len() > 1000);
+            assert!(gearscope::io::incomplete_marker(&out).exists());
+        }
+    }
+}

@@ -3,6 +3,7 @@
 mod analyze;
 mod args;
 mod frequencies;
+mod interrupt;
 mod modes;
 mod parse;
 mod presets;
@@ -14,6 +15,7 @@ mod sweep;
 use clap::{Parser, Subcommand};
 
 pub use args::UsageError;
+pub use interrupt::Interrupted;
 
 /// gearscope: see how a broken planet tooth shakes a planetary gearbox.
 ///

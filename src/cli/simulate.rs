@@ -6,6 +6,7 @@ use gearscope::dynamics::Simulation;
 use gearscope::io::{Format, SampleWriter};
 
 use super::args::{PresetArgs, RunArgs, check_output_dir, progress, usage};
+use super::interrupt::{self, Interrupted};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -32,6 +33,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut writer =
         SampleWriter::create(&args.out, format, gs.planet_count(), config.sample_rate_hz)?;
     let mut sim = Simulation::new(&gs, &config);
+    interrupt::install();
     let bar = progress(samples, "simulate")?;
     for i in 0..samples {
         match sim.next_sample() {
@@ -47,6 +49,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         if i % 4096 == 0 {
             bar.set_position(i);
+            if interrupt::requested() {
+                bar.abandon();
+                let why = format!("interrupted at t = {:.6} s", sim.time_s());
+                writer.finish_incomplete(&why)?;
+                return Err(Interrupted(format!(
+                    "{why}; the {i} samples before it were written to {} (marked incomplete)",
+                    args.out.display()
+                ))
+                .into());
+            }
         }
     }
     bar.finish_and_clear();
