@@ -225,12 +225,7 @@ fn bad_presets_name_file_field_and_reason() {
 #[test]
 fn diverging_run_is_reported_and_output_marked_incomplete() {
     let dir = tempfile::tempdir().unwrap();
-    let preset = dir.path().join("wild.toml");
-    let text = gearscope::gearset::BUILTIN[0].1.replace(
-        "drive_torque_n_m_per_rpm = 0.1",
-        "drive_torque_n_m_per_rpm = 1e300",
-    );
-    std::fs::write(&preset, text).unwrap();
+    let preset = common::diverging_preset(dir.path());
     for ext in ["csv", "wav"] {
         let out = dir.path().join(format!("wild.{ext}"));
         let o = gearscope(&[

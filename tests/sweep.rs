@@ -229,12 +229,7 @@ fn bad_lists_shards_and_merges_exit_2() {
 #[test]
 fn failing_points_are_reported_and_the_sweep_exits_1() {
     let dir = tempfile::tempdir().unwrap();
-    let preset = dir.path().join("wild.toml");
-    let text = gearscope::gearset::BUILTIN[0].1.replace(
-        "drive_torque_n_m_per_rpm = 0.1",
-        "drive_torque_n_m_per_rpm = 1e300",
-    );
-    std::fs::write(&preset, text).unwrap();
+    let preset = common::diverging_preset(dir.path());
     let out = dir.path().join("w.csv");
     let o = gearscope(&[
         "sweep",

@@ -3,8 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use gearscope::sweep::{
-    FORMAT_VERSION, Grid, Shard, SweepFile, SweepSettings, merge, read_csv, run_sweep, write_csv,
-    write_json,
+    COLUMNS, FORMAT_VERSION, Grid, Shard, SweepFile, SweepSettings, merge, read_csv, run_sweep,
+    write_csv, write_json,
 };
 
 use super::args::{PresetArgs, check_output_dir, positive, usage};
@@ -207,35 +207,28 @@ fn join(v: &[f64]) -> String {
 }
 
 fn print_table(f: &SweepFile) {
-    println!(
-        "{:>5} {:>8} {:>9} {:>11} {:>10} {:>10} {:>7} {:>8} {:>9} {:>11} {:>11}",
-        "index",
-        "breakage",
-        "speed_rpm",
-        "carrier_rpm",
-        "rms",
-        "peak",
-        "crest",
-        "kurtosis",
-        "env_fp",
-        "env_fp-fc",
-        "env_fp+fc"
-    );
+    let widths = [5, 8, 9, 11, 10, 10, 7, 8, 9, 15, 15];
+    let header: Vec<String> = COLUMNS
+        .iter()
+        .zip(widths)
+        .map(|(c, w)| format!("{c:>w$}"))
+        .collect();
+    println!("{}", header.join(" "));
     for r in &f.rows {
-        println!(
-            "{:>5} {:>8} {:>9} {:>11.3} {:>10.4} {:>10.3} {:>7.3} {:>8.3} {:>9.4} {:>11.4} {:>11.4}",
-            r.index,
-            r.breakage,
-            r.speed_rpm,
-            r.carrier_rpm_mean,
-            r.rms,
-            r.peak,
-            r.crest_factor,
-            r.kurtosis,
-            r.env_fp,
-            r.env_fp_minus_fc,
-            r.env_fp_plus_fc
-        );
+        let v = r.values();
+        let cells: Vec<String> = v
+            .iter()
+            .zip(widths)
+            .enumerate()
+            .map(|(i, (x, w))| {
+                if i < 3 {
+                    format!("{x:>w$}")
+                } else {
+                    format!("{x:>w$.4}")
+                }
+            })
+            .collect();
+        println!("{}", cells.join(" "));
     }
 }
 

@@ -122,55 +122,56 @@ fn fig4_5(dir: &Path, gs: &GearSet) -> Result<PathBuf, String> {
 fn fig6(dir: &Path, r: &Results) -> Result<Vec<PathBuf>, String> {
     let rows = &r.sweep.rows;
     let g = &r.study.grid;
-    let a = dir.join("fig6a_rms_vs_breakage.png");
-    let series = g
-        .speeds_rpm
-        .iter()
-        .map(|&s| Series {
-            label: format!("{s} rpm"),
-            points: g
-                .breakages
-                .iter()
-                .filter_map(|&p| super::row(rows, p, s).map(|x| (p, x.rms)))
-                .collect(),
-        })
-        .collect();
-    draw(
-        &a,
-        1000,
-        600,
-        &[panel(
-            "Fig. 6a: RMS of the ring acceleration vs breakage size".into(),
+    // One chart: a line per `lines` value, RMS along `along`; `at(line, x)` is the grid point.
+    let chart = |name: &str,
+                 title: &str,
+                 x_label: &str,
+                 lines: &[f64],
+                 along: &[f64],
+                 label: &dyn Fn(f64) -> String,
+                 at: &dyn Fn(f64, f64) -> (f64, f64)| {
+        let path = dir.join(name);
+        let series = lines
+            .iter()
+            .map(|&l| Series {
+                label: label(l),
+                points: along
+                    .iter()
+                    .filter_map(|&x| {
+                        let (p, s) = at(l, x);
+                        super::row(rows, p, s).map(|row| (x, row.rms))
+                    })
+                    .collect(),
+            })
+            .collect();
+        draw(
+            &path,
+            1000,
+            600,
+            &[panel(title.into(), x_label, "RMS (m/s^2)", series)],
+        )
+        .map(|()| path)
+    };
+    Ok(vec![
+        chart(
+            "fig6a_rms_vs_breakage.png",
+            "Fig. 6a: RMS of the ring acceleration vs breakage size",
             "breakage size p",
-            "RMS (m/s^2)",
-            series,
-        )],
-    )?;
-    let b = dir.join("fig6b_rms_vs_speed.png");
-    let series = g
-        .breakages
-        .iter()
-        .map(|&p| Series {
-            label: format!("p = {p}"),
-            points: g
-                .speeds_rpm
-                .iter()
-                .filter_map(|&s| super::row(rows, p, s).map(|x| (s, x.rms)))
-                .collect(),
-        })
-        .collect();
-    draw(
-        &b,
-        1000,
-        600,
-        &[panel(
-            "Fig. 6b: RMS of the ring acceleration vs set speed".into(),
+            &g.speeds_rpm,
+            &g.breakages,
+            &|s| format!("{s} rpm"),
+            &|s, p| (p, s),
+        )?,
+        chart(
+            "fig6b_rms_vs_speed.png",
+            "Fig. 6b: RMS of the ring acceleration vs set speed",
             "set speed C (rpm)",
-            "RMS (m/s^2)",
-            series,
-        )],
-    )?;
-    Ok(vec![a, b])
+            &g.breakages,
+            &g.speeds_rpm,
+            &|p| format!("p = {p}"),
+            &|p, s| (p, s),
+        )?,
+    ])
 }
 
 fn spectrum_points(s: &Spectrum, max_hz: f64) -> Vec<(f64, f64)> {

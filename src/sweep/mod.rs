@@ -12,7 +12,9 @@ use crate::gearset::{GearSet, Kinematics};
 use crate::mesh::Breakage;
 use crate::signal::{Analyzer, BandChoice, Spectrum, Stats, Window};
 
-pub use table::{FORMAT_VERSION, SweepFile, TableError, merge, read_csv, write_csv, write_json};
+pub use table::{
+    COLUMNS, FORMAT_VERSION, SweepFile, TableError, merge, read_csv, write_csv, write_json,
+};
 
 /// The paper's breakage sizes.
 pub const PAPER_BREAKAGES: [f64; 8] = [0.0, 0.1, 0.2, 0.5, 0.7, 0.8, 0.9, 1.0];

@@ -18,7 +18,8 @@ use super::{Failure, GridPoint, SweepRow};
 /// Version of the CSV layout; merge refuses files of another version.
 pub const FORMAT_VERSION: u32 = 1;
 
-const COLUMNS: [&str; 11] = [
+/// The CSV columns, in the order of [`SweepRow::values`].
+pub const COLUMNS: [&str; 11] = [
     "index",
     "breakage",
     "speed_rpm",
@@ -71,6 +72,42 @@ pub enum TableError {
     NoFiles,
 }
 
+impl SweepRow {
+    /// The row's values in the CSV's column order.
+    pub fn values(&self) -> [f64; 11] {
+        [
+            self.index as f64,
+            self.breakage,
+            self.speed_rpm,
+            self.carrier_rpm_mean,
+            self.rms,
+            self.peak,
+            self.crest_factor,
+            self.kurtosis,
+            self.env_fp,
+            self.env_fp_minus_fc,
+            self.env_fp_plus_fc,
+        ]
+    }
+
+    /// The inverse of [`Self::values`].
+    pub fn from_values(v: [f64; 11]) -> Self {
+        Self {
+            index: v[0] as usize,
+            breakage: v[1],
+            speed_rpm: v[2],
+            carrier_rpm_mean: v[3],
+            rms: v[4],
+            peak: v[5],
+            crest_factor: v[6],
+            kurtosis: v[7],
+            env_fp: v[8],
+            env_fp_minus_fc: v[9],
+            env_fp_plus_fc: v[10],
+        }
+    }
+}
+
 fn io_err(path: &Path, e: impl std::fmt::Display) -> TableError {
     TableError::Io {
         path: path.display().to_string(),
@@ -88,20 +125,15 @@ pub fn write_csv(path: &Path, file: &SweepFile) -> Result<(), TableError> {
     out.push_str(&COLUMNS.join(","));
     out.push('\n');
     for r in &file.rows {
-        out.push_str(&format!(
-            "{},{},{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e}\n",
-            r.index,
-            r.breakage,
-            r.speed_rpm,
-            r.carrier_rpm_mean,
-            r.rms,
-            r.peak,
-            r.crest_factor,
-            r.kurtosis,
-            r.env_fp,
-            r.env_fp_minus_fc,
-            r.env_fp_plus_fc
-        ));
+        let v = r.values();
+        // Grid coordinates as typed (shortest exact form), measured values in full precision.
+        let cells: Vec<String> = v[..4]
+            .iter()
+            .map(f64::to_string)
+            .chain(v[4..].iter().map(|x| format!("{x:e}")))
+            .collect();
+        out.push_str(&cells.join(","));
+        out.push('\n');
     }
     for f in &file.failures {
         let error = f.error.replace('\n', " ");
@@ -183,19 +215,7 @@ pub fn read_csv(path: &Path) -> Result<SweepFile, TableError> {
                 )
             })?;
         }
-        rows.push(SweepRow {
-            index: v[0] as usize,
-            breakage: v[1],
-            speed_rpm: v[2],
-            carrier_rpm_mean: v[3],
-            rms: v[4],
-            peak: v[5],
-            crest_factor: v[6],
-            kurtosis: v[7],
-            env_fp: v[8],
-            env_fp_minus_fc: v[9],
-            env_fp_plus_fc: v[10],
-        });
+        rows.push(SweepRow::from_values(v));
     }
     Ok(SweepFile {
         version,

@@ -1,5 +1,8 @@
 //! Helpers shared by the end-to-end CLI tests.
 
+// Each test crate that includes this module uses only some of the helpers.
+#![allow(dead_code)]
+
 use std::process::{Command, Output};
 
 /// Runs the `gearscope` binary with `args`.
@@ -13,4 +16,15 @@ pub fn gearscope(args: &[&str]) -> Output {
 /// The command's stderr as text.
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A preset whose drive torque (1e300 N m/rpm) makes every run overflow at once.
+pub fn diverging_preset(dir: &std::path::Path) -> std::path::PathBuf {
+    let path = dir.join("wild.toml");
+    let text = gearscope::gearset::BUILTIN[0].1.replace(
+        "drive_torque_n_m_per_rpm = 0.1",
+        "drive_torque_n_m_per_rpm = 1e300",
+    );
+    std::fs::write(&path, text).unwrap();
+    path
 }
