@@ -9,6 +9,7 @@ pub mod dynamics;
 pub mod gearset;
 pub mod io;
 pub mod mesh;
+pub mod record;
 pub mod report;
 pub mod signal;
 pub mod sweep;

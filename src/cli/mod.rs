@@ -7,6 +7,7 @@ mod interrupt;
 mod modes;
 mod parse;
 mod presets;
+mod record;
 mod reproduce;
 mod simulate;
 mod stiffness;
@@ -39,6 +40,8 @@ enum Command {
     Stiffness(stiffness::Args),
     /// Run the dynamic simulation and write the ring sensor signal (CSV or WAV).
     Simulate(simulate::Args),
+    /// Run the simulation and log it to a Rerun recording (.rrd) or a running viewer.
+    Record(record::Args),
     /// RMS, spectrum and envelope spectrum of a simulated or measured signal (WAV/CSV).
     Analyze(analyze::Args),
     /// Run a breakage × speed grid in parallel (the paper's 56 runs by default), or merge shards.
@@ -56,6 +59,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Modes(a) => modes::run(a),
         Command::Stiffness(a) => stiffness::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Record(a) => record::run(a),
         Command::Analyze(a) => analyze::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Reproduce(a) => reproduce::run(a),

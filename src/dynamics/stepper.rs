@@ -26,6 +26,27 @@ pub struct Sample {
 }
 
 impl Sample {
+    /// A sample from given values (e.g. rigid kinematics); at most 24 meshes are kept.
+    pub fn new(
+        time_s: f64,
+        signal_m_per_s2: f64,
+        carrier_speed_rpm: f64,
+        sun_speed_rpm: f64,
+        mesh_stiffness_n_per_m: &[f64],
+    ) -> Self {
+        let meshes = mesh_stiffness_n_per_m.len().min(MAX_MESHES);
+        let mut mesh = [0.0; MAX_MESHES];
+        mesh[..meshes].copy_from_slice(&mesh_stiffness_n_per_m[..meshes]);
+        Self {
+            time_s,
+            signal_m_per_s2,
+            carrier_speed_rpm,
+            sun_speed_rpm,
+            mesh,
+            meshes,
+        }
+    }
+
     /// Mesh stiffness used in the step that produced this sample, N/m: sun–planet
     /// 1..N, then ring–planet 1..N.
     pub fn mesh_stiffness_n_per_m(&self) -> &[f64] {

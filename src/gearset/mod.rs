@@ -4,6 +4,7 @@
 //! readings that the paper leaves open (see `../shared/model-notes.md`): each one is a
 //! field here and a commented line in the preset, never a constant in the code.
 
+pub mod geometry;
 mod kinematics;
 mod preset;
 

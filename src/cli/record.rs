@@ -1,0 +1,219 @@
+//! `gearscope record`: a run logged to a Rerun `.rrd` file (or a running viewer).
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use gearscope::dynamics::{RunConfig, Sample, Simulation};
+use gearscope::gearset::GearSet;
+use gearscope::mesh::{MeshKind, MeshModel};
+use gearscope::record::{Pose, RecordOptions, Recorder};
+
+use super::args::{PresetArgs, RunArgs, check_output_dir, positive, progress, usage};
+use super::interrupt::{self, Interrupted};
+use super::parse::band_choice;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    preset: PresetArgs,
+    #[command(flatten)]
+    run: RunArgs,
+    /// Output file (.rrd). Give this or --connect.
+    #[arg(long, required_unless_present = "connect", conflicts_with = "connect")]
+    out: Option<PathBuf>,
+    /// Stream into a running viewer instead, e.g. rerun+http://127.0.0.1:9876/proxy.
+    #[arg(long)]
+    connect: Option<String>,
+    /// Only the mesh stiffness at constant speed (rigid kinematics) and the animation;
+    /// no dynamics, no sensor signal.
+    #[arg(long)]
+    stiffness_only: bool,
+    /// Animation frames per second of simulated time.
+    #[arg(long, default_value_t = 500.0, value_parser = positive, allow_negative_numbers = true)]
+    animation_rate: f64,
+    /// Start of the analysed window for the final spectra, s.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    analyze_from: f64,
+    /// Demodulation band `LO:HI` in Hz, or `auto`.
+    #[arg(long, default_value = "1700:2500")]
+    band: String,
+}
+
+fn parameters(gs: &GearSet, a: &Args, config: &RunConfig) -> String {
+    let mut md = format!(
+        "# gearscope run\n\n**{}** — {}\n\n| setting | value |\n|---|---|\n| set speed | {} rpm |\n| breakage p | {} (planet {}, tooth {}) |\n| duration | {} s |\n| dt | {} s |\n| sample rate | {} Hz |\n| mode | {} |\n| mass matrix | {:?} |\n| Rayleigh α, β | {} 1/s, {} s |\n| flank sign σ | {} |\n| gearscope | {} |\n",
+        gs.name,
+        gs.description,
+        config.set_speed_rpm,
+        a.run.breakage.breakage,
+        a.run.breakage.planet,
+        a.run.breakage.tooth,
+        a.run.duration,
+        config.dt_s,
+        config.sample_rate_hz,
+        if a.stiffness_only {
+            "stiffness only (rigid kinematics)"
+        } else {
+            "dynamic simulation"
+        },
+        gs.mass_matrix,
+        gs.damping.alpha_per_s,
+        gs.damping.beta_s,
+        gs.flank_sign,
+        env!("CARGO_PKG_VERSION"),
+    );
+    md.push_str("\n## Errata of the preset (printed value → used)\n\n| field | printed | used | reason |\n|---|---|---|---|\n");
+    for e in &gs.errata {
+        md.push_str(&format!(
+            "| {} | {} | {} | {} |\n",
+            e.field, e.printed, e.used, e.reason
+        ));
+    }
+    md
+}
+
+/// The pose and sample of a rigid train at constant speed at time `t`.
+fn rigid(gs: &GearSet, mesh: &MeshModel, rpm: f64, t: f64) -> (Sample, Pose) {
+    let omega = rpm * std::f64::consts::TAU / 60.0;
+    let th_c = omega * t;
+    let spin = gs.rigid_planet_spin_rad(rpm, t);
+    let n = gs.planet_count();
+    let mut k = Vec::with_capacity(2 * n);
+    let mut pairs = Vec::with_capacity(2 * n);
+    for kind in [MeshKind::Sun, MeshKind::Ring] {
+        for p in 0..n {
+            let m = mesh.mesh(kind, p, spin);
+            k.push(m.stiffness_n_per_m);
+            pairs.push(m.pairs_in_contact);
+        }
+    }
+    let rc = gs.carrier_radius_m;
+    let planets = gs
+        .planet_angles_rad
+        .iter()
+        .map(|&psi| {
+            [
+                rc * (psi + th_c).cos(),
+                rc * (psi + th_c).sin(),
+                th_c + spin,
+            ]
+        })
+        .collect();
+    let sun_rpm = rpm * gs.model_ratio();
+    let sample = Sample::new(t, 0.0, rpm, sun_rpm, &k);
+    let pose = Pose {
+        time_s: t,
+        carrier: [0.0, 0.0, th_c],
+        ring: [0.0; 3],
+        sun: [0.0, 0.0, th_c * gs.model_ratio()],
+        planets,
+        planet_rpm: vec![rpm * (1.0 + gs.model_planet_ratio()); n],
+        pairs,
+    };
+    (sample, pose)
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let gs = a.preset.load()?;
+    let (config, samples) = a.run.config(&gs)?;
+    let band = band_choice(&a.band)?;
+    if !(a.analyze_from >= 0.0 && a.analyze_from < a.run.duration) {
+        return Err(usage(format!(
+            "invalid value {} for --analyze-from: allowed [0, {}) s (before the end of the run)",
+            a.analyze_from, a.run.duration
+        )));
+    }
+    let builder = rerun::RecordingStreamBuilder::new("gearscope")
+        .with_blueprint(gearscope::record::blueprint(gs.planet_count()));
+    let rec = match (&a.out, &a.connect) {
+        (Some(out), _) => {
+            if out.extension().and_then(|e| e.to_str()) != Some("rrd") {
+                return Err(usage(format!(
+                    "invalid value `{}` for --out: allowed a file ending in .rrd",
+                    out.display()
+                )));
+            }
+            check_output_dir(out)?;
+            builder
+                .save(out)
+                .with_context(|| format!("cannot write `{}`", out.display()))?
+        }
+        (None, Some(addr)) => builder
+            .connect_grpc_opts(addr.clone())
+            .map_err(|e| usage(format!("invalid value `{addr}` for --connect: {e}")))?,
+        (None, None) => return Err(usage("give --out FILE.rrd or --connect ADDR")),
+    };
+    let opts = RecordOptions {
+        animation_hz: a.animation_rate,
+        analyze_from_s: a.analyze_from,
+        band,
+    };
+    let mut recorder = Recorder::new(
+        rec,
+        &gs,
+        &parameters(&gs, &a, &config),
+        config.sample_rate_hz,
+        opts,
+        !a.stiffness_only,
+    )?;
+    if let Some(b) = config.breakage.filter(|b| b.size > 0.0) {
+        recorder.log_broken_tooth(b.planet, b.tooth, b.size)?;
+    }
+    interrupt::install();
+    let bar = progress(samples, "record")?;
+    let mut sim = (!a.stiffness_only).then(|| Simulation::new(&gs, &config));
+    let mesh = MeshModel::new(&gs, config.breakage);
+    for i in 0..samples {
+        let due = recorder.frame_due();
+        let step = match &mut sim {
+            Some(sim) => sim
+                .next_sample()
+                .map(|s| (s, due.then(|| Pose::of(sim, &gs)))),
+            None => {
+                let (s, p) = rigid(
+                    &gs,
+                    &mesh,
+                    config.set_speed_rpm,
+                    (i + 1) as f64 / config.sample_rate_hz,
+                );
+                Ok((s, due.then_some(p)))
+            }
+        };
+        match step {
+            Ok((s, pose)) => recorder.push(&s, pose.as_ref())?,
+            Err(e) => {
+                bar.abandon();
+                recorder.finish(&format!("incomplete: {e}"))?;
+                anyhow::bail!(
+                    "{e}; the {i} samples before it were recorded (run/status says incomplete)"
+                );
+            }
+        }
+        if i % 4096 == 0 {
+            bar.set_position(i);
+            if interrupt::requested() {
+                bar.abandon();
+                let why = format!(
+                    "interrupted at t = {:.6} s",
+                    (i + 1) as f64 / config.sample_rate_hz
+                );
+                recorder.finish(&format!("incomplete: {why}"))?;
+                return Err(Interrupted(format!(
+                    "{why}; the recording so far is complete and valid"
+                ))
+                .into());
+            }
+        }
+    }
+    bar.finish_and_clear();
+    recorder.finish(&format!("complete: {samples} samples"))?;
+    if let Some(out) = &a.out {
+        let size = std::fs::metadata(out).map(|m| m.len()).unwrap_or(0);
+        eprintln!(
+            "recorded {samples} samples to {} ({:.1} MB)",
+            out.display(),
+            size as f64 / 1e6
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,597 @@
+//! Rerun recording of a run: the sensor signal, mesh stiffness, speeds, the animated
+//! gearbox, the final spectrum and envelope spectrum, and the run's parameters.
+//!
+//! Entity paths (timeline `sim_time`, a duration in seconds):
+//! - `signal/ring_accel`: Eq. 18's sensor, m/s², at the sample rate;
+//! - `mesh/sun_planet_N/stiffness`, `mesh/ring_planet_N/stiffness` (N/m) and
+//!   `…/pairs_in_contact` (tooth pairs geometrically in mesh);
+//! - `speed/carrier_rpm`, `speed/sun_rpm`, `speed/planet_N_rpm` (absolute);
+//! - `gearbox/{ring,sun,carrier,planet_N}`: involute outlines (mm, static) under
+//!   transforms updated at the animation rate; `gearbox/planet_1/broken_tooth` in red;
+//!   `gearbox/contacts`: the pitch points of every mesh, labelled with its pairs in contact;
+//! - `analysis/spectrum`, `analysis/envelope_spectrum`: bar charts with a frequency
+//!   abscissa (Hz) of the analysed window; `analysis/envelope_cursors`: the fault cursors
+//!   as bars; `analysis/peaks`: the labelled peaks (Markdown);
+//! - `run/parameters`: the preset, its errata and the run settings (Markdown);
+//!   `run/status`: complete, or why the run stopped.
+//!
+//! Long series go out with `send_columns` in blocks of 0.1 s; the file's footer is
+//! written when the stream is dropped or flushed, on every path.
+
+use std::f64::consts::TAU;
+
+use rerun::{RecordingStream, TimeColumn};
+
+use crate::dynamics::{Sample, Simulation, model};
+use crate::gearset::geometry::GearShape;
+use crate::gearset::{GearSet, Kinematics};
+use crate::mesh::MeshKind;
+use crate::signal::{AnalysisOptions, Analyzer, BandChoice};
+
+/// Timeline of every time series.
+pub const TIMELINE: &str = "sim_time";
+
+/// The viewer layout the recording opens to: the animated gearbox and the sensor signal;
+/// mesh stiffness and speeds; the final spectra (tabs) and the text documents (tabs).
+pub fn blueprint(planets: usize) -> rerun::blueprint::Blueprint {
+    use rerun::blueprint::{
+        BarChartView, Blueprint, Horizontal, Spatial2DView, Tabs, TextDocumentView, TimeSeriesView,
+        Vertical,
+    };
+    // Entity filters allow `**` only at the end: list the meshes one by one.
+    let meshes = |leaf: &str| -> Vec<String> {
+        (1..=planets)
+            .flat_map(|p| {
+                [
+                    format!("+ /mesh/sun_planet_{p}/{leaf}"),
+                    format!("+ /mesh/ring_planet_{p}/{leaf}"),
+                ]
+            })
+            .collect()
+    };
+    Blueprint::new(Horizontal::new([
+        Vertical::new([
+            Spatial2DView::new("gearbox").with_origin("gearbox").into(),
+            TimeSeriesView::new("ring acceleration (m/s²)")
+                .with_origin("signal")
+                .into(),
+        ])
+        .into(),
+        Vertical::new([
+            TimeSeriesView::new("mesh stiffness (N/m)")
+                .with_origin("mesh")
+                .with_contents(meshes("stiffness"))
+                .into(),
+            TimeSeriesView::new("tooth pairs in contact")
+                .with_origin("mesh")
+                .with_contents(meshes("pairs_in_contact"))
+                .into(),
+            TimeSeriesView::new("speeds (rpm)")
+                .with_origin("speed")
+                .into(),
+        ])
+        .into(),
+        Vertical::new([
+            Tabs::new([
+                BarChartView::new("envelope spectrum (Hz)")
+                    .with_origin("analysis/envelope_spectrum")
+                    .into(),
+                BarChartView::new("envelope at the fault cursors (Hz)")
+                    .with_origin("analysis/envelope_cursors")
+                    .into(),
+                BarChartView::new("spectrum (Hz)")
+                    .with_origin("analysis/spectrum")
+                    .into(),
+            ])
+            .into(),
+            Tabs::new([
+                TextDocumentView::new("peaks")
+                    .with_origin("analysis/peaks")
+                    .into(),
+                TextDocumentView::new("parameters")
+                    .with_origin("run/parameters")
+                    .into(),
+                TextDocumentView::new("status")
+                    .with_origin("run/status")
+                    .into(),
+            ])
+            .into(),
+        ])
+        .into(),
+    ]))
+}
+
+/// Errors of the recorder.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    #[error("rerun: {0}")]
+    Rerun(String),
+}
+
+fn rr<E: std::fmt::Display>(e: E) -> RecordError {
+    RecordError::Rerun(e.to_string())
+}
+
+/// Options of a recording.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecordOptions {
+    /// Animation frames per second of simulated time.
+    pub animation_hz: f64,
+    /// Start of the analysed window, s.
+    pub analyze_from_s: f64,
+    pub band: BandChoice,
+}
+
+/// The bodies' poses for one animation frame, fixed axes (m, rad).
+#[derive(Debug, Clone)]
+pub struct Pose {
+    pub time_s: f64,
+    pub carrier: [f64; 3],
+    pub ring: [f64; 3],
+    pub sun: [f64; 3],
+    /// Planet centre and absolute spin angle.
+    pub planets: Vec<[f64; 3]>,
+    /// Absolute planet spin speeds, rpm.
+    pub planet_rpm: Vec<f64>,
+    /// Pairs in contact per mesh (sun meshes first).
+    pub pairs: Vec<u8>,
+}
+
+impl Pose {
+    /// The pose of a simulation's current state.
+    pub fn of(sim: &Simulation, gs: &GearSet) -> Self {
+        let q = sim.state().displacement;
+        let v = sim.state().velocity;
+        let th_c = q[model::CARRIER + 2];
+        let rpm = 60.0 / TAU;
+        let planets = gs
+            .planet_angles_rad
+            .iter()
+            .enumerate()
+            .map(|(p, &psi)| {
+                let b = model::planet(p);
+                let a = psi + th_c;
+                let (s, c) = a.sin_cos();
+                let (zeta, eta) = (q[b], q[b + 1]);
+                let r = gs.carrier_radius_m;
+                [
+                    r * c + zeta * c - eta * s,
+                    r * s + zeta * s + eta * c,
+                    th_c + q[b + 2],
+                ]
+            })
+            .collect();
+        Self {
+            time_s: sim.time_s(),
+            carrier: [q[0], q[1], th_c],
+            ring: [q[3], q[4], q[5]],
+            sun: [q[6], q[7], q[8]],
+            planets,
+            planet_rpm: (0..gs.planet_count())
+                .map(|p| (v[model::CARRIER + 2] + v[model::planet(p) + 2]) * rpm)
+                .collect(),
+            pairs: sim
+                .mesh_states()
+                .iter()
+                .map(|m| m.pairs_in_contact)
+                .collect(),
+        }
+    }
+}
+
+/// Columns of the time series, sent every 0.1 s of simulated time: per sample, and per
+/// animation frame.
+#[derive(Default)]
+struct Columns {
+    times: Vec<f64>,
+    signal: Vec<f64>,
+    carrier_rpm: Vec<f64>,
+    sun_rpm: Vec<f64>,
+    stiffness: Vec<Vec<f64>>,
+    frame_times: Vec<f64>,
+    pairs: Vec<Vec<f64>>,
+    planet_rpm: Vec<Vec<f64>>,
+}
+
+impl Columns {
+    fn new(planets: usize) -> Self {
+        Self {
+            stiffness: vec![Vec::new(); 2 * planets],
+            pairs: vec![Vec::new(); 2 * planets],
+            planet_rpm: vec![Vec::new(); planets],
+            ..Self::default()
+        }
+    }
+}
+
+/// Streams one run into a Rerun recording.
+pub struct Recorder {
+    rec: RecordingStream,
+    gs: GearSet,
+    opts: RecordOptions,
+    fs_hz: f64,
+    cols: Columns,
+    analysed: Vec<f64>,
+    analysed_rpm: f64,
+    block: usize,
+    frame_every: u64,
+    samples: u64,
+    with_signal: bool,
+}
+
+/// `[x, y]` in the viewer's 2-D space (mm, y down), from model axes (m, y up).
+fn view(x: f64, y: f64) -> [f32; 2] {
+    [(x * 1e3) as f32, (-y * 1e3) as f32]
+}
+
+fn mm_outline(points: &[[f64; 2]]) -> Vec<[f32; 2]> {
+    points.iter().map(|p| view(p[0], p[1])).collect()
+}
+
+fn mesh_name(kind: MeshKind, planet: usize) -> String {
+    match kind {
+        MeshKind::Sun => format!("mesh/sun_planet_{}", planet + 1),
+        MeshKind::Ring => format!("mesh/ring_planet_{}", planet + 1),
+    }
+}
+
+impl Recorder {
+    /// Starts a recording of `gs` on `rec`: logs the parameters and the static outlines.
+    /// `with_signal` is false for a stiffness-only (rigid-kinematics) recording.
+    pub fn new(
+        rec: RecordingStream,
+        gs: &GearSet,
+        parameters_markdown: &str,
+        fs_hz: f64,
+        opts: RecordOptions,
+        with_signal: bool,
+    ) -> Result<Self, RecordError> {
+        rec.log_static(
+            "run/parameters",
+            &rerun::TextDocument::from_markdown(parameters_markdown),
+        )
+        .map_err(rr)?;
+        let n = gs.planet_count();
+        let shape = |teeth, base, internal| GearShape {
+            teeth,
+            base_radius_m: base,
+            pressure_angle_rad: gs.pressure_angle_rad,
+            internal,
+        };
+        let sun = shape(gs.teeth.sun, gs.sun_base_radius_m, false);
+        let ring = shape(gs.teeth.ring, gs.ring_base_radius_m, true);
+        let planet = shape(gs.teeth.planet, gs.planet_base_radius_m, false);
+        let grey = rerun::Color::from_rgb(90, 90, 90);
+        let strip =
+            |path: String, pts: Vec<[f32; 2]>, color: rerun::Color| -> Result<(), RecordError> {
+                rec.log_static(
+                    path,
+                    &rerun::LineStrips2D::new([pts])
+                        .with_colors([color])
+                        .with_radii([0.15]),
+                )
+                .map_err(rr)
+            };
+        strip(
+            "gearbox/sun".into(),
+            mm_outline(&sun.outline(0.0, None)),
+            rerun::Color::from_rgb(70, 110, 200),
+        )?;
+        strip(
+            "gearbox/ring".into(),
+            mm_outline(&ring.outline(0.0, None)),
+            grey,
+        )?;
+        let outer = gs.ring_base_radius_m / gs.pressure_angle_rad.cos() * 1.12;
+        strip(
+            "gearbox/ring/housing".into(),
+            mm_outline(&circle(outer, 180)),
+            grey,
+        )?;
+        let rc = gs.carrier_radius_m;
+        let mut arms = Vec::new();
+        for &psi in &gs.planet_angles_rad {
+            arms.push(vec![view(0.0, 0.0), view(rc * psi.cos(), rc * psi.sin())]);
+        }
+        rec.log_static(
+            "gearbox/carrier",
+            &rerun::LineStrips2D::new(arms)
+                .with_colors([rerun::Color::from_rgb(200, 150, 40)])
+                .with_radii([0.6]),
+        )
+        .map_err(rr)?;
+        for (p, &psi) in gs.planet_angles_rad.iter().enumerate() {
+            // Tooth 1 of every planet faces the sun at t = 0 (it is in the sun mesh).
+            let first = psi + std::f64::consts::PI;
+            strip(
+                format!("gearbox/planet_{}", p + 1),
+                mm_outline(&planet.outline(first, None)),
+                rerun::Color::from_rgb(60, 160, 90),
+            )?;
+        }
+        let me = Self {
+            rec,
+            gs: gs.clone(),
+            opts,
+            fs_hz,
+            cols: Columns::new(n),
+            analysed: Vec::new(),
+            analysed_rpm: 0.0,
+            block: (fs_hz / 10.0).round().max(1.0) as usize,
+            frame_every: (fs_hz / opts.animation_hz).round().max(1.0) as u64,
+            samples: 0,
+            with_signal,
+        };
+        Ok(me)
+    }
+
+    /// Draws the broken tooth (truncated by `p`, red) on planet `planet` (0-based), tooth `tooth`.
+    pub fn log_broken_tooth(&self, planet: usize, tooth: u32, p: f64) -> Result<(), RecordError> {
+        let gs = &self.gs;
+        let shape = GearShape {
+            teeth: gs.teeth.planet,
+            base_radius_m: gs.planet_base_radius_m,
+            pressure_angle_rad: gs.pressure_angle_rad,
+            internal: false,
+        };
+        let first = gs.planet_angles_rad[planet] + std::f64::consts::PI;
+        let centre = first + f64::from(tooth - 1) * TAU / f64::from(gs.teeth.planet);
+        let pts = mm_outline(&shape.tooth(centre, p));
+        self.rec
+            .log_static(
+                format!("gearbox/planet_{}/broken_tooth", planet + 1),
+                &rerun::LineStrips2D::new([pts])
+                    .with_colors([rerun::Color::from_rgb(220, 30, 30)])
+                    .with_radii([0.35])
+                    .with_labels([format!("tooth {tooth}, p = {p}")]),
+            )
+            .map_err(rr)
+    }
+
+    /// Adds one sample: `stiffness` (2N, N/m), and the pose when an animation frame is due.
+    pub fn push(&mut self, sample: &Sample, pose: Option<&Pose>) -> Result<(), RecordError> {
+        self.samples += 1;
+        self.cols.times.push(sample.time_s);
+        self.cols.signal.push(sample.signal_m_per_s2);
+        self.cols.carrier_rpm.push(sample.carrier_speed_rpm);
+        self.cols.sun_rpm.push(sample.sun_speed_rpm);
+        for (c, &k) in self
+            .cols
+            .stiffness
+            .iter_mut()
+            .zip(sample.mesh_stiffness_n_per_m())
+        {
+            c.push(k);
+        }
+        if self.with_signal && sample.time_s > self.opts.analyze_from_s {
+            self.analysed.push(sample.signal_m_per_s2);
+            self.analysed_rpm += sample.carrier_speed_rpm;
+        }
+        if let Some(p) = pose {
+            self.frame(p)?;
+        }
+        if self.cols.times.len() >= self.block {
+            self.send_columns()?;
+        }
+        Ok(())
+    }
+
+    /// Whether the next pushed sample should carry a pose.
+    pub fn frame_due(&self) -> bool {
+        (self.samples + 1).is_multiple_of(self.frame_every)
+    }
+
+    fn frame(&mut self, p: &Pose) -> Result<(), RecordError> {
+        let rec = &self.rec;
+        rec.set_duration_secs(TIMELINE, p.time_s);
+        let tf = |pose: [f64; 3]| {
+            let [x, y] = view(pose[0], pose[1]);
+            rerun::Transform3D::from_translation_rotation(
+                [x, y, 0.0],
+                rerun::RotationAxisAngle::new(
+                    [0.0, 0.0, 1.0],
+                    rerun::Angle::from_radians(-pose[2] as f32),
+                ),
+            )
+        };
+        rec.log("gearbox/carrier", &tf(p.carrier)).map_err(rr)?;
+        rec.log("gearbox/ring", &tf(p.ring)).map_err(rr)?;
+        rec.log("gearbox/sun", &tf(p.sun)).map_err(rr)?;
+        let n = p.planets.len();
+        let mut contact_pts = Vec::with_capacity(2 * n);
+        let mut labels = Vec::with_capacity(2 * n);
+        let mut colors = Vec::with_capacity(2 * n);
+        for (i, pl) in p.planets.iter().enumerate() {
+            // The planet's own spin, relative to its orbit position, is what its outline
+            // was drawn for (tooth 1 facing the sun at t = 0).
+            let psi = self.gs.planet_angles_rad[i] + p.carrier[2];
+            rec.log(
+                format!("gearbox/planet_{}", i + 1),
+                &tf([pl[0], pl[1], pl[2]]),
+            )
+            .map_err(rr)?;
+            let rp = self.gs.planet_base_radius_m / self.gs.pressure_angle_rad.cos();
+            for (side, mesh) in [(-1.0, i), (1.0, n + i)] {
+                let (c, s) = (psi.cos(), psi.sin());
+                contact_pts.push(view(pl[0] + side * rp * c, pl[1] + side * rp * s));
+                let pairs = p.pairs.get(mesh).copied().unwrap_or(0);
+                labels.push(format!("{pairs}"));
+                colors.push(if pairs >= 2 {
+                    rerun::Color::from_rgb(240, 140, 0)
+                } else {
+                    rerun::Color::from_rgb(240, 220, 0)
+                });
+            }
+        }
+        rec.log(
+            "gearbox/contacts",
+            &rerun::Points2D::new(contact_pts)
+                .with_radii([1.2])
+                .with_colors(colors)
+                .with_labels(labels),
+        )
+        .map_err(rr)?;
+        self.cols.frame_times.push(p.time_s);
+        for (c, &k) in self.cols.pairs.iter_mut().zip(&p.pairs) {
+            c.push(f64::from(k));
+        }
+        for (c, &r) in self.cols.planet_rpm.iter_mut().zip(&p.planet_rpm) {
+            c.push(r);
+        }
+        Ok(())
+    }
+
+    fn scalars(&self, path: String, times: &[f64], values: &[f64]) -> Result<(), RecordError> {
+        if values.is_empty() {
+            return Ok(());
+        }
+        let time = TimeColumn::new_duration_secs(TIMELINE, times.iter().copied());
+        let cols = rerun::Scalars::update_fields()
+            .with_scalars(values.iter().copied())
+            .columns_of_unit_batches()
+            .map_err(rr)?;
+        self.rec.send_columns(path, [time], cols).map_err(rr)
+    }
+
+    fn send_columns(&mut self) -> Result<(), RecordError> {
+        let n = self.gs.planet_count();
+        let c = std::mem::replace(&mut self.cols, Columns::new(n));
+        if self.with_signal {
+            self.scalars("signal/ring_accel".into(), &c.times, &c.signal)?;
+            self.scalars("speed/carrier_rpm".into(), &c.times, &c.carrier_rpm)?;
+            self.scalars("speed/sun_rpm".into(), &c.times, &c.sun_rpm)?;
+        }
+        for j in 0..2 * n {
+            let kind = if j < n { MeshKind::Sun } else { MeshKind::Ring };
+            let name = mesh_name(kind, j % n);
+            self.scalars(format!("{name}/stiffness"), &c.times, &c.stiffness[j])?;
+            self.scalars(
+                format!("{name}/pairs_in_contact"),
+                &c.frame_times,
+                &c.pairs[j],
+            )?;
+        }
+        for (p, rpm) in c.planet_rpm.iter().enumerate() {
+            self.scalars(format!("speed/planet_{}_rpm", p + 1), &c.frame_times, rpm)?;
+        }
+        Ok(())
+    }
+
+    /// Sends what is buffered, the analysis (runs with a signal) and the status, then flushes.
+    pub fn finish(mut self, status: &str) -> Result<(), RecordError> {
+        self.send_columns()?;
+        if self.with_signal && self.analysed.len() >= 1024 {
+            self.log_analysis()?;
+        }
+        self.rec
+            .log_static(
+                "run/status",
+                &rerun::TextDocument::from_markdown(format!("**{status}**")),
+            )
+            .map_err(rr)?;
+        self.rec.flush_blocking().map_err(rr)
+    }
+
+    fn log_analysis(&self) -> Result<(), RecordError> {
+        let rpm = self.analysed_rpm / self.analysed.len() as f64;
+        let mut k = Kinematics::new(&self.gs, rpm);
+        k.mesh_hz = k.model_mesh_hz;
+        k.planet_hz = k.model_mesh_hz / f64::from(self.gs.teeth.planet);
+        let opts = AnalysisOptions {
+            band: self.opts.band,
+            kinematics: Some(k),
+            peaks: 12,
+            ..AnalysisOptions::default()
+        };
+        let a = Analyzer::default()
+            .analyze(&self.analysed, self.fs_hz, &opts)
+            .map_err(rr)?;
+        let bars = |s: &crate::signal::Spectrum, max_hz: f64| -> (Vec<f64>, Vec<f64>) {
+            s.amplitude
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| (s.frequency_hz(i), v))
+                .take_while(|p| p.0 <= max_hz)
+                .unzip()
+        };
+        let (f, v) = bars(&a.spectrum, self.fs_hz / 2.0);
+        self.rec
+            .log_static(
+                "analysis/spectrum",
+                &rerun::BarChart::new(v)
+                    .with_abscissa(f)
+                    .with_color(rerun::Color::from_rgb(31, 119, 180)),
+            )
+            .map_err(rr)?;
+        let (f, v) = bars(&a.envelope, opts.envelope_max_hz);
+        self.rec
+            .log_static(
+                "analysis/envelope_spectrum",
+                &rerun::BarChart::new(v)
+                    .with_abscissa(f)
+                    .with_color(rerun::Color::from_rgb(214, 39, 40)),
+            )
+            .map_err(rr)?;
+        let wanted = [
+            "f_c", "2f_c", "f_s", "f_p", "2f_p", "3f_p", "f_p-f_c", "f_p+f_c",
+        ];
+        let (cf, cv): (Vec<f64>, Vec<f64>) = a
+            .cursors
+            .iter()
+            .filter(|c| wanted.contains(&c.label.as_str()) && c.hz <= opts.envelope_max_hz)
+            .map(|c| (c.hz, crate::sweep::amplitude_at(&a.envelope, c.hz)))
+            .unzip();
+        self.rec
+            .log_static(
+                "analysis/envelope_cursors",
+                &rerun::BarChart::new(cv)
+                    .with_abscissa(cf)
+                    .with_color(rerun::Color::from_rgb(120, 120, 120)),
+            )
+            .map_err(rr)?;
+        let mut md = format!(
+            "## Analysis of {:.3} s (from {} s), mean carrier speed {rpm:.2} rpm\n\nRMS {:.4} m/s², peak {:.3}, crest factor {:.3}, kurtosis {:.3}; envelope band {:.0}–{:.0} Hz.\n\nCursors: f_c = {:.3} Hz, f_s = {:.3} Hz, f_p = {:.3} Hz, f_m = {:.2} Hz.\n\n### Spectrum peaks\n\n| Hz | amplitude | label |\n|---|---|---|\n",
+            self.analysed.len() as f64 / self.fs_hz,
+            self.opts.analyze_from_s,
+            a.stats.rms,
+            a.stats.peak,
+            a.stats.crest_factor,
+            a.stats.kurtosis,
+            a.band_hz[0],
+            a.band_hz[1],
+            k.carrier_hz,
+            k.sun_hz,
+            k.planet_hz,
+            k.mesh_hz
+        );
+        for p in &a.spectrum_peaks {
+            md.push_str(&format!(
+                "| {:.2} | {:.4e} | {} |\n",
+                p.hz,
+                p.amplitude,
+                p.label.as_deref().unwrap_or("")
+            ));
+        }
+        md.push_str("\n### Envelope peaks\n\n| Hz | amplitude | label |\n|---|---|---|\n");
+        for p in &a.envelope_peaks {
+            md.push_str(&format!(
+                "| {:.2} | {:.4e} | {} |\n",
+                p.hz,
+                p.amplitude,
+                p.label.as_deref().unwrap_or("")
+            ));
+        }
+        self.rec
+            .log_static("analysis/peaks", &rerun::TextDocument::from_markdown(md))
+            .map_err(rr)
+    }
+}
+
+fn circle(r: f64, n: usize) -> Vec<[f64; 2]> {
+    (0..=n)
+        .map(|i| {
+            let a = TAU * i as f64 / n as f64;
+            [r * a.cos(), r * a.sin()]
+        })
+        .collect()
+}
