@@ -263,8 +263,8 @@ fn interrupted_run_keeps_its_output() {
     let dir = tempfile::tempdir().unwrap();
     for ext in ["csv", "wav"] {
         let out = dir.path().join(format!("long.{ext}"));
-        let child = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
-            .args([
+        let o = common::interrupt_after(
+            &[
                 "simulate",
                 "--speed",
                 "237",
@@ -272,17 +272,9 @@ fn interrupted_run_keeps_its_output() {
                 "120",
                 "--out",
                 out.to_str().unwrap(),
-            ])
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .unwrap();
-        std::thread::sleep(std::time::Duration::from_millis(1500));
-        let killed = std::process::Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(killed.success());
-        let o = child.wait_with_output().unwrap();
+            ],
+            1500,
+        );
         assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
         assert!(stderr(&o).contains("interrupted at t = "), "{}", stderr(&o));
         if ext == "csv" {

@@ -175,8 +175,8 @@ fn recording_reads_back_and_matches_simulate() {
 fn interrupted_recording_is_valid() {
     let dir = tempfile::tempdir().unwrap();
     let rrd = dir.path().join("long.rrd");
-    let child = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args([
+    let o = common::interrupt_after(
+        &[
             "record",
             "--speed",
             "237",
@@ -184,19 +184,9 @@ fn interrupted_recording_is_valid() {
             "120",
             "--out",
             rrd.to_str().unwrap(),
-        ])
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(2000));
-    assert!(
-        std::process::Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
-            .status()
-            .unwrap()
-            .success()
+        ],
+        2000,
     );
-    let o = child.wait_with_output().unwrap();
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
     let e = engine(&rrd);
     assert!(

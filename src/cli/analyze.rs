@@ -160,12 +160,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let kinematics = match carrier_rpm {
         Some(rpm) if rpm > 0.0 => {
             let gs = args.preset.load()?;
-            let mut k = Kinematics::new(&gs, rpm);
-            if mesh_rate == MeshRate::Model {
-                k.mesh_hz = k.model_mesh_hz;
-                k.planet_hz = k.model_mesh_hz / f64::from(gs.teeth.planet);
-            }
-            Some(k)
+            let k = Kinematics::new(&gs, rpm);
+            Some(match mesh_rate {
+                MeshRate::Model => k.at_model_mesh_rate(&gs),
+                MeshRate::Teeth => k,
+            })
         }
         _ => None,
     };

@@ -43,4 +43,14 @@ impl Kinematics {
             model_mesh_hz: f64::from(z.planet) * (-gs.model_planet_ratio()) * carrier_hz,
         }
     }
+
+    /// The same, with f_m and f_p at the dynamic model's own rates (f_m = `model_mesh_hz`,
+    /// f_p = f_m / z_p): the cursors that match a simulated signal.
+    pub fn at_model_mesh_rate(self, gs: &GearSet) -> Self {
+        Self {
+            mesh_hz: self.model_mesh_hz,
+            planet_hz: self.model_mesh_hz / f64::from(gs.teeth.planet),
+            ..self
+        }
+    }
 }

@@ -494,9 +494,7 @@ impl Recorder {
 
     fn log_analysis(&self) -> Result<(), RecordError> {
         let rpm = self.analysed_rpm / self.analysed.len() as f64;
-        let mut k = Kinematics::new(&self.gs, rpm);
-        k.mesh_hz = k.model_mesh_hz;
-        k.planet_hz = k.model_mesh_hz / f64::from(self.gs.teeth.planet);
+        let k = Kinematics::new(&self.gs, rpm).at_model_mesh_rate(&self.gs);
         let opts = AnalysisOptions {
             band: self.opts.band,
             kinematics: Some(k),
@@ -514,41 +512,33 @@ impl Recorder {
                 .take_while(|p| p.0 <= max_hz)
                 .unzip()
         };
-        let (f, v) = bars(&a.spectrum, self.fs_hz / 2.0);
-        self.rec
-            .log_static(
-                "analysis/spectrum",
-                &rerun::BarChart::new(v)
-                    .with_abscissa(f)
-                    .with_color(rerun::Color::from_rgb(31, 119, 180)),
-            )
-            .map_err(rr)?;
-        let (f, v) = bars(&a.envelope, opts.envelope_max_hz);
-        self.rec
-            .log_static(
-                "analysis/envelope_spectrum",
-                &rerun::BarChart::new(v)
-                    .with_abscissa(f)
-                    .with_color(rerun::Color::from_rgb(214, 39, 40)),
-            )
-            .map_err(rr)?;
+        // Bars at frequencies (Hz): amplitudes `v` over the abscissa `f`.
+        let chart = |path: &str, (f, v): (Vec<f64>, Vec<f64>), rgb: (u8, u8, u8)| {
+            let bars = rerun::BarChart::new(v)
+                .with_abscissa(f)
+                .with_color(rerun::Color::from_rgb(rgb.0, rgb.1, rgb.2));
+            self.rec.log_static(path, &bars).map_err(rr)
+        };
+        chart(
+            "analysis/spectrum",
+            bars(&a.spectrum, self.fs_hz / 2.0),
+            (31, 119, 180),
+        )?;
+        chart(
+            "analysis/envelope_spectrum",
+            bars(&a.envelope, opts.envelope_max_hz),
+            (214, 39, 40),
+        )?;
         let wanted = [
             "f_c", "2f_c", "f_s", "f_p", "2f_p", "3f_p", "f_p-f_c", "f_p+f_c",
         ];
-        let (cf, cv): (Vec<f64>, Vec<f64>) = a
+        let cursors = a
             .cursors
             .iter()
             .filter(|c| wanted.contains(&c.label.as_str()) && c.hz <= opts.envelope_max_hz)
             .map(|c| (c.hz, crate::sweep::amplitude_at(&a.envelope, c.hz)))
             .unzip();
-        self.rec
-            .log_static(
-                "analysis/envelope_cursors",
-                &rerun::BarChart::new(cv)
-                    .with_abscissa(cf)
-                    .with_color(rerun::Color::from_rgb(120, 120, 120)),
-            )
-            .map_err(rr)?;
+        chart("analysis/envelope_cursors", cursors, (120, 120, 120))?;
         let mut md = format!(
             "## Analysis of {:.3} s (from {} s), mean carrier speed {rpm:.2} rpm\n\nRMS {:.4} m/s², peak {:.3}, crest factor {:.3}, kurtosis {:.3}; envelope band {:.0}–{:.0} Hz.\n\nCursors: f_c = {:.3} Hz, f_s = {:.3} Hz, f_p = {:.3} Hz, f_m = {:.2} Hz.\n\n### Spectrum peaks\n\n| Hz | amplitude | label |\n|---|---|---|\n",
             self.analysed.len() as f64 / self.fs_hz,

@@ -123,9 +123,7 @@ fn detail_run(gs: &GearSet, study: &Study, breakage: f64) -> Result<DetailRun, S
         }
     }
     let carrier_rpm_mean = rpm / signal.len().max(1) as f64;
-    let mut k = Kinematics::new(gs, carrier_rpm_mean);
-    k.mesh_hz = k.model_mesh_hz;
-    k.planet_hz = k.model_mesh_hz / f64::from(gs.teeth.planet);
+    let k = Kinematics::new(gs, carrier_rpm_mean).at_model_mesh_rate(gs);
     let mut opts = AnalysisOptions {
         kinematics: Some(k),
         peaks: 12,

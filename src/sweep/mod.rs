@@ -292,8 +292,8 @@ pub fn run_point(
     let env = an
         .envelope_spectrum(&x, fs, band, 4, Window::Hann, 0)
         .map_err(|e| e.to_string())?;
-    let k = Kinematics::new(gs, carrier_rpm_mean);
-    let fp = k.model_mesh_hz / f64::from(gs.teeth.planet);
+    let k = Kinematics::new(gs, carrier_rpm_mean).at_model_mesh_rate(gs);
+    let fp = k.planet_hz;
     Ok(SweepRow {
         index: point.index,
         breakage: point.breakage,

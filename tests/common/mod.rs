@@ -28,3 +28,19 @@ pub fn diverging_preset(dir: &std::path::Path) -> std::path::PathBuf {
     std::fs::write(&path, text).unwrap();
     path
 }
+
+/// Starts `gearscope args`, sends it SIGINT after `ms` milliseconds, and waits for it.
+pub fn interrupt_after(args: &[&str], ms: u64) -> Output {
+    let child = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(args)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("runs");
+    std::thread::sleep(std::time::Duration::from_millis(ms));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(killed.success());
+    child.wait_with_output().expect("exits")
+}
