@@ -3,13 +3,18 @@
 //!
 //! Data flows one way: [`gearset`] → [`mesh`] and [`dynamics`] (the stepper streams
 //! [`dynamics::Sample`]s) → [`signal`] analysis → outputs. None of these modules
-//! depends on a GUI.
+//! depends on a GUI; the desktop explorer ([`app`], drawn by [`render`]) is behind the
+//! `gui` feature.
 
+#[cfg(feature = "gui")]
+pub mod app;
 pub mod dynamics;
 pub mod gearset;
 pub mod io;
 pub mod mesh;
 pub mod record;
+#[cfg(feature = "gui")]
+pub mod render;
 pub mod report;
 pub mod signal;
 pub mod sweep;

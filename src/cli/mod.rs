@@ -1,6 +1,8 @@
 //! Command-line interface: one module per command, each `run(args) -> anyhow::Result<()>`.
 
 mod analyze;
+#[cfg(feature = "gui")]
+mod app;
 mod args;
 mod frequencies;
 mod interrupt;
@@ -26,12 +28,16 @@ pub use interrupt::Interrupted;
 #[derive(Debug, Parser)]
 #[command(name = "gearscope", version, about, long_about = None)]
 pub struct Cli {
+    /// With no command: the desktop explorer (`app`), when built with the `gui` feature.
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Open the desktop explorer: animated gears, live simulation, linked plots (the default).
+    #[cfg(feature = "gui")]
+    App(Box<app::Args>),
     /// Characteristic frequencies (f_c, f_s, f_p, f_m) at a carrier speed (Tables 3, 4).
     Frequencies(frequencies::Args),
     /// Natural frequencies at mean mesh stiffness (Table 2) and the rigid-mode inertia.
@@ -54,7 +60,12 @@ enum Command {
 
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
-    match cli.command {
+    let Some(command) = cli.command else {
+        return no_command();
+    };
+    match command {
+        #[cfg(feature = "gui")]
+        Command::App(a) => app::run(*a),
         Command::Frequencies(a) => frequencies::run(a),
         Command::Modes(a) => modes::run(a),
         Command::Stiffness(a) => stiffness::run(a),
@@ -65,4 +76,19 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Reproduce(a) => reproduce::run(a),
         Command::Presets(a) => presets::run(a),
     }
+}
+
+#[cfg(feature = "gui")]
+fn no_command() -> anyhow::Result<()> {
+    app::run(app::Args::default())
+}
+
+/// Without the explorer there is nothing to do by default: print the help (exit 2).
+#[cfg(not(feature = "gui"))]
+fn no_command() -> anyhow::Result<()> {
+    use clap::CommandFactory;
+    Cli::command().print_help()?;
+    Err(args::usage(
+        "no command given (this build has no desktop explorer: the `gui` feature is off)",
+    ))
 }

@@ -3,10 +3,10 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use gearscope::dynamics::{RunConfig, Sample, Simulation};
+use gearscope::dynamics::{Pose, RunConfig, Sample, Simulation};
 use gearscope::gearset::GearSet;
 use gearscope::mesh::{MeshKind, MeshModel};
-use gearscope::record::{Pose, RecordOptions, Recorder};
+use gearscope::record::{RecordOptions, Recorder};
 
 use super::args::{PresetArgs, RunArgs, check_output_dir, positive, progress, usage};
 use super::interrupt::{self, Interrupted};

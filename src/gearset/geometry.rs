@@ -3,8 +3,11 @@
 //! Each gear is drawn from its tooth count, base radius and pressure angle: pitch radius
 //! r = r_b / cos α, module m = 2r/z, tip radius r ± m and root radius r ∓ 1.25 m (external
 //! ±, internal ∓). Flanks are involutes of the base circle (radial lines below it), with a
-//! tooth thickness of half the pitch at the pitch circle. Outlines are in the gear's own
-//! frame, metres, closed polylines.
+//! tooth thickness of half the pitch at the pitch circle, and meet the root circle in a
+//! circular root fillet of radius 0.38 m (ISO 53 basic rack, ρ_f = 0.38 m), smaller where
+//! the tooth space is too narrow for it. Outlines are in the gear's own frame, metres,
+//! closed polylines whose polar angle increases monotonically (star-shaped about the
+//! centre, which the explorer's tessellation relies on).
 
 use std::f64::consts::{PI, TAU};
 
@@ -61,10 +64,30 @@ impl GearShape {
         // External teeth narrow outwards; internal teeth (the ring's spaces are involute
         // "teeth" of the cutter) widen outwards.
         if self.internal {
-            half_pitch - (here - at_pitch)
+            half_pitch + (here - at_pitch)
         } else {
             half_pitch + at_pitch - here
         }
+    }
+
+    /// Root-fillet radius, m: 0.38 m, or what fits in the tooth space at the root.
+    fn fillet_radius_m(&self) -> f64 {
+        let (root, _) = self.root_tip_radii_m();
+        let space = (PI / f64::from(self.teeth) - self.half_width(root).max(0.0)).max(0.0) * root;
+        (0.38 * self.module_m()).min(0.95 * space)
+    }
+
+    /// Half-width at radius `rad` including the root fillet: a circle of radius ρ tangent
+    /// to the (radial) flank and to the root circle adds ρ − √(ρ² − (ρ − h)²) of width at
+    /// height h above the root.
+    fn filleted_half_width(&self, rad: f64, root: f64, rho: f64) -> f64 {
+        let h = (rad - root).abs();
+        let extra = if h < rho {
+            rho - (rho * rho - (rho - h) * (rho - h)).max(0.0).sqrt()
+        } else {
+            0.0
+        };
+        (self.half_width(rad).max(0.0) + extra / rad).min(PI / f64::from(self.teeth))
     }
 
     /// One tooth, centred on angle `centre`, from root to tip and back; `cut` ∈ [0, 1]
@@ -72,17 +95,25 @@ impl GearShape {
     pub fn tooth(&self, centre: f64, cut: f64) -> Vec<[f64; 2]> {
         let (root, tip) = self.root_tip_radii_m();
         let top = tip + (root - tip) * cut.clamp(0.0, 1.0);
-        let steps = 8;
-        let radii: Vec<f64> = (0..=steps)
-            .map(|i| root + (top - root) * i as f64 / steps as f64)
+        let rho = self.fillet_radius_m();
+        let dir = (tip - root).signum();
+        // Denser sampling through the fillet, then evenly to the (cut) tip.
+        let fillet_top = root + dir * rho.min((top - root).abs());
+        let mut radii: Vec<f64> = (0..6)
+            .map(|i| root + (fillet_top - root) * (1.0 - (f64::from(i) / 6.0 * PI / 2.0).cos()))
             .collect();
+        let steps = 8;
+        radii.extend(
+            (0..=steps).map(|i| fillet_top + (top - fillet_top) * f64::from(i) / f64::from(steps)),
+        );
+        radii.dedup_by(|a, b| (*a - *b).abs() < 1e-15);
         let mut pts = Vec::with_capacity(2 * radii.len());
         for &rad in &radii {
-            let a = centre - self.half_width(rad).max(0.0);
+            let a = centre - self.filleted_half_width(rad, root, rho);
             pts.push([rad * a.cos(), rad * a.sin()]);
         }
         for &rad in radii.iter().rev() {
-            let a = centre + self.half_width(rad).max(0.0);
+            let a = centre + self.filleted_half_width(rad, root, rho);
             pts.push([rad * a.cos(), rad * a.sin()]);
         }
         pts
@@ -135,5 +166,70 @@ mod tests {
         );
         // Teeth are thinner at the tip than at the root (external gear).
         assert!(g.half_width(tip) < g.half_width(root));
+    }
+
+    #[test]
+    fn ring_teeth_widen_towards_their_root_and_fillets_round_the_root() {
+        let ring = GearShape {
+            teeth: 96,
+            base_radius_m: 0.1366,
+            pressure_angle_rad: 24.6_f64.to_radians(),
+            internal: true,
+        };
+        let (root, tip) = ring.root_tip_radii_m();
+        assert!(root > tip);
+        assert!(ring.half_width(tip) < ring.half_width(root));
+        // The ring's spaces are narrow at its root: the fillet shrinks to fit, but is
+        // there, and still leaves a gap between neighbouring teeth.
+        let rho = ring.fillet_radius_m();
+        assert!(rho > 0.0 && rho < 0.38 * ring.module_m(), "ρ = {rho}");
+        assert!(ring.filleted_half_width(root, root, rho) < PI / 96.0);
+        // A standard 20° external gear has room for the full ISO 53 fillet, 0.38 m (its
+        // half-space at the root is 0.49 m); at 24.6° the root is fuller and ρ shrinks.
+        let standard = |alpha_deg: f64| GearShape {
+            teeth: 35,
+            base_radius_m: 0.0175 * alpha_deg.to_radians().cos(),
+            pressure_angle_rad: alpha_deg.to_radians(),
+            internal: false,
+        };
+        let g20 = standard(20.0);
+        assert!((g20.fillet_radius_m() - 0.38 * g20.module_m()).abs() < 1e-15);
+        let g246 = standard(24.6);
+        assert!(g246.fillet_radius_m() < 0.38 * g246.module_m());
+        // The fillet widens the tooth at the root by ρ/r and not at all above h = ρ.
+        let at_root = ring.filleted_half_width(root, root, rho) - ring.half_width(root);
+        assert!((at_root - rho / root).abs() < 1e-12);
+        let above = root - 1.01 * rho;
+        assert_eq!(
+            ring.filleted_half_width(above, root, rho),
+            ring.half_width(above)
+        );
+    }
+
+    #[test]
+    fn outlines_are_star_shaped() {
+        // Polar angle strictly increasing (mod 2π) along every outline: the explorer
+        // triangulates each gear as a strip between the outline and a circle.
+        for (teeth, base, internal) in [
+            (27, 0.0379, false),
+            (35, 0.05015, false),
+            (96, 0.1366, true),
+        ] {
+            let g = GearShape {
+                teeth,
+                base_radius_m: base,
+                pressure_angle_rad: 24.6_f64.to_radians(),
+                internal,
+            };
+            let pts = g.outline(0.3, Some((2, 0.5)));
+            let mut total = 0.0;
+            for w in pts.windows(2) {
+                let d = (w[1][1].atan2(w[1][0]) - w[0][1].atan2(w[0][0])).rem_euclid(TAU);
+                assert!(d < 0.5, "z = {teeth}: step of {d} rad");
+                total += d;
+            }
+            // Once round, to rounding.
+            assert!((total - TAU).abs() < 1e-9, "z = {teeth}: {total}");
+        }
     }
 }

@@ -86,6 +86,17 @@ pub struct MeshState {
     pub newest_tooth: u32,
 }
 
+/// One tooth pair in contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairContact {
+    /// Planet tooth number, 1-based (0 where teeth are not numbered).
+    pub planet_tooth: u32,
+    /// Contact position along the path of contact, pitches in [0, ε].
+    pub position: f64,
+    /// This pair's stiffness, N/m (0 for the lost part of a broken tooth).
+    pub stiffness_n_per_m: f64,
+}
+
 /// The mesh-stiffness function of one gear set: everything needed to turn planet spins
 /// into the 2N mesh stiffnesses. Order of meshes: sun–planet 1..N, then ring–planet 1..N.
 #[derive(Debug, Clone)]
@@ -130,6 +141,19 @@ impl MeshModel {
             .stiffness_n_per_m
     }
 
+    /// The tooth pairs of one mesh in contact (newest first), with each pair's stiffness:
+    /// what the explorer lights. Their stiffnesses sum to [`Self::mesh`]'s k_m.
+    pub fn contacts(
+        &self,
+        kind: MeshKind,
+        planet: usize,
+        planet_spin_rad: f64,
+    ) -> Vec<PairContact> {
+        let mut out = Vec::with_capacity(3);
+        self.for_each_pair(kind, planet, planet_spin_rad, true, |c| out.push(c));
+        out
+    }
+
     #[inline]
     fn evaluate(
         &self,
@@ -138,6 +162,30 @@ impl MeshModel {
         planet_spin_rad: f64,
         number_teeth: bool,
     ) -> MeshState {
+        let mut k = 0.0;
+        let mut pairs = 0u8;
+        let (x, newest) = self.for_each_pair(kind, planet, planet_spin_rad, number_teeth, |c| {
+            k += c.stiffness_n_per_m;
+            pairs += 1;
+        });
+        MeshState {
+            stiffness_n_per_m: k,
+            pairs_in_contact: pairs,
+            contact_position: x,
+            newest_tooth: newest,
+        }
+    }
+
+    /// Calls `f` for every pair in contact; returns (X of the newest pair, its tooth).
+    #[inline]
+    fn for_each_pair(
+        &self,
+        kind: MeshKind,
+        planet: usize,
+        planet_spin_rad: f64,
+        number_teeth: bool,
+        mut f: impl FnMut(PairContact),
+    ) -> (f64, u32) {
         let z = self.planet_teeth;
         let (pair, offset, kappa0) = match kind {
             MeshKind::Sun => (&self.sun_pair, self.phasing.sun_offset_pitch[planet], 1),
@@ -162,13 +210,11 @@ impl MeshModel {
             0
         };
         let e = pair.contact_ratio;
-        let mut k = 0.0;
-        let mut pairs = 0u8;
         let mut xi = x;
         let mut tooth = newest;
         while xi <= e {
             let healthy = pair.at(xi);
-            k += match broken {
+            let k = match broken {
                 Some((bt, p)) if bt == tooth => match kind {
                     MeshKind::Sun if xi > (1.0 - p) * e => 0.0,
                     MeshKind::Ring if xi < p * e => 0.0,
@@ -176,16 +222,15 @@ impl MeshModel {
                 },
                 _ => healthy,
             };
-            pairs += 1;
+            f(PairContact {
+                planet_tooth: tooth,
+                position: xi,
+                stiffness_n_per_m: k,
+            });
             xi += 1.0;
             tooth = if tooth <= 1 { z } else { tooth - 1 };
         }
-        MeshState {
-            stiffness_n_per_m: k,
-            pairs_in_contact: pairs,
-            contact_position: x,
-            newest_tooth: newest,
-        }
+        (x, newest)
     }
 
     /// Fills `out` (length 2N) with the stiffness of every mesh, N/m, for planet spins
@@ -212,5 +257,46 @@ mod tests {
         assert_relative_eq!(p.at(1.24), p.k_min_n_per_m, max_relative = 1e-12);
         assert_relative_eq!(p.at(0.62), p.k_max_n_per_m, max_relative = 1e-12);
         assert_eq!(p.at(1.25), 0.0);
+    }
+
+    #[test]
+    fn contacts_sum_to_the_mesh_stiffness_and_lose_the_broken_arc() {
+        let gs = GearSet::load("yang2017").unwrap();
+        let broken = Breakage {
+            planet: 0,
+            tooth: 1,
+            size: 1.0,
+        };
+        let healthy = MeshModel::new(&gs, None);
+        let faulty = MeshModel::new(&gs, Some(broken));
+        let mut lost = 0;
+        // One planet revolution in 500 steps, both meshes of planet 1.
+        for i in 0..500 {
+            let phi = -std::f64::consts::TAU * f64::from(i) / 500.0;
+            for kind in [MeshKind::Sun, MeshKind::Ring] {
+                for m in [&healthy, &faulty] {
+                    let c = m.contacts(kind, 0, phi);
+                    let sum: f64 = c.iter().map(|p| p.stiffness_n_per_m).sum();
+                    // Same loop as the stepper's: equal to rounding.
+                    assert_relative_eq!(
+                        sum,
+                        m.mesh(kind, 0, phi).stiffness_n_per_m,
+                        max_relative = 1e-12
+                    );
+                    assert_eq!(c.len(), usize::from(m.mesh(kind, 0, phi).pairs_in_contact));
+                }
+                let c = faulty.contacts(kind, 0, phi);
+                lost += c
+                    .iter()
+                    .filter(|p| p.planet_tooth == 1 && p.stiffness_n_per_m == 0.0)
+                    .count();
+            }
+        }
+        // With p = 1 tooth 1 carries nothing in either mesh for ε pitches of 35 each:
+        // 2 meshes × 500 × 1.24 / 35 ≈ 35 samples, ±2 for where the grid falls.
+        assert!(
+            (33..=38).contains(&lost),
+            "{lost} samples with tooth 1 unloaded"
+        );
     }
 }

@@ -1,0 +1,252 @@
+//! The control panel: preset, breakage, speed, model options, analysis options and view
+//! options, each with a tooltip. Run settings take effect on "Apply & reset"; view and
+//! analysis options at once.
+
+use egui::{DragValue, RichText, Slider};
+
+use super::gear_view::GearViewOptions;
+use super::settings::{PAPER_SPEEDS_RPM, Settings};
+use crate::gearset::{BUILTIN, MassMatrixVariant};
+
+/// What the panel asks of the app.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ControlAction {
+    /// Apply the run settings and restart from t = 0.
+    pub apply: bool,
+}
+
+/// Analysis and view options that apply immediately.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LiveOptions {
+    /// Time plots' span, s.
+    pub time_span_s: f64,
+    /// Spectrum shown up to, Hz.
+    pub spectrum_max_hz: f64,
+    /// Envelope spectrum up to, Hz.
+    pub envelope_max_hz: f64,
+    pub debug_overlay: bool,
+}
+
+impl Default for LiveOptions {
+    fn default() -> Self {
+        Self {
+            time_span_s: 0.02,
+            spectrum_max_hz: 5000.0,
+            envelope_max_hz: 100.0,
+            debug_overlay: true,
+        }
+    }
+}
+
+/// What the panel shows of the loaded gear set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GearSetFacts {
+    pub planets: usize,
+    pub planet_teeth: u32,
+    /// The preset's Rayleigh α (1/s) and β (s), the starting values of the overrides.
+    pub damping: (f64, f64),
+}
+
+/// Draws the panel; `dirty` marks run settings not yet applied.
+pub fn show(
+    ui: &mut egui::Ui,
+    s: &mut Settings,
+    live: &mut LiveOptions,
+    view: &mut GearViewOptions,
+    facts: GearSetFacts,
+    dirty: bool,
+) -> ControlAction {
+    let GearSetFacts {
+        planets,
+        planet_teeth,
+        damping,
+    } = facts;
+    let mut action = ControlAction::default();
+    ui.heading("Gear set");
+    egui::ComboBox::from_label("preset")
+        .selected_text(s.preset.clone())
+        .show_ui(ui, |ui| {
+            for (name, _) in BUILTIN {
+                ui.selectable_value(&mut s.preset, (*name).to_string(), *name);
+            }
+        })
+        .response
+        .on_hover_text("yang2017: the paper's gear box with the documented errata (model-notes); yang2017-printed: the values as printed; rig2017: the test rig (assumed values).");
+    ui.horizontal(|ui| {
+        ui.label("or TOML file");
+        ui.text_edit_singleline(&mut s.preset)
+            .on_hover_text("A path to a preset file (see assets/presets/ for the schema).");
+    });
+
+    ui.separator();
+    ui.heading("Tooth breakage");
+    ui.add(Slider::new(&mut s.breakage_size, 0.0..=1.0).text("size p"))
+        .on_hover_text("p: the fraction of the tooth's contact arc that is lost (Eq. 13). 0 is healthy, 1 the whole tooth.");
+    ui.add(Slider::new(&mut s.faulty_planet, 1..=planets.max(1)).text("planet"));
+    ui.add(Slider::new(&mut s.faulty_tooth, 1..=planet_teeth.max(1)).text("tooth"));
+
+    ui.separator();
+    ui.heading("Speed and model");
+    ui.add(
+        DragValue::new(&mut s.set_speed_rpm)
+            .range(1.0..=3000.0)
+            .suffix(" rpm")
+            .speed(1.0),
+    )
+    .on_hover_text("Set speed C of the carrier (Eqs. 15–16).");
+    ui.horizontal_wrapped(|ui| {
+        for rpm in PAPER_SPEEDS_RPM {
+            if ui
+                .selectable_label(s.set_speed_rpm == rpm, format!("{rpm:.0}"))
+                .clicked()
+            {
+                s.set_speed_rpm = rpm;
+            }
+        }
+    })
+    .response
+    .on_hover_text("The paper's seven speeds.");
+    optional(
+        ui,
+        "α (1/s)",
+        &mut s.alpha_per_s,
+        damping.0,
+        "Rayleigh mass coefficient: C = αM + βK. Unset: the preset's value.",
+    );
+    optional(
+        ui,
+        "β (s)",
+        &mut s.beta_s,
+        damping.1,
+        "Rayleigh stiffness coefficient. Unset: the preset's value.",
+    );
+    ui.horizontal(|ui| {
+        ui.label("dt");
+        ui.add(DragValue::new(&mut s.dt_us).range(0.05..=20.0).suffix(" µs").speed(0.05));
+        ui.label("sample rate");
+        ui.add(DragValue::new(&mut s.sample_rate_hz).range(1000.0..=200_000.0).suffix(" Hz").speed(100.0));
+    })
+    .response
+    .on_hover_text("Newmark step (the paper: 1 µs) and sensor rate (40 kHz); 1/rate must be a whole number of steps.");
+    egui::ComboBox::from_label("mass matrix")
+        .selected_text(match s.mass_matrix {
+            None => "preset's",
+            Some(MassMatrixVariant::Diagonal) => "diagonal",
+            Some(MassMatrixVariant::Consistent) => "consistent",
+        })
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut s.mass_matrix, None, "preset's");
+            ui.selectable_value(&mut s.mass_matrix, Some(MassMatrixVariant::Diagonal), "diagonal (Table 2)");
+            ui.selectable_value(&mut s.mass_matrix, Some(MassMatrixVariant::Consistent), "consistent");
+        })
+        .response
+        .on_hover_text("diagonal: the paper's mass matrix, which reproduces Table 2; consistent: with the frame-transport cross terms (model-notes §3).");
+    ui.checkbox(&mut s.compare_healthy, "compare with healthy")
+        .on_hover_text("Also simulate p = 0 and overlay it in grey in every plot (halves the simulation speed).");
+    ui.horizontal(|ui| {
+        ui.label("history");
+        ui.add(DragValue::new(&mut s.history_s).range(0.1..=600.0).suffix(" s").speed(0.5));
+        ui.label("stop at");
+        ui.add(DragValue::new(&mut s.duration_s).range(0.0..=3600.0).suffix(" s").speed(0.5));
+    })
+    .response
+    .on_hover_text("history: the ring buffer kept for scrubbing and plots (memory ≈ 45 MB per 10 s with 3 planets). stop at: 0 runs until paused.");
+    let label = if dirty {
+        RichText::new("Apply & reset ●").strong()
+    } else {
+        RichText::new("Apply & reset")
+    };
+    if ui
+        .button(label)
+        .on_hover_text("Restart from t = 0 with these settings.")
+        .clicked()
+    {
+        action.apply = true;
+    }
+
+    ui.separator();
+    ui.heading("Analysis");
+    let mut auto = s.band_hz.is_none();
+    ui.checkbox(&mut auto, "automatic band (kurtogram)")
+        .on_hover_text("Pick the demodulation band where the spectral kurtosis is largest; otherwise the band below (the paper: 1700–2500 Hz).");
+    if auto {
+        s.band_hz = None;
+    } else {
+        let nyquist = s.sample_rate_hz / 2.0 * 0.98;
+        let band = s.band_hz.get_or_insert([1700.0, 2500.0]);
+        ui.horizontal(|ui| {
+            ui.label("band");
+            let (lo_max, hi_min) = (band[1] - 1.0, band[0] + 1.0);
+            ui.add(
+                DragValue::new(&mut band[0])
+                    .range(1.0..=lo_max)
+                    .suffix(" Hz"),
+            );
+            ui.add(
+                DragValue::new(&mut band[1])
+                    .range(hi_min..=nyquist)
+                    .suffix(" Hz"),
+            );
+        });
+    }
+    ui.add(
+        Slider::new(&mut s.analysis_window_s, 0.05..=4.0)
+            .logarithmic(true)
+            .text("window (s)"),
+    )
+    .on_hover_text("The sliding window of the spectra: the newest this-many seconds.");
+    ui.add(
+        Slider::new(&mut live.spectrum_max_hz, 100.0..=20_000.0)
+            .logarithmic(true)
+            .text("spectrum to (Hz)"),
+    );
+    ui.add(
+        Slider::new(&mut live.envelope_max_hz, 10.0..=1000.0)
+            .logarithmic(true)
+            .text("envelope to (Hz)"),
+    );
+    ui.add(
+        Slider::new(&mut live.time_span_s, 0.001..=2.0)
+            .logarithmic(true)
+            .text("time span (s)"),
+    )
+    .on_hover_text("Width of the stiffness and waveform plots.");
+
+    ui.separator();
+    ui.heading("View");
+    ui.checkbox(&mut view.line_of_action, "lines of action");
+    ui.checkbox(&mut view.labels, "labels");
+    ui.add(
+        Slider::new(&mut view.exaggeration, 1.0..=10_000.0)
+            .logarithmic(true)
+            .text("vibration ×"),
+    )
+    .on_hover_text("Draw the bodies' vibration displacements (µm) this many times larger.");
+    if ui
+        .button("Fit to view")
+        .on_hover_text("Or double-click the gears. Drag pans, scroll zooms.")
+        .clicked()
+    {
+        view.view = None;
+    }
+    ui.checkbox(&mut live.debug_overlay, "frame-time overlay");
+    action
+}
+
+fn optional(ui: &mut egui::Ui, name: &str, value: &mut Option<f64>, default: f64, help: &str) {
+    ui.horizontal(|ui| {
+        let mut set = value.is_some();
+        ui.checkbox(&mut set, name).on_hover_text(help);
+        match (set, value.as_mut()) {
+            (true, Some(v)) => {
+                ui.add(
+                    DragValue::new(v)
+                        .range(0.0..=f64::MAX)
+                        .speed((default * 0.01).max(1e-12)),
+                );
+            }
+            (true, None) => *value = Some(default),
+            (false, _) => *value = None,
+        }
+    });
+}

@@ -1,0 +1,649 @@
+//! The desktop explorer (eframe/egui, wgpu): the planetary stage animated by the gear
+//! pass, the simulation on a background thread, and live linked plots.
+//!
+//! Data flow: [`worker`] (the stepper) → sample batches → [`history`] (ring buffers) →
+//! gear view at the playhead ([`playback`]), time plots, and the sliding-window
+//! [`analysis`] thread → spectra. Nothing here computes physics of its own.
+
+pub mod analysis;
+pub mod controls;
+pub mod gear_view;
+pub mod history;
+pub mod playback;
+pub mod plots;
+pub mod settings;
+pub mod stats;
+mod window;
+pub mod worker;
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use controls::{GearSetFacts, LiveOptions};
+use gear_view::GearViewOptions;
+use history::History;
+use playback::Playback;
+use settings::Settings;
+use stats::FrameStats;
+use worker::{Command, Halt, RunSetup, Worker};
+
+use crate::gearset::{GearSet, Kinematics};
+use crate::mesh::MeshModel;
+use crate::render::{Frame, Scene};
+
+pub use window::{AppOptions, run};
+
+/// MSAA samples of the window (the gear pass is built to match).
+pub const MSAA_SAMPLES: u32 = 4;
+/// Wall seconds between sliding-window analyses.
+const ANALYSIS_EVERY_S: f64 = 0.25;
+
+/// The loaded run: gear set, its mesh model and tessellated scene.
+struct Loaded {
+    setup: RunSetup,
+    mesh: MeshModel,
+    scene: Arc<Scene>,
+}
+
+impl Loaded {
+    fn new(setup: RunSetup) -> Self {
+        let mesh = MeshModel::new(&setup.gear_set, setup.config.breakage);
+        let scene = Arc::new(Scene::build(&setup.gear_set, setup.config.breakage));
+        Self { setup, mesh, scene }
+    }
+
+    fn gs(&self) -> &GearSet {
+        &self.setup.gear_set
+    }
+
+    /// Kinematics at `rpm` with the model's mesh rate (as the CLI labels simulated runs).
+    fn kinematics(&self, rpm: f64) -> Kinematics {
+        Kinematics::new(self.gs(), rpm).at_model_mesh_rate(self.gs())
+    }
+}
+
+/// The explorer's state; [`Explorer::ui`] draws one frame.
+pub struct Explorer {
+    settings: Settings,
+    applied: Settings,
+    error: Option<String>,
+    loaded: Loaded,
+    worker: Worker,
+    analysis: analysis::AnalysisWorker,
+    latest_analysis: Option<analysis::Outcome>,
+    last_analysis_at: Option<Instant>,
+    history: History,
+    run: u64,
+    /// The user wants the simulation running.
+    running: bool,
+    halt: Option<Halt>,
+    playback: Playback,
+    hover_s: Option<f64>,
+    view: GearViewOptions,
+    live: LiveOptions,
+    stats: FrameStats,
+    last_frame: Option<Instant>,
+    /// Run the simulation as soon as the first batch arrives.
+    autorun: bool,
+}
+
+impl Explorer {
+    /// Starts the simulation thread (paused unless `autorun`) on `settings`; falls back to
+    /// the defaults, with the error shown, if they do not make a run. `repaint` is called
+    /// whenever the background threads have something new.
+    pub fn new(
+        settings: Settings,
+        autorun: bool,
+        repaint: impl Fn() + Clone + Send + 'static,
+    ) -> std::io::Result<Self> {
+        let (setup, applied, error) = match settings.setup() {
+            Ok(s) => (s, settings.clone(), None),
+            Err(e) => {
+                let d = Settings::default();
+                (
+                    d.setup().expect("the default settings make a run"),
+                    d,
+                    Some(e.to_string()),
+                )
+            }
+        };
+        let history = History::new(
+            applied.history_s,
+            applied.sample_rate_hz,
+            setup.pose_every,
+            2 * setup.gear_set.planet_count(),
+        );
+        let worker = Worker::spawn(setup.clone(), repaint.clone())?;
+        let analysis = analysis::AnalysisWorker::spawn(repaint)?;
+        if autorun {
+            worker.send(Command::Run);
+        }
+        Ok(Self {
+            settings: applied.clone(),
+            applied,
+            error,
+            loaded: Loaded::new(setup),
+            worker,
+            analysis,
+            latest_analysis: None,
+            last_analysis_at: None,
+            history,
+            run: 0,
+            running: autorun,
+            halt: None,
+            playback: Playback::default(),
+            hover_s: None,
+            view: GearViewOptions::default(),
+            live: LiveOptions::default(),
+            stats: FrameStats::default(),
+            last_frame: None,
+            autorun,
+        })
+    }
+
+    /// Applies the panel's settings: a new run from t = 0 (running if it was).
+    fn apply(&mut self) {
+        match self.settings.setup() {
+            Ok(setup) => {
+                self.error = None;
+                self.history = History::new(
+                    self.settings.history_s,
+                    self.settings.sample_rate_hz,
+                    setup.pose_every,
+                    2 * setup.gear_set.planet_count(),
+                );
+                self.loaded = Loaded::new(setup.clone());
+                self.applied = self.settings.clone();
+                self.run += 1;
+                self.latest_analysis = None;
+                self.halt = None;
+                self.playback.time_s = 0.0;
+                self.worker.send(Command::Reset(Box::new(setup)));
+                if self.running {
+                    self.worker.send(Command::Run);
+                }
+            }
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// Takes what the threads have sent; returns true if anything arrived.
+    pub fn pump(&mut self) -> bool {
+        let mut any = false;
+        for b in self.worker.receive() {
+            if b.run != self.run {
+                continue;
+            }
+            any = true;
+            self.history.extend(&b.samples, &b.healthy, &b.poses);
+            self.stats.speed(b.speed_x_real_time);
+            if let Some(h) = b.halt {
+                if h != Halt::Paused {
+                    self.running = false;
+                }
+                self.halt = Some(h);
+            } else if !b.samples.is_empty() {
+                self.halt = None;
+            }
+        }
+        if let Some(o) = self.analysis.poll() {
+            self.latest_analysis = Some(o);
+            any = true;
+        }
+        self.submit_analysis();
+        any
+    }
+
+    /// Sends the newest window to the analysis thread when one is due.
+    fn submit_analysis(&mut self) {
+        let due = self
+            .last_analysis_at
+            .is_none_or(|t| t.elapsed().as_secs_f64() >= ANALYSIS_EVERY_S);
+        if !due || self.analysis.busy() {
+            return;
+        }
+        let fs = self.applied.sample_rate_hz;
+        let n = (self.applied.analysis_window_s * fs) as usize;
+        let have = self.history.signal_m_per_s2.len();
+        // At least a tenth of the window, and something new since the last one.
+        if have < (n / 10).max(256) {
+            return;
+        }
+        let rpm = self
+            .history
+            .mean_carrier_rpm(n)
+            .unwrap_or(self.applied.set_speed_rpm);
+        let options = crate::signal::AnalysisOptions {
+            band: self.settings.band(),
+            envelope_max_hz: self.live.envelope_max_hz,
+            kinematics: Some(self.loaded.kinematics(rpm)),
+            ..Default::default()
+        };
+        let healthy = (!self.history.healthy_signal_m_per_s2.is_empty())
+            .then(|| self.history.last_healthy_signal(n));
+        let request = analysis::Request {
+            signal_m_per_s2: self.history.last_signal(n),
+            healthy_m_per_s2: healthy,
+            fs_hz: fs,
+            options,
+        };
+        if self.analysis.submit(request) {
+            self.last_analysis_at = Some(Instant::now());
+        }
+    }
+
+    /// Shown instant: the hovered time in a plot, else the playhead.
+    fn shown_time_s(&self) -> f64 {
+        self.hover_s.unwrap_or(self.playback.time_s)
+    }
+
+    /// The scene frame at `t` (nearest pose in the history).
+    fn frame_at(&self, t: f64) -> Option<Frame> {
+        let pose = self.history.pose_at(t)?;
+        Some(self.loaded.scene.frame(
+            self.loaded.gs(),
+            &self.loaded.mesh,
+            pose,
+            self.view.exaggeration,
+        ))
+    }
+
+    fn mesh_period_s(&self) -> f64 {
+        let rpm = self
+            .history
+            .mean_carrier_rpm(4000)
+            .unwrap_or(self.applied.set_speed_rpm);
+        1.0 / self.loaded.kinematics(rpm.max(1e-3)).model_mesh_hz
+    }
+
+    fn set_running(&mut self, on: bool) {
+        if self
+            .worker
+            .send(if on { Command::Run } else { Command::Pause })
+        {
+            self.running = on;
+        }
+    }
+
+    /// Lets a test or script move the playhead (paused) to `t`, s.
+    pub fn seek(&mut self, t: f64) {
+        let span = self.history.pose_span_s().unwrap_or((0.0, 0.0));
+        self.playback.seek(t, span);
+    }
+
+    /// Waits (up to `timeout`) until the run halts, taking batches meanwhile, then for the
+    /// analysis in flight; for tests and scripted screenshots.
+    pub fn wait_for_halt(&mut self, timeout: std::time::Duration) -> Option<Halt> {
+        let start = Instant::now();
+        while start.elapsed() < timeout {
+            self.pump();
+            if matches!(self.halt, Some(Halt::Finished | Halt::Failed(_))) {
+                // One fresh analysis of the final window.
+                self.last_analysis_at = None;
+                while start.elapsed() < timeout {
+                    if let Some(o) = self.analysis.wait(std::time::Duration::from_millis(20)) {
+                        self.latest_analysis = Some(o);
+                    }
+                    self.submit_analysis();
+                    if self.latest_analysis.is_some() && !self.analysis.busy() {
+                        break;
+                    }
+                }
+                return self.halt.clone();
+            }
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        self.halt.clone()
+    }
+
+    /// The options that apply at once (analysis spans, overlay), e.g. for a script.
+    pub fn live_options_mut(&mut self) -> &mut LiveOptions {
+        &mut self.live
+    }
+
+    /// Draws only the four plots, `height` points tall (snapshot tests).
+    pub fn plots_ui(&mut self, ui: &mut egui::Ui, height: f32) {
+        self.plots(ui, height);
+    }
+
+    /// The session's frame statistics.
+    pub fn stats(&self) -> &FrameStats {
+        &self.stats
+    }
+
+    /// Newest simulated time, s.
+    pub fn simulated_s(&self) -> f64 {
+        self.history.span_s().map_or(0.0, |s| s.1)
+    }
+
+    /// Draws one frame into `ui`.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let start = Instant::now();
+        let cpu0 = stats::thread_cpu_s();
+        let wall_dt = self
+            .last_frame
+            .map_or(0.0, |t| t.elapsed().as_secs_f64())
+            .min(0.1);
+        self.last_frame = Some(start);
+        self.pump();
+        if self.autorun && !self.running && self.halt.is_none() {
+            self.set_running(true);
+            self.autorun = false;
+        }
+        let span = self.history.pose_span_s().unwrap_or((0.0, 0.0));
+        self.playback.advance(wall_dt, span);
+        self.toolbar(ui, span);
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(270.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
+            });
+        egui::CentralPanel::default().show(ui, |ui| self.central(ui, span));
+        if self.playback.playing || self.playback.live || self.running {
+            ui.ctx().request_repaint();
+        }
+        // Thread CPU time where the platform has it, else wall time.
+        let cpu_ms = match (cpu0, stats::thread_cpu_s()) {
+            (Some(a), Some(b)) => (b - a) * 1e3,
+            _ => start.elapsed().as_secs_f64() * 1e3,
+        };
+        self.stats.frame(cpu_ms);
+    }
+
+    fn controls(&mut self, ui: &mut egui::Ui) {
+        if let Some(e) = &self.error {
+            ui.colored_label(egui::Color32::from_rgb(255, 110, 110), e);
+        }
+        let gs = self.loaded.gs();
+        let facts = GearSetFacts {
+            planets: gs.planet_count(),
+            planet_teeth: gs.teeth.planet,
+            damping: (gs.damping.alpha_per_s, gs.damping.beta_s),
+        };
+        let dirty = run_settings_differ(&self.settings, &self.applied);
+        let action = controls::show(
+            ui,
+            &mut self.settings,
+            &mut self.live,
+            &mut self.view,
+            facts,
+            dirty,
+        );
+        if action.apply {
+            self.apply();
+        }
+        ui.separator();
+        frequency_help(ui, &self.loaded.kinematics(self.applied.set_speed_rpm));
+    }
+
+    fn toolbar(&mut self, ui: &mut egui::Ui, span: (f64, f64)) {
+        egui::Panel::top("toolbar").show(ui, |ui| {
+            ui.horizontal_wrapped(|ui| {
+                let label = if self.running {
+                    "Pause simulation"
+                } else {
+                    "Run simulation"
+                };
+                if ui
+                    .button(label)
+                    .on_hover_text("Start or pause the Newmark stepper (background thread).")
+                    .clicked()
+                {
+                    let on = !self.running;
+                    self.set_running(on);
+                }
+                if ui
+                    .button("Reset")
+                    .on_hover_text("Apply the settings and start again from t = 0.")
+                    .clicked()
+                {
+                    self.apply();
+                }
+                ui.separator();
+                let tm = self.mesh_period_s();
+                if ui
+                    .button("< mesh")
+                    .on_hover_text("Back one mesh period (paused).")
+                    .clicked()
+                {
+                    self.playback.step(tm, -1.0, span);
+                }
+                let play = if self.playback.playing {
+                    "Pause animation"
+                } else {
+                    "Play animation"
+                };
+                if ui.button(play).clicked() {
+                    self.playback.playing = !self.playback.playing;
+                    self.playback.live = false;
+                }
+                if ui
+                    .button("mesh >")
+                    .on_hover_text("Forward one mesh period (paused).")
+                    .clicked()
+                {
+                    self.playback.step(tm, 1.0, span);
+                }
+                ui.checkbox(&mut self.playback.live, "live")
+                    .on_hover_text("Show the newest simulated instant.");
+                ui.add(
+                    egui::Slider::new(
+                        &mut self.playback.speed,
+                        playback::SLOWEST..=playback::FASTEST,
+                    )
+                    .logarithmic(true)
+                    .text("× real time"),
+                )
+                .on_hover_text("Playback speed of the animation (slow motion).");
+                ui.separator();
+                let sim = self.simulated_s();
+                let status = match &self.halt {
+                    Some(Halt::Finished) => "finished".to_string(),
+                    Some(Halt::Failed(e)) => format!("stopped: {e}"),
+                    Some(Halt::Paused) | None if !self.running => "paused".to_string(),
+                    _ => format!("{:.2}× real time", self.stats.sim_speed_x),
+                };
+                ui.monospace(format!(
+                    "shown t = {:.6} s · simulated {sim:.3} s · {status}",
+                    self.shown_time_s()
+                ));
+            });
+        });
+    }
+
+    fn central(&mut self, ui: &mut egui::Ui, span: (f64, f64)) {
+        let avail = ui.available_size();
+        let gear_side = (avail.x * 0.45).min(avail.y - 150.0).max(200.0);
+        ui.horizontal_top(|ui| {
+            ui.vertical(|ui| {
+                ui.set_width(gear_side);
+                self.gear_pane(ui, gear_side, span);
+            });
+            ui.vertical(|ui| self.plots(ui, avail.y));
+        });
+        if self.live.debug_overlay {
+            let r = self.stats.rolling();
+            egui::Area::new(egui::Id::unique("frame overlay"))
+                .anchor(egui::Align2::RIGHT_BOTTOM, [-8.0, -8.0])
+                .show(ui.ctx(), |ui| {
+                    egui::Frame::popup(ui.style()).show(ui, |ui| {
+                        ui.monospace(format!(
+                            "UI CPU/frame: {:.2} ms mean, {:.2} p95, {:.2} max ({} frames)\nanalysis: {}\nhistory: {} samples, {} poses",
+                            r.cpu_ms_mean,
+                            r.cpu_ms_p95,
+                            r.cpu_ms_max,
+                            r.frames,
+                            self.latest_analysis.as_ref().map_or("—".into(), |o| format!("{:.1} ms per window", o.took_s * 1e3)),
+                            self.history.times_s.len(),
+                            self.history.poses.len(),
+                        ));
+                    });
+                });
+        }
+    }
+
+    fn gear_pane(&mut self, ui: &mut egui::Ui, side: f32, span: (f64, f64)) {
+        let t = self.shown_time_s();
+        match self.frame_at(t) {
+            Some(frame) => {
+                let broken = self
+                    .loaded
+                    .setup
+                    .config
+                    .breakage
+                    .map(|b| (b.planet, b.tooth, b.size));
+                let gs = self.loaded.gs();
+                let firsts: Vec<f64> = (0..gs.planet_count())
+                    .map(|p| crate::render::scene::planet_first_tooth_rad(gs, p))
+                    .collect();
+                let input = gear_view::GearViewInput {
+                    scene: &self.loaded.scene,
+                    frame: &frame,
+                    broken,
+                    planet_first_tooth_rad: &firsts,
+                    planet_teeth: gs.teeth.planet,
+                    caption: format!("t = {t:.6} s"),
+                };
+                gear_view::show(ui, &mut self.view, &input, egui::vec2(side, side));
+            }
+            None => {
+                ui.allocate_ui(egui::vec2(side, side), |ui| ui.label("No state yet."));
+            }
+        }
+        let (t0, t1) = span;
+        let mut scrub = self.playback.time_s;
+        let r = ui.add(
+            egui::Slider::new(&mut scrub, t0..=t1.max(t0 + 1e-9))
+                .text("t (s)")
+                .fixed_decimals(5),
+        );
+        if r.changed() {
+            self.playback.seek(scrub, span);
+        }
+        r.on_hover_text("Scrub through the recorded history.");
+        ui.label(
+            "Teeth in contact are lit: bright amber carries the whole mesh, dark slate carries none (the lost arc of a broken tooth). Red: the broken tooth.",
+        );
+    }
+
+    fn plots(&mut self, ui: &mut egui::Ui, height: f32) {
+        // Four plots and their four captions (about 22 points each) share the height.
+        let h = ((height - 4.0 * 22.0 - 24.0) / 4.0).max(80.0);
+        let span = self.live.time_span_s;
+        let newest = self.simulated_s();
+        let centre = self.playback.time_s;
+        let window = if self.playback.live {
+            (newest - span, newest)
+        } else {
+            (centre - span / 2.0, centre + span / 2.0)
+        };
+        let compare = self.applied.compare_healthy && self.loaded.setup.config.breakage.is_some();
+        let faulty = self.loaded.setup.config.breakage.map(|b| b.planet);
+        let shown = self.shown_time_s();
+        ui.label("Mesh stiffness (Fig. 3): sun–planet solid, ring–planet dashed");
+        let a = plots::stiffness(
+            ui,
+            &self.history,
+            window,
+            shown,
+            faulty.filter(|_| compare),
+            h,
+        );
+        ui.label("Ring sensor (Fig. 7)");
+        let b = plots::waveform(ui, &self.history, window, shown, compare, h);
+        self.hover_s = a.hover_s.or(b.hover_s);
+        if let Some(t) = a.clicked_s.or(b.clicked_s) {
+            let pose_span = self.history.pose_span_s().unwrap_or((0.0, 0.0));
+            self.playback.seek(t, pose_span);
+        }
+        match self
+            .latest_analysis
+            .as_ref()
+            .map(|o| (&o.analysis, o.healthy.as_ref()))
+        {
+            Some((Ok(an), healthy)) => {
+                ui.label(format!(
+                    "Spectrum (Fig. 8) of the newest {:.2} s · RMS {:.3} m/s²",
+                    an.n_samples as f64 / an.fs_hz,
+                    an.stats.rms
+                ));
+                plots::SpectrumPlot {
+                    id: "spectrum",
+                    spectrum: &an.spectrum,
+                    healthy: healthy.map(|x| &x.spectrum),
+                    cursors: &an.cursors,
+                    peaks: &an.spectrum_peaks,
+                    max_hz: self.live.spectrum_max_hz,
+                    y_label: "|S| (m/s²)",
+                }
+                .show(ui, h);
+                ui.label(format!(
+                    "Envelope spectrum (Fig. 9), band {:.0}–{:.0} Hz",
+                    an.band_hz[0], an.band_hz[1]
+                ));
+                plots::SpectrumPlot {
+                    id: "envelope",
+                    spectrum: &an.envelope,
+                    healthy: healthy.map(|x| &x.envelope),
+                    cursors: &an.cursors,
+                    peaks: &an.envelope_peaks,
+                    max_hz: self.live.envelope_max_hz,
+                    y_label: "|E| (m/s²)",
+                }
+                .show(ui, h);
+            }
+            Some((Err(e), _)) => {
+                ui.colored_label(
+                    egui::Color32::from_rgb(255, 110, 110),
+                    format!("analysis: {e}"),
+                );
+            }
+            None => {
+                ui.label("Spectra appear once a tenth of the analysis window has been simulated.");
+            }
+        }
+    }
+}
+
+/// Whether the settings that define a run differ (analysis-only changes apply live).
+fn run_settings_differ(a: &Settings, b: &Settings) -> bool {
+    let strip = |s: &Settings| Settings {
+        band_hz: None,
+        analysis_window_s: 0.0,
+        ..s.clone()
+    };
+    strip(a) != strip(b)
+}
+
+/// The characteristic frequencies at the set speed, each with a tooltip for students.
+fn frequency_help(ui: &mut egui::Ui, k: &Kinematics) {
+    ui.heading("Characteristic frequencies");
+    let rows = [
+        (
+            "f_c",
+            k.carrier_hz,
+            "Carrier rotation frequency: the planets pass the fixed ring sensor N times per carrier turn, so the signal is modulated at f_c and N·f_c.",
+        ),
+        ("f_s", k.sun_hz, "Sun rotation frequency (absolute)."),
+        (
+            "f_p",
+            k.planet_hz,
+            "Planet spin frequency relative to the carrier: a broken planet tooth meets the sun and the ring once each per planet turn, so the fault repeats at f_p (with sidebands f_p ± f_c as the planet travels past the sensor).",
+        ),
+        (
+            "f_m",
+            k.model_mesh_hz,
+            "Mesh frequency (model rate): tooth pairs enter and leave contact at f_m; its harmonics dominate the spectrum, flanked by sidebands at multiples of f_c.",
+        ),
+    ];
+    egui::Grid::new("frequencies").striped(true).show(ui, |ui| {
+        for (name, hz, help) in rows {
+            ui.label(name).on_hover_text(help);
+            ui.monospace(format!("{hz:9.3} Hz")).on_hover_text(help);
+            ui.end_row();
+        }
+    });
+    ui.label("Sidebands: a line at f ± k·f_c is the line f modulated by the carrier's turn; hover a name for more.")
+        .on_hover_text("In the envelope spectrum the fault shows at f_p and f_p ∓ f_c; in the spectrum as sidebands of n·f_m.");
+}

@@ -1,0 +1,258 @@
+//! The live plots (egui_plot): mesh stiffness (Fig. 3) and sensor waveform (Fig. 7) over
+//! a time window with the playhead, and the amplitude and envelope spectra of the sliding
+//! window (Figs. 8–9) with the characteristic-frequency cursors. Every series is
+//! min/max-decimated to the plot's width before it is handed to egui.
+
+use egui::Color32;
+use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points, Text, VLine};
+
+use super::history::{History, decimate, decimate_series};
+use crate::signal::{Cursor, Peak, Spectrum};
+
+/// Colours of planets 1, 2, 3, … (cycled).
+const PLANET_COLORS: [Color32; 6] = [
+    Color32::from_rgb(80, 170, 255),
+    Color32::from_rgb(255, 160, 60),
+    Color32::from_rgb(110, 210, 110),
+    Color32::from_rgb(220, 110, 220),
+    Color32::from_rgb(230, 220, 90),
+    Color32::from_rgb(120, 220, 220),
+];
+const HEALTHY: Color32 = Color32::from_gray(150);
+const PLAYHEAD: Color32 = Color32::from_rgb(255, 80, 80);
+const CURSOR: Color32 = Color32::from_rgba_premultiplied(140, 120, 40, 120);
+
+/// Where the pointer is in a time plot.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct TimePointer {
+    /// Hovered instant, s.
+    pub hover_s: Option<f64>,
+    /// Clicked instant, s.
+    pub clicked_s: Option<f64>,
+}
+
+fn buckets(ui: &egui::Ui) -> usize {
+    (ui.available_width().max(100.0) as usize).min(4000)
+}
+
+fn time_plot<'a>(id: &str, window: (f64, f64), height: f32) -> Plot<'a> {
+    Plot::new(id.to_owned())
+        .height(height)
+        .legend(Legend::default())
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .allow_boxed_zoom(false)
+        .allow_double_click_reset(false)
+        .auto_bounds([false, true])
+        .default_x_bounds(window.0, window.1)
+        .x_axis_label("t (s)")
+}
+
+fn pointer(r: &egui_plot::PlotResponse<Option<f64>>) -> TimePointer {
+    TimePointer {
+        hover_s: r.inner.filter(|_| r.response.hovered()),
+        clicked_s: r
+            .inner
+            .filter(|_| r.response.clicked() || r.response.dragged()),
+    }
+}
+
+/// Mesh stiffness of the sun–planet (solid) and ring–planet (dashed) meshes of every
+/// planet over `window` (s), in 10⁸ N/m; with `healthy_planet`, the healthy twin's two
+/// meshes of that planet in grey.
+pub fn stiffness(
+    ui: &mut egui::Ui,
+    h: &History,
+    window: (f64, f64),
+    playhead_s: f64,
+    healthy_planet: Option<usize>,
+    height: f32,
+) -> TimePointer {
+    let range = h.range(window.0, window.1);
+    let n = h.stiffness_n_per_m.len() / 2;
+    let b = buckets(ui);
+    let scale = 1e-8;
+    let series = |values: &std::collections::VecDeque<f32>| {
+        let mut pts = decimate_series(&h.times_s, values, range.clone(), b);
+        pts.iter_mut().for_each(|p| p[1] *= scale);
+        pts
+    };
+    let r = time_plot("stiffness", window, height)
+        .y_axis_label("k (10⁸ N/m)")
+        .show(ui, |plot| {
+            plot.set_plot_bounds_x(window.0..=window.1);
+            if let Some(p) = healthy_planet
+                && h.healthy_stiffness_n_per_m
+                    .first()
+                    .is_some_and(|q| !q.is_empty())
+            {
+                for mesh in [p, n + p] {
+                    plot.line(
+                        Line::new(
+                            "healthy twin",
+                            PlotPoints::new(series(&h.healthy_stiffness_n_per_m[mesh])),
+                        )
+                        .color(HEALTHY)
+                        .width(2.0),
+                    );
+                }
+            }
+            for p in 0..n {
+                let c = PLANET_COLORS[p % PLANET_COLORS.len()];
+                plot.line(
+                    Line::new(
+                        format!("sun–planet {}", p + 1),
+                        PlotPoints::new(series(&h.stiffness_n_per_m[p])),
+                    )
+                    .color(c),
+                );
+                plot.line(
+                    Line::new(
+                        format!("ring–planet {}", p + 1),
+                        PlotPoints::new(series(&h.stiffness_n_per_m[n + p])),
+                    )
+                    .color(c)
+                    .style(LineStyle::dashed_loose()),
+                );
+            }
+            plot.add(
+                VLine::new("playhead", playhead_s)
+                    .color(PLAYHEAD)
+                    .width(1.5),
+            );
+            plot.pointer_coordinate().map(|p| p.x)
+        });
+    pointer(&r)
+}
+
+/// The sensor signal (Eq. 18) over `window`, with the healthy twin's in grey.
+pub fn waveform(
+    ui: &mut egui::Ui,
+    h: &History,
+    window: (f64, f64),
+    playhead_s: f64,
+    compare: bool,
+    height: f32,
+) -> TimePointer {
+    let range = h.range(window.0, window.1);
+    let b = buckets(ui);
+    let r = time_plot("waveform", window, height)
+        .y_axis_label("s (m/s²)")
+        .show(ui, |plot| {
+            plot.set_plot_bounds_x(window.0..=window.1);
+            if compare && !h.healthy_signal_m_per_s2.is_empty() {
+                let pts = decimate_series(&h.times_s, &h.healthy_signal_m_per_s2, range.clone(), b);
+                plot.line(Line::new("healthy twin", PlotPoints::new(pts)).color(HEALTHY));
+            }
+            let pts = decimate_series(&h.times_s, &h.signal_m_per_s2, range, b);
+            plot.line(Line::new("ring sensor", PlotPoints::new(pts)).color(PLANET_COLORS[0]));
+            plot.add(
+                VLine::new("playhead", playhead_s)
+                    .color(PLAYHEAD)
+                    .width(1.5),
+            );
+            plot.pointer_coordinate().map(|p| p.x)
+        });
+    pointer(&r)
+}
+
+/// A spectrum up to `max_hz` with the cursors and labelled peaks that fall in view.
+pub struct SpectrumPlot<'a> {
+    pub id: &'a str,
+    pub spectrum: &'a Spectrum,
+    pub healthy: Option<&'a Spectrum>,
+    pub cursors: &'a [Cursor],
+    pub peaks: &'a [Peak],
+    pub max_hz: f64,
+    pub y_label: &'a str,
+}
+
+/// Most cursor lines drawn at once (the rest are off-screen or too dense to read).
+const MAX_CURSORS: usize = 40;
+
+impl SpectrumPlot<'_> {
+    pub fn show(&self, ui: &mut egui::Ui, height: f32) {
+        let b = buckets(ui);
+        let line = |s: &Spectrum| {
+            let last = ((self.max_hz / s.resolution_hz).ceil() as usize + 1).min(s.amplitude.len());
+            PlotPoints::new(decimate(
+                0..last,
+                b,
+                |k| s.frequency_hz(k),
+                |k| s.amplitude[k],
+            ))
+        };
+        Plot::new(self.id.to_owned())
+            .height(height)
+            .legend(Legend::default())
+            .default_x_bounds(0.0, self.max_hz)
+            .include_y(0.0)
+            .x_axis_label("f (Hz)")
+            .y_axis_label(self.y_label.to_owned())
+            .show(ui, |plot| {
+                let bounds = plot.plot_bounds();
+                let (lo, hi) = (bounds.min()[0], bounds.max()[0]);
+                if let Some(hs) = self.healthy {
+                    plot.line(Line::new("healthy twin", line(hs)).color(HEALTHY));
+                }
+                plot.line(Line::new("faulty run", line(self.spectrum)).color(PLANET_COLORS[0]));
+                // Label height: just above the highest line in view (not the plot's
+                // bounds, which would feed back into the auto-scaled y range).
+                let in_view = |sp: &Spectrum| {
+                    let k0 = (lo.max(0.0) / sp.resolution_hz) as usize;
+                    let k1 = ((hi.min(self.max_hz) / sp.resolution_hz) as usize + 1)
+                        .min(sp.amplitude.len());
+                    sp.amplitude
+                        .get(k0..k1.max(k0))
+                        .map_or(0.0, |a| a.iter().copied().fold(0.0, f64::max))
+                };
+                let top = in_view(self.spectrum).max(self.healthy.map_or(0.0, in_view)) * 1.04;
+                // Cursors in view, at least 1/10 of the width apart so labels stay legible.
+                let mut shown: Vec<&Cursor> = self
+                    .cursors
+                    .iter()
+                    .filter(|c| c.hz >= lo && c.hz <= hi)
+                    .collect();
+                shown.sort_by(|a, b| a.hz.total_cmp(&b.hz));
+                let gap = (hi - lo) / 10.0;
+                let mut last = f64::NEG_INFINITY;
+                let mut drawn = 0;
+                for c in shown {
+                    if c.hz - last < gap || drawn == MAX_CURSORS {
+                        continue;
+                    }
+                    last = c.hz;
+                    drawn += 1;
+                    plot.add(
+                        VLine::new("", c.hz)
+                            .id((self.id, "cursor", drawn))
+                            .color(CURSOR)
+                            .style(LineStyle::dotted_dense()),
+                    );
+                    plot.text(
+                        Text::new(
+                            "",
+                            [c.hz, top].into(),
+                            egui::RichText::new(&c.label)
+                                .size(10.0)
+                                .color(Color32::from_rgb(220, 200, 120)),
+                        )
+                        .id((self.id, "label", drawn))
+                        .anchor(egui::Align2::CENTER_BOTTOM),
+                    );
+                }
+                let marked: Vec<[f64; 2]> = self
+                    .peaks
+                    .iter()
+                    .filter(|p| p.label.is_some())
+                    .map(|p| [p.hz, p.amplitude])
+                    .collect();
+                plot.add(
+                    Points::new("labelled peaks", PlotPoints::new(marked))
+                        .radius(3.0)
+                        .color(PLAYHEAD),
+                );
+            });
+    }
+}

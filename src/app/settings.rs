@@ -1,0 +1,215 @@
+//! What the user sets in the control panel, and how it becomes a run: every value is
+//! checked by the core's validation, whose message (option, value, allowed range) is shown.
+
+use crate::app::worker::RunSetup;
+use crate::dynamics::RunConfig;
+use crate::gearset::{GearSet, MassMatrixVariant};
+use crate::mesh::Breakage;
+use crate::signal::BandChoice;
+
+/// The paper's seven set speeds, rpm (quick picks).
+pub use crate::sweep::PAPER_SPEEDS_RPM;
+
+/// Control-panel values (SI except where a name says otherwise).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settings {
+    /// Built-in preset name or TOML path.
+    pub preset: String,
+    /// Breakage size p in [0, 1].
+    pub breakage_size: f64,
+    /// Faulty planet, 1-based.
+    pub faulty_planet: usize,
+    /// Broken tooth, 1-based.
+    pub faulty_tooth: u32,
+    pub set_speed_rpm: f64,
+    /// Rayleigh damping C = αM + βK; None keeps the preset's.
+    pub alpha_per_s: Option<f64>,
+    pub beta_s: Option<f64>,
+    pub dt_us: f64,
+    pub sample_rate_hz: f64,
+    pub mass_matrix: Option<MassMatrixVariant>,
+    /// Demodulation band: None = automatic (kurtogram).
+    pub band_hz: Option<[f64; 2]>,
+    pub compare_healthy: bool,
+    /// History kept for scrubbing and plots, s of simulated time.
+    pub history_s: f64,
+    /// Stop after this much simulated time, s (0: run until paused).
+    pub duration_s: f64,
+    /// Sliding analysis window, s.
+    pub analysis_window_s: f64,
+    /// Poses kept per second of simulated time (animation frames), Hz.
+    pub pose_rate_hz: f64,
+}
+
+impl Default for Settings {
+    /// The paper's box at 237 rpm with p = 1 on tooth 1 of planet 1.
+    fn default() -> Self {
+        Self {
+            preset: "yang2017".into(),
+            breakage_size: 1.0,
+            faulty_planet: 1,
+            faulty_tooth: 1,
+            set_speed_rpm: 237.0,
+            alpha_per_s: None,
+            beta_s: None,
+            dt_us: 1.0,
+            sample_rate_hz: 40_000.0,
+            mass_matrix: None,
+            band_hz: Some([1700.0, 2500.0]),
+            compare_healthy: false,
+            history_s: 10.0,
+            duration_s: 0.0,
+            analysis_window_s: 0.5,
+            pose_rate_hz: 10_000.0,
+        }
+    }
+}
+
+/// Why settings cannot run, with the offending value.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SettingsError {
+    #[error("{0}")]
+    GearSet(String),
+    #[error("{0}")]
+    Config(String),
+    #[error("{option} = {value} is out of range: allowed {allowed}")]
+    Range {
+        option: &'static str,
+        value: String,
+        allowed: &'static str,
+    },
+}
+
+fn check(
+    ok: bool,
+    option: &'static str,
+    value: f64,
+    allowed: &'static str,
+) -> Result<(), SettingsError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(SettingsError::Range {
+            option,
+            value: value.to_string(),
+            allowed,
+        })
+    }
+}
+
+impl Settings {
+    /// The gear set with the damping and mass-matrix overrides applied.
+    pub fn gear_set(&self) -> Result<GearSet, SettingsError> {
+        let mut gs =
+            GearSet::load(&self.preset).map_err(|e| SettingsError::GearSet(e.to_string()))?;
+        if let Some(a) = self.alpha_per_s {
+            check(a.is_finite() && a >= 0.0, "alpha", a, "≥ 0 1/s")?;
+            gs.damping.alpha_per_s = a;
+        }
+        if let Some(b) = self.beta_s {
+            check(b.is_finite() && b >= 0.0, "beta", b, "≥ 0 s")?;
+            gs.damping.beta_s = b;
+        }
+        if let Some(m) = self.mass_matrix {
+            gs.mass_matrix = m;
+        }
+        Ok(gs)
+    }
+
+    /// The run these settings describe.
+    pub fn setup(&self) -> Result<RunSetup, SettingsError> {
+        let gs = self.gear_set()?;
+        let n = gs.planet_count();
+        check(
+            (1..=n).contains(&self.faulty_planet),
+            "faulty planet",
+            self.faulty_planet as f64,
+            "1 ..= the preset's planet count",
+        )?;
+        let p = self.breakage_size;
+        check((0.0..=1.0).contains(&p), "breakage size p", p, "0 ..= 1")?;
+        check(
+            self.history_s > 0.0 && self.history_s <= 600.0,
+            "history",
+            self.history_s,
+            "(0, 600] s",
+        )?;
+        check(
+            self.duration_s >= 0.0 && self.duration_s.is_finite(),
+            "duration",
+            self.duration_s,
+            "≥ 0 s (0: until paused)",
+        )?;
+        check(
+            self.pose_rate_hz >= 100.0 && self.pose_rate_hz <= self.sample_rate_hz,
+            "pose rate",
+            self.pose_rate_hz,
+            "100 Hz ..= the sample rate",
+        )?;
+        let config = RunConfig {
+            set_speed_rpm: self.set_speed_rpm,
+            dt_s: self.dt_us * 1e-6,
+            sample_rate_hz: self.sample_rate_hz,
+            breakage: (p > 0.0).then_some(Breakage {
+                planet: self.faulty_planet - 1,
+                tooth: self.faulty_tooth,
+                size: p,
+            }),
+        };
+        config
+            .validate(&gs)
+            .map_err(|e| SettingsError::Config(e.to_string()))?;
+        Ok(RunSetup {
+            gear_set: gs,
+            config,
+            with_healthy: self.compare_healthy,
+            duration_s: (self.duration_s > 0.0).then_some(self.duration_s),
+            pose_every: (self.sample_rate_hz / self.pose_rate_hz).round().max(1.0) as u32,
+        })
+    }
+
+    /// The demodulation band as the analysis module takes it.
+    pub fn band(&self) -> BandChoice {
+        match self.band_hz {
+            Some([lo, hi]) => BandChoice::Fixed(lo, hi),
+            None => BandChoice::Auto,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_make_the_papers_run() {
+        let s = Settings::default().setup().unwrap();
+        assert_eq!(s.config.set_speed_rpm, 237.0);
+        assert_eq!(s.config.breakage.unwrap().size, 1.0);
+        // 40 kHz / 10 kHz poses.
+        assert_eq!(s.pose_every, 4);
+    }
+
+    #[test]
+    fn bad_values_are_named() {
+        let s = Settings {
+            breakage_size: 1.5,
+            ..Settings::default()
+        };
+        let e = s.setup().unwrap_err().to_string();
+        assert!(
+            e.contains("breakage size p = 1.5") && e.contains("0 ..= 1"),
+            "{e}"
+        );
+        let s = Settings {
+            faulty_tooth: 99,
+            ..Settings::default()
+        };
+        assert!(s.setup().unwrap_err().to_string().contains("99"));
+        let s = Settings {
+            preset: "no-such".into(),
+            ..Settings::default()
+        };
+        assert!(s.setup().unwrap_err().to_string().contains("no-such"));
+    }
+}

@@ -1,0 +1,129 @@
+//! The native window: eframe with the wgpu renderer (MSAA ×4), the gear pipeline
+//! registered once at start-up, and the scripted extras a headless box needs: exit after
+//! a time, a screenshot of the window as PNG, and the session's frame statistics as JSON.
+
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+use super::{Explorer, MSAA_SAMPLES};
+use crate::app::settings::Settings;
+use crate::render::GearPipeline;
+
+/// How the window starts.
+#[derive(Debug, Clone, Default)]
+pub struct AppOptions {
+    pub settings: Settings,
+    /// Start the simulation at once.
+    pub run: bool,
+    /// Close the window after this many seconds (wall time).
+    pub exit_after_s: Option<f64>,
+    /// Save a PNG of the window just before closing (needs `exit_after_s`).
+    pub screenshot: Option<PathBuf>,
+    /// Write the session's frame-time and simulation-speed summary here (JSON) on exit.
+    pub stats_out: Option<PathBuf>,
+    /// Initial window size, points.
+    pub size: [f32; 2],
+}
+
+struct Window {
+    explorer: Explorer,
+    options: AppOptions,
+    started: Instant,
+    screenshot_requested: bool,
+    shot: Arc<Mutex<Option<Result<(), String>>>>,
+}
+
+impl eframe::App for Window {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.explorer.ui(ui);
+        let Some(after) = self.options.exit_after_s else {
+            return;
+        };
+        ui.ctx().request_repaint();
+        if self.started.elapsed().as_secs_f64() < after {
+            return;
+        }
+        match (&self.options.screenshot, self.screenshot_requested) {
+            (Some(path), false) => {
+                self.screenshot_requested = true;
+                let (path, shot) = (path.clone(), Arc::clone(&self.shot));
+                ui.ctx().request_screenshot(move |image| {
+                    *shot.lock().unwrap_or_else(|e| e.into_inner()) = Some(save_png(&path, &image));
+                });
+            }
+            (Some(_), true) if self.shot.lock().map(|s| s.is_none()).unwrap_or(false) => {}
+            _ => ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close),
+        }
+    }
+
+    fn on_exit(&mut self) {
+        if let Some(path) = &self.options.stats_out {
+            let s = self.explorer.stats().session();
+            let json = serde_json::json!({
+                "frames": s.frames,
+                "ui_cpu_ms_per_frame": { "mean": s.cpu_ms_mean, "p95": s.cpu_ms_p95, "max": s.cpu_ms_max },
+                "sim_speed_x_real_time_mean": s.sim_speed_x_mean,
+                "simulated_s": self.explorer.simulated_s(),
+                "wall_s": self.started.elapsed().as_secs_f64(),
+            });
+            if let Err(e) = std::fs::write(path, format!("{json:#}\n")) {
+                eprintln!("error: cannot write {}: {e}", path.display());
+            }
+        }
+        if let Some(Err(e)) = self.shot.lock().ok().and_then(|s| s.clone()) {
+            eprintln!("error: screenshot: {e}");
+        }
+    }
+}
+
+fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), String> {
+    let [w, h] = image.size;
+    let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+    image::save_buffer(
+        path,
+        &bytes,
+        w as u32,
+        h as u32,
+        image::ExtendedColorType::Rgba8,
+    )
+    .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Opens the explorer window and runs it until closed.
+pub fn run(options: AppOptions) -> Result<(), eframe::Error> {
+    let size = if options.size[0] > 0.0 {
+        options.size
+    } else {
+        [1280.0, 800.0]
+    };
+    let native = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size(size)
+            .with_title("gearscope — planetary gear with a broken tooth"),
+        multisampling: MSAA_SAMPLES as u16,
+        renderer: eframe::Renderer::Wgpu,
+        ..Default::default()
+    };
+    eframe::run_native(
+        "gearscope",
+        native,
+        Box::new(move |cc| {
+            let Some(rs) = cc.wgpu_render_state.as_ref() else {
+                return Err("the wgpu renderer did not start (no adapter: install mesa-vulkan-drivers, see scripts/setup.sh)".into());
+            };
+            GearPipeline::register(rs, MSAA_SAMPLES);
+            let ctx = cc.egui_ctx.clone();
+            let explorer = Explorer::new(options.settings.clone(), options.run, move || {
+                ctx.request_repaint()
+            })?;
+            Ok(Box::new(Window {
+                explorer,
+                options,
+                started: Instant::now(),
+                screenshot_requested: false,
+                shot: Arc::new(Mutex::new(None)),
+            }))
+        }),
+    )
+}

@@ -1,0 +1,331 @@
+//! The simulation thread: the Newmark stepper on a named thread, driven by commands over a
+//! bounded channel, streaming sample batches back over another. The UI never blocks on
+//! it: commands are `try_send`, batches `try_recv`; when the UI falls behind the thread
+//! holds on to (at most [`MAX_PENDING_S`] of) samples and waits instead of queueing more.
+
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, SyncSender, TryRecvError, TrySendError};
+use std::thread::{self, JoinHandle};
+use std::time::{Duration, Instant};
+
+use crate::dynamics::{Pose, RunConfig, Sample, SimError, Simulation};
+use crate::gearset::GearSet;
+
+/// Seconds of simulated samples the thread holds back while the UI is behind.
+pub const MAX_PENDING_S: f64 = 0.5;
+/// Batches in flight to the UI.
+const BATCHES_IN_FLIGHT: usize = 4;
+/// Wall time between batches, s (about one per displayed frame).
+const BATCH_WALL_S: f64 = 0.015;
+
+/// What a run simulates.
+#[derive(Debug, Clone)]
+pub struct RunSetup {
+    pub gear_set: GearSet,
+    pub config: RunConfig,
+    /// Also simulate the same run with p = 0 ("compare with healthy").
+    pub with_healthy: bool,
+    /// Stop after this much simulated time, s (None: until paused or reset).
+    pub duration_s: Option<f64>,
+    /// One pose (animation frame) every this many samples.
+    pub pose_every: u32,
+}
+
+/// Commands to the thread.
+#[derive(Debug)]
+pub enum Command {
+    /// Run (or go on running).
+    Run,
+    Pause,
+    /// Start again from t = 0 with this setup, paused.
+    Reset(Box<RunSetup>),
+    Shutdown,
+}
+
+/// Why the simulation is not running.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Halt {
+    Paused,
+    /// The run reached its duration.
+    Finished,
+    /// The stepper failed (e.g. diverged).
+    Failed(String),
+}
+
+/// Samples and poses simulated since the last batch.
+#[derive(Debug, Clone, Default)]
+pub struct Batch {
+    /// Counts resets: batches of an older run are stale.
+    pub run: u64,
+    pub samples: Vec<Sample>,
+    /// The healthy (p = 0) twin's samples, same times, when enabled.
+    pub healthy: Vec<Sample>,
+    pub poses: Vec<Pose>,
+    /// Simulated seconds per wall second over the last batch.
+    pub speed_x_real_time: f64,
+    /// None while running.
+    pub halt: Option<Halt>,
+}
+
+/// Handle of the simulation thread; dropping it shuts the thread down and joins it.
+pub struct Worker {
+    commands: SyncSender<Command>,
+    batches: Receiver<Batch>,
+    handle: Option<JoinHandle<()>>,
+}
+
+impl Worker {
+    /// Starts the thread, paused, on `setup`; `notify` is called after every batch (the
+    /// app passes `request_repaint`).
+    pub fn spawn(setup: RunSetup, notify: impl Fn() + Send + 'static) -> std::io::Result<Self> {
+        let (commands, command_rx) = mpsc::sync_channel(16);
+        let (batch_tx, batches) = mpsc::sync_channel(BATCHES_IN_FLIGHT);
+        let handle = thread::Builder::new()
+            .name("gearscope-sim".into())
+            .spawn(move || Thread::new(setup, command_rx, batch_tx, Box::new(notify)).run())?;
+        Ok(Self {
+            commands,
+            batches,
+            handle: Some(handle),
+        })
+    }
+
+    /// Sends a command without blocking; false if the queue is full or the thread gone.
+    pub fn send(&self, command: Command) -> bool {
+        self.commands.try_send(command).is_ok()
+    }
+
+    /// Every batch that has arrived, oldest first, without blocking.
+    pub fn receive(&self) -> Vec<Batch> {
+        self.batches.try_iter().collect()
+    }
+
+    /// Waits up to `timeout` for one batch (tests and headless use).
+    pub fn receive_timeout(&self, timeout: Duration) -> Option<Batch> {
+        self.batches.recv_timeout(timeout).ok()
+    }
+}
+
+impl Drop for Worker {
+    fn drop(&mut self) {
+        // The thread may be waiting for room in the batch channel: drain while it stops.
+        let _ = self.commands.try_send(Command::Shutdown);
+        if let Some(handle) = self.handle.take() {
+            while !handle.is_finished() {
+                let _ = self.batches.recv_timeout(Duration::from_millis(5));
+                let _ = self.commands.try_send(Command::Shutdown);
+            }
+            let _ = handle.join();
+        }
+    }
+}
+
+struct Run {
+    setup: RunSetup,
+    sim: Simulation,
+    healthy: Option<Simulation>,
+    samples: u64,
+}
+
+impl Run {
+    fn new(setup: RunSetup) -> Self {
+        let sim = Simulation::new(&setup.gear_set, &setup.config);
+        let healthy = (setup.with_healthy && setup.config.breakage.is_some()).then(|| {
+            let config = RunConfig {
+                breakage: None,
+                ..setup.config
+            };
+            Simulation::new(&setup.gear_set, &config)
+        });
+        Self {
+            setup,
+            sim,
+            healthy,
+            samples: 0,
+        }
+    }
+
+    fn step(&mut self, batch: &mut Batch) -> Result<(), SimError> {
+        let s = self.sim.next_sample()?;
+        batch.samples.push(s);
+        if let Some(h) = &mut self.healthy {
+            batch.healthy.push(h.next_sample()?);
+        }
+        self.samples += 1;
+        if self
+            .samples
+            .is_multiple_of(u64::from(self.setup.pose_every.max(1)))
+        {
+            batch.poses.push(Pose::of(&self.sim, &self.setup.gear_set));
+        }
+        Ok(())
+    }
+
+    fn finished(&self) -> bool {
+        self.setup
+            .duration_s
+            .is_some_and(|d| self.sim.time_s() >= d)
+    }
+}
+
+struct Thread {
+    run: Run,
+    run_id: u64,
+    running: bool,
+    commands: Receiver<Command>,
+    batches: SyncSender<Batch>,
+    notify: Box<dyn Fn() + Send>,
+    pending: Batch,
+}
+
+impl Thread {
+    fn new(
+        setup: RunSetup,
+        commands: Receiver<Command>,
+        batches: SyncSender<Batch>,
+        notify: Box<dyn Fn() + Send>,
+    ) -> Self {
+        let mut pending = Batch::default();
+        let run = Run::new(setup);
+        pending.poses.push(Pose::of(&run.sim, &run.setup.gear_set));
+        pending.halt = Some(Halt::Paused);
+        Self {
+            run,
+            run_id: 0,
+            running: false,
+            commands,
+            batches,
+            notify,
+            pending,
+        }
+    }
+
+    /// Applies a command; false on shutdown.
+    fn apply(&mut self, command: Command) -> bool {
+        match command {
+            Command::Run => {
+                if !self.run.finished() {
+                    self.running = true;
+                    self.pending.halt = None;
+                }
+            }
+            Command::Pause => {
+                self.running = false;
+                self.pending.halt = Some(Halt::Paused);
+            }
+            Command::Reset(setup) => {
+                self.run = Run::new(*setup);
+                self.run_id += 1;
+                self.running = false;
+                self.pending = Batch {
+                    run: self.run_id,
+                    poses: vec![Pose::of(&self.run.sim, &self.run.setup.gear_set)],
+                    halt: Some(Halt::Paused),
+                    ..Batch::default()
+                };
+            }
+            Command::Shutdown => return false,
+        }
+        true
+    }
+
+    /// Sends the pending batch if there is room; true if sent (or nothing to send).
+    fn flush(&mut self, speed: f64) -> bool {
+        if self.pending.samples.is_empty()
+            && self.pending.poses.is_empty()
+            && self.pending.halt.is_none()
+        {
+            return true;
+        }
+        let mut batch = std::mem::take(&mut self.pending);
+        batch.run = self.run_id;
+        batch.speed_x_real_time = speed;
+        match self.batches.try_send(batch) {
+            Ok(()) => {
+                (self.notify)();
+                true
+            }
+            Err(TrySendError::Full(batch)) | Err(TrySendError::Disconnected(batch)) => {
+                self.pending = batch;
+                false
+            }
+        }
+    }
+
+    fn run(mut self) {
+        let fs = self.run.setup.config.sample_rate_hz;
+        loop {
+            // Commands first; block on them while paused with nothing left to send.
+            let idle = !self.running && self.flush(0.0);
+            let command = if idle {
+                match self.commands.recv() {
+                    Ok(c) => Some(c),
+                    Err(_) => return,
+                }
+            } else {
+                match self.commands.try_recv() {
+                    Ok(c) => Some(c),
+                    Err(TryRecvError::Empty) => None,
+                    Err(TryRecvError::Disconnected) => return,
+                }
+            };
+            if let Some(c) = command {
+                if !self.apply(c) {
+                    return;
+                }
+                continue;
+            }
+            if !self.running {
+                // Paused with a batch the UI has no room for yet.
+                if let Err(RecvTimeoutError::Disconnected) = self.wait(Duration::from_millis(2)) {
+                    return;
+                }
+                continue;
+            }
+            // Simulate for about one batch of wall time, unless the UI is far behind.
+            let held_s = self.pending.samples.len() as f64 / fs;
+            if held_s >= MAX_PENDING_S {
+                if !self.flush(0.0)
+                    && let Err(RecvTimeoutError::Disconnected) = self.wait(Duration::from_millis(2))
+                {
+                    return;
+                }
+                continue;
+            }
+            let start = Instant::now();
+            let t0 = self.run.sim.time_s();
+            while start.elapsed().as_secs_f64() < BATCH_WALL_S {
+                for _ in 0..40 {
+                    if let Err(e) = self.run.step(&mut self.pending) {
+                        self.running = false;
+                        self.pending.halt = Some(Halt::Failed(e.to_string()));
+                        break;
+                    }
+                    if self.run.finished() {
+                        self.running = false;
+                        self.pending.halt = Some(Halt::Finished);
+                        break;
+                    }
+                }
+                if !self.running {
+                    break;
+                }
+            }
+            let speed = (self.run.sim.time_s() - t0) / start.elapsed().as_secs_f64().max(1e-9);
+            self.flush(speed);
+        }
+    }
+
+    /// Waits for a command for up to `timeout`, applying it; Disconnected when the UI is gone.
+    fn wait(&mut self, timeout: Duration) -> Result<(), RecvTimeoutError> {
+        match self.commands.recv_timeout(timeout) {
+            Ok(c) => {
+                if !self.apply(c) {
+                    return Err(RecvTimeoutError::Disconnected);
+                }
+                Ok(())
+            }
+            Err(RecvTimeoutError::Timeout) => Ok(()),
+            Err(e) => Err(e),
+        }
+    }
+}

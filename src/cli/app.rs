@@ -1,0 +1,137 @@
+//! `gearscope app` (also `gearscope` with no command): the desktop explorer.
+
+use std::path::PathBuf;
+
+use gearscope::app::settings::Settings;
+use gearscope::app::{AppOptions, run as run_window};
+use gearscope::signal::BandChoice;
+
+use super::args::{
+    PresetArgs, check_output_dir, non_negative, positive, speed, unit_interval, usage,
+};
+use super::parse::band_choice;
+
+/// Open the explorer window: the stage animated, the simulation live, linked plots.
+///
+/// Under a headless Linux box run `scripts/setup.sh` once, then start it under Xvfb (see
+/// the README); `--exit-after` with `--screenshot` and `--stats-out` script a session.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    pub preset: PresetArgs,
+    /// Set speed C of the carrier, rpm.
+    #[arg(long, default_value_t = 237.0, value_parser = speed, allow_negative_numbers = true)]
+    pub speed: f64,
+    /// Breakage size p in [0, 1] (0 = healthy).
+    #[arg(long, default_value_t = 1.0, value_parser = unit_interval, allow_negative_numbers = true)]
+    pub breakage: f64,
+    /// Planet carrying the broken tooth, 1..=N.
+    #[arg(long, default_value_t = 1)]
+    pub planet: usize,
+    /// Broken tooth number on that planet, 1..=z_p.
+    #[arg(long, default_value_t = 1)]
+    pub tooth: u32,
+    /// Newmark time step, s.
+    #[arg(long, default_value_t = 1e-6, value_parser = positive, allow_negative_numbers = true)]
+    pub dt: f64,
+    /// Sensor sample rate, Hz.
+    #[arg(long, default_value_t = 40_000.0, value_parser = positive, allow_negative_numbers = true)]
+    pub sample_rate: f64,
+    /// Demodulation band `LO:HI` in Hz, or `auto` (kurtogram).
+    #[arg(long, default_value = "1700:2500")]
+    pub band: String,
+    /// Also simulate p = 0 and overlay it in the plots.
+    #[arg(long)]
+    pub compare_healthy: bool,
+    /// History kept for scrubbing and plots, s of simulated time (a ring buffer).
+    #[arg(long, default_value_t = 10.0, value_parser = positive, allow_negative_numbers = true)]
+    pub history: f64,
+    /// Stop the simulation at this simulated time, s (0: run until paused).
+    #[arg(long, default_value_t = 0.0, value_parser = non_negative, allow_negative_numbers = true)]
+    pub stop_at: f64,
+    /// Sliding analysis window, s.
+    #[arg(long, default_value_t = 0.5, value_parser = positive, allow_negative_numbers = true)]
+    pub window: f64,
+    /// Start the simulation at once (otherwise press "Run simulation").
+    #[arg(long)]
+    pub run: bool,
+    /// Close the window after this many seconds of wall time.
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+    pub exit_after: Option<f64>,
+    /// Save a PNG of the window just before closing (needs --exit-after).
+    #[arg(long, requires = "exit_after")]
+    pub screenshot: Option<PathBuf>,
+    /// Write frame-time and simulation-speed statistics (JSON) when the window closes.
+    #[arg(long)]
+    pub stats_out: Option<PathBuf>,
+    /// Window size `WxH` in points.
+    #[arg(long, default_value = "1280x800")]
+    pub size: String,
+}
+
+impl Default for Args {
+    fn default() -> Self {
+        use clap::Parser;
+        #[derive(clap::Parser)]
+        struct Wrap {
+            #[command(flatten)]
+            args: Args,
+        }
+        Wrap::parse_from(["gearscope"]).args
+    }
+}
+
+fn window_size(s: &str) -> anyhow::Result<[f32; 2]> {
+    let bad = || {
+        usage(format!(
+            "invalid value `{s}` for --size: expected WxH, each 200..=8000 points"
+        ))
+    };
+    let (w, h) = s.split_once('x').ok_or_else(bad)?;
+    let (w, h): (f32, f32) = (
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    );
+    if !((200.0..=8000.0).contains(&w) && (200.0..=8000.0).contains(&h)) {
+        return Err(bad());
+    }
+    Ok([w, h])
+}
+
+/// Opens the window; settings are checked before it opens.
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let settings = Settings {
+        preset: a.preset.preset.clone(),
+        breakage_size: a.breakage,
+        faulty_planet: a.planet,
+        faulty_tooth: a.tooth,
+        set_speed_rpm: a.speed,
+        alpha_per_s: a.preset.alpha,
+        beta_s: a.preset.beta,
+        dt_us: a.dt * 1e6,
+        sample_rate_hz: a.sample_rate,
+        mass_matrix: a.preset.mass_matrix,
+        band_hz: match band_choice(&a.band)? {
+            BandChoice::Fixed(lo, hi) => Some([lo, hi]),
+            BandChoice::Auto => None,
+        },
+        compare_healthy: a.compare_healthy,
+        history_s: a.history,
+        duration_s: a.stop_at,
+        analysis_window_s: a.window,
+        ..Settings::default()
+    };
+    settings.setup().map_err(usage)?;
+    for p in [&a.screenshot, &a.stats_out].into_iter().flatten() {
+        check_output_dir(p)?;
+    }
+    let options = AppOptions {
+        settings,
+        run: a.run,
+        exit_after_s: a.exit_after,
+        screenshot: a.screenshot,
+        stats_out: a.stats_out,
+        size: window_size(&a.size)?,
+    };
+    run_window(options).map_err(|e| anyhow::anyhow!("the window failed: {e} (on a headless box: scripts/setup.sh, then run under Xvfb as the README shows)"))
+}

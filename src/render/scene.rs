@@ -1,0 +1,525 @@
+//! The gear scene: every body of a gear set tessellated once into triangles in its own
+//! frame, and the per-frame transforms and contact lights that move and colour it.
+//!
+//! Bodies: 0 carrier, 1 ring, 2 sun, 3.. planets. Each gear is the strip between its
+//! involute outline ([`GearShape::outline`], star-shaped) and its root circle (the teeth,
+//! one light slot per tooth), and between the root circle and a bore or housing circle
+//! (the body). The carrier is a hub, arms and pins; the lines of action ride on it.
+
+use std::f64::consts::{PI, TAU};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use bytemuck::{Pod, Zeroable};
+
+use crate::dynamics::Pose;
+use crate::gearset::GearSet;
+use crate::gearset::geometry::GearShape;
+use crate::mesh::{Breakage, MeshKind, MeshModel};
+
+/// Bodies the pass can move: carrier, ring, sun and up to 13 planets.
+pub const MAX_BODIES: usize = 16;
+/// Tooth light slots (slot 0 is "no tooth").
+pub const MAX_SLOTS: usize = 1024;
+pub const CARRIER: u32 = 0;
+pub const RING: u32 = 1;
+pub const SUN: u32 = 2;
+/// Vertex flags, mirrored in `shaders/gears.wgsl`.
+pub const FLAG_BROKEN: u32 = 1;
+pub const FLAG_SHADE: u32 = 2;
+pub const FLAG_LINE_OF_ACTION: u32 = 4;
+
+/// One vertex of the scene (mirrors `VertexIn` in `shaders/gears.wgsl`).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct Vertex {
+    /// Position in the body's own frame, m.
+    pub pos_m: [f32; 2],
+    pub body: u32,
+    /// Tooth light slot, 0 for none.
+    pub slot: u32,
+    pub flags: u32,
+}
+
+/// A tessellated gear set.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// Changes whenever the geometry does (the pass re-uploads on a new id).
+    pub id: u64,
+    pub vertices: Vec<Vertex>,
+    /// First light slot of tooth 1 of the ring, the sun and each planet.
+    pub ring_slot: u32,
+    pub sun_slot: u32,
+    pub planet_slot: Vec<u32>,
+    /// Radius of the ring housing, m: what "fit to view" shows.
+    pub extent_m: f64,
+    /// Tip radius of the planets, m (where labels of planet teeth go).
+    pub planet_tip_m: f64,
+    teeth: [u32; 3],
+}
+
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+
+fn shape(gs: &GearSet, teeth: u32, base: f64, internal: bool) -> GearShape {
+    GearShape {
+        teeth,
+        base_radius_m: base,
+        pressure_angle_rad: gs.pressure_angle_rad,
+        internal,
+    }
+}
+
+/// Where planet tooth 1 points at t = 0 in the planet's own frame: at the sun (the
+/// recorder's convention too).
+pub fn planet_first_tooth_rad(gs: &GearSet, planet: usize) -> f64 {
+    gs.planet_angles_rad[planet] + PI
+}
+
+/// What a triangle belongs to: body, tooth light slot and flags.
+#[derive(Clone, Copy)]
+struct Part {
+    body: u32,
+    slot: u32,
+    flags: u32,
+}
+
+impl Part {
+    fn of(body: u32) -> Self {
+        Self {
+            body,
+            slot: 0,
+            flags: 0,
+        }
+    }
+}
+
+struct Builder {
+    v: Vec<Vertex>,
+    next_slot: u32,
+}
+
+impl Builder {
+    fn tri(&mut self, pts: [[f64; 2]; 3], part: Part) {
+        for p in pts {
+            self.v.push(Vertex {
+                pos_m: [p[0] as f32, p[1] as f32],
+                body: part.body,
+                slot: part.slot,
+                flags: part.flags,
+            });
+        }
+    }
+
+    fn quad(&mut self, [a, b, c, d]: [[f64; 2]; 4], part: Part) {
+        self.tri([a, b, c], part);
+        self.tri([a, c, d], part);
+    }
+
+    fn disk(&mut self, centre: [f64; 2], r: f64, part: Part) {
+        let n = 48;
+        for i in 0..n {
+            let a0 = TAU * f64::from(i) / f64::from(n);
+            let a1 = TAU * f64::from(i + 1) / f64::from(n);
+            let p = |a: f64| [centre[0] + r * a.cos(), centre[1] + r * a.sin()];
+            self.tri([centre, p(a0), p(a1)], part);
+        }
+    }
+
+    /// A segment of width `w` from `a` to `b`.
+    fn bar(&mut self, a: [f64; 2], b: [f64; 2], w: f64, part: Part) {
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let len = dx.hypot(dy).max(f64::MIN_POSITIVE);
+        let (nx, ny) = (-dy / len * w / 2.0, dx / len * w / 2.0);
+        self.quad(
+            [
+                [a[0] + nx, a[1] + ny],
+                [b[0] + nx, b[1] + ny],
+                [b[0] - nx, b[1] - ny],
+                [a[0] - nx, a[1] - ny],
+            ],
+            part,
+        );
+    }
+
+    /// A gear: teeth between outline and root circle (slot per tooth), body between root
+    /// circle and `inner_m` (a bore, or the ring's housing).
+    fn gear(
+        &mut self,
+        g: &GearShape,
+        first_tooth_rad: f64,
+        broken: Option<(u32, f64)>,
+        inner_m: f64,
+        body: u32,
+    ) -> u32 {
+        let (root, _) = g.root_tip_radii_m();
+        let first_slot = self.next_slot;
+        let polar = |p: [f64; 2]| p[1].atan2(p[0]);
+        let at = |r: f64, a: f64| [r * a.cos(), r * a.sin()];
+        let mut previous: Option<[f64; 2]> = None;
+        let mut first: Option<[f64; 2]> = None;
+        for k in 1..=g.teeth {
+            let centre = first_tooth_rad + f64::from(k - 1) * TAU / f64::from(g.teeth);
+            let cut = broken.filter(|b| b.0 == k).map_or(0.0, |b| b.1);
+            let flags = if broken.is_some_and(|b| b.0 == k) {
+                FLAG_BROKEN
+            } else {
+                0
+            };
+            let tooth = Part {
+                body,
+                slot: Scene::slot(first_slot, k) as u32,
+                flags,
+            };
+            let pts = g.tooth(centre, cut);
+            // The root land from the previous tooth to this one.
+            if let (Some(p), Some(&q)) = (previous, pts.first()) {
+                self.land(p, q, inner_m, body);
+            }
+            for w in pts.windows(2) {
+                let (a0, a1) = (polar(w[0]), polar(w[1]));
+                self.quad([w[0], w[1], at(root, a1), at(root, a0)], tooth);
+                self.quad(
+                    [at(root, a0), at(root, a1), at(inner_m, a1), at(inner_m, a0)],
+                    Part::of(body),
+                );
+            }
+            first = first.or(pts.first().copied());
+            previous = pts.last().copied();
+        }
+        if let (Some(p), Some(q)) = (previous, first) {
+            self.land(p, q, inner_m, body);
+        }
+        self.next_slot = (first_slot + g.teeth).min(MAX_SLOTS as u32);
+        first_slot
+    }
+
+    /// The root land between two teeth, from the outline down to `inner_m`.
+    fn land(&mut self, p: [f64; 2], q: [f64; 2], inner_m: f64, body: u32) {
+        let (a0, a1) = (p[1].atan2(p[0]), q[1].atan2(q[0]));
+        let at = |a: f64| [inner_m * a.cos(), inner_m * a.sin()];
+        self.quad([p, q, at(a1), at(a0)], Part::of(body));
+    }
+}
+
+impl Scene {
+    /// Tessellates `gs` with an optional broken tooth (drawn truncated by p, in red).
+    pub fn build(gs: &GearSet, broken: Option<Breakage>) -> Self {
+        let mut b = Builder {
+            v: Vec::new(),
+            next_slot: 1,
+        };
+        let sun = shape(gs, gs.teeth.sun, gs.sun_base_radius_m, false);
+        let ring = shape(gs, gs.teeth.ring, gs.ring_base_radius_m, true);
+        let planet = shape(gs, gs.teeth.planet, gs.planet_base_radius_m, false);
+        let housing = ring.pitch_radius_m() * 1.12;
+        let rc = gs.carrier_radius_m;
+        let (planet_root, _) = planet.root_tip_radii_m();
+        // Carrier plate: hub and arms, under everything.
+        b.disk([0.0, 0.0], 0.45 * rc, Part::of(CARRIER));
+        for &psi in &gs.planet_angles_rad {
+            b.bar(
+                [0.0, 0.0],
+                [rc * psi.cos(), rc * psi.sin()],
+                0.5 * planet_root,
+                Part::of(CARRIER),
+            );
+        }
+        let ring_slot = b.gear(&ring, 0.0, None, housing, RING);
+        let (sun_root, _) = sun.root_tip_radii_m();
+        let sun_slot = b.gear(&sun, 0.0, None, 0.3 * sun_root, SUN);
+        let mut planet_slot = Vec::with_capacity(gs.planet_count());
+        for p in 0..gs.planet_count() {
+            let cut = broken
+                .filter(|x| x.planet == p && x.size > 0.0)
+                .map(|x| (x.tooth, x.size));
+            let body = SUN + 1 + p as u32;
+            planet_slot.push(b.gear(
+                &planet,
+                planet_first_tooth_rad(gs, p),
+                cut,
+                0.3 * planet_root,
+                body,
+            ));
+        }
+        // Pins on top of the planets, then the lines of action (carrier frame).
+        for &psi in &gs.planet_angles_rad {
+            b.disk(
+                [rc * psi.cos(), rc * psi.sin()],
+                0.22 * planet_root,
+                Part {
+                    flags: FLAG_SHADE,
+                    ..Part::of(CARRIER)
+                },
+            );
+        }
+        let w = 0.006 * housing;
+        for (a, bb) in lines_of_action(gs) {
+            let line = Part {
+                flags: FLAG_LINE_OF_ACTION,
+                ..Part::of(CARRIER)
+            };
+            b.bar(a, bb, w, line);
+        }
+        Self {
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+            vertices: b.v,
+            ring_slot,
+            sun_slot,
+            planet_slot,
+            extent_m: housing,
+            planet_tip_m: planet.root_tip_radii_m().1,
+            teeth: [gs.teeth.ring, gs.teeth.sun, gs.teeth.planet],
+        }
+    }
+
+    /// Light slot of tooth `tooth` (1-based) of a gear whose tooth 1 has slot `first`.
+    fn slot(first: u32, tooth: u32) -> usize {
+        let s = first as usize + tooth as usize - 1;
+        if s < MAX_SLOTS { s } else { 0 }
+    }
+
+    /// The per-frame transforms and lights of `pose`; translations of the vibration
+    /// (displacement from the rigid position) are multiplied by `exaggeration`.
+    pub fn frame(&self, gs: &GearSet, mesh: &MeshModel, pose: &Pose, exaggeration: f64) -> Frame {
+        let mut f = Frame {
+            bodies: vec![[0.0; 3]; 3 + pose.planets.len()],
+            lights: vec![0.0; MAX_SLOTS],
+        };
+        let shake = |q: [f64; 3]| [q[0] * exaggeration, q[1] * exaggeration, q[2]];
+        f.bodies[CARRIER as usize] = shake(pose.carrier);
+        f.bodies[RING as usize] = shake(pose.ring);
+        f.bodies[SUN as usize] = shake(pose.sun);
+        let th_c = pose.carrier[2];
+        let [z_ring, z_sun, z_planet] = self.teeth.map(f64::from);
+        for (i, pl) in pose.planets.iter().enumerate() {
+            let orbit = gs.planet_angles_rad[i] + th_c;
+            let nominal = [
+                gs.carrier_radius_m * orbit.cos(),
+                gs.carrier_radius_m * orbit.sin(),
+            ];
+            f.bodies[3 + i] = [
+                nominal[0] + (pl[0] - nominal[0]) * exaggeration,
+                nominal[1] + (pl[1] - nominal[1]) * exaggeration,
+                pl[2],
+            ];
+            let spin = pl[2] - th_c;
+            for kind in [MeshKind::Sun, MeshKind::Ring] {
+                let pairs = mesh.contacts(kind, i, spin);
+                let total: f64 = pairs.iter().map(|c| c.stiffness_n_per_m).sum();
+                for c in pairs {
+                    let share = if total > 0.0 {
+                        c.stiffness_n_per_m / total
+                    } else {
+                        0.0
+                    };
+                    let light = 1.0 + share as f32;
+                    f.lights[Self::slot(self.planet_slot[i], c.planet_tooth)] = light;
+                    // The mating tooth: the planet tooth's offset from the mesh direction,
+                    // in pitches, rolled onto the other gear (opposite sense on the sun).
+                    let tooth_at = planet_first_tooth_rad(gs, i)
+                        + pl[2]
+                        + f64::from(c.planet_tooth - 1) * TAU / z_planet;
+                    let (facing, sense, z, body_angle, first) = match kind {
+                        MeshKind::Sun => (orbit + PI, -1.0, z_sun, pose.sun[2], self.sun_slot),
+                        MeshKind::Ring => (orbit, 1.0, z_ring, pose.ring[2], self.ring_slot),
+                    };
+                    let offset = (tooth_at - facing + PI).rem_euclid(TAU) - PI;
+                    let pitches = offset * z_planet / TAU;
+                    let mate = orbit + sense * pitches * TAU / z - body_angle;
+                    let k = (mate * z / TAU).round().rem_euclid(z) as u32 + 1;
+                    f.lights[Self::slot(first, k)] = light;
+                }
+            }
+        }
+        f
+    }
+}
+
+/// One frame of the scene: body poses (x m, y m, angle rad) and tooth lights.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    pub bodies: Vec<[f64; 3]>,
+    /// Per slot: 0 out of contact, 1 + share of its mesh's stiffness in contact.
+    pub lights: Vec<f32>,
+}
+
+/// The line of action of every mesh, in the carrier frame: tangent to both base circles
+/// (crossed for the sun mesh, uncrossed for the ring mesh) on the loaded flanks
+/// (`flank_sign`). Where the base radii do not fit the centre distance (Table 1's radii
+/// reading), the pressure angle is used instead of the operating one.
+pub fn lines_of_action(gs: &GearSet) -> Vec<([f64; 2], [f64; 2])> {
+    let a = gs.carrier_radius_m;
+    let (rs, rp, rr) = (
+        gs.sun_base_radius_m,
+        gs.planet_base_radius_m,
+        gs.ring_base_radius_m,
+    );
+    let angle = |c: f64| {
+        if c.abs() < 1.0 {
+            c.acos()
+        } else {
+            gs.pressure_angle_rad
+        }
+    };
+    let s = if gs.flank_sign < 0.0 { -1.0 } else { 1.0 };
+    let mut out = Vec::new();
+    for &psi in &gs.planet_angles_rad {
+        let centre = [a * psi.cos(), a * psi.sin()];
+        let u = |d: f64| [(psi + d).cos(), (psi + d).sin()];
+        let us = u(-s * angle((rs + rp) / a));
+        out.push((
+            [rs * us[0], rs * us[1]],
+            [centre[0] - rp * us[0], centre[1] - rp * us[1]],
+        ));
+        let ur = u(s * angle((rr - rp) / a));
+        out.push((
+            [rr * ur[0], rr * ur[1]],
+            [centre[0] + rp * ur[0], centre[1] + rp * ur[1]],
+        ));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::{RunConfig, Simulation};
+
+    fn yang() -> GearSet {
+        GearSet::load("yang2017").unwrap()
+    }
+
+    #[test]
+    fn tessellation_covers_every_body_and_flags_only_the_broken_tooth() {
+        let gs = yang();
+        let broken = Breakage {
+            planet: 1,
+            tooth: 7,
+            size: 0.5,
+        };
+        let s = Scene::build(&gs, Some(broken));
+        assert_eq!(s.vertices.len() % 3, 0);
+        for body in 0..3 + gs.planet_count() as u32 {
+            assert!(
+                s.vertices.iter().any(|v| v.body == body),
+                "body {body} has no triangles"
+            );
+        }
+        // Slots: ring 1..=96, sun 97..=123, planets 35 each after that.
+        assert_eq!((s.ring_slot, s.sun_slot), (1, 97));
+        assert_eq!(s.planet_slot, vec![124, 159, 194]);
+        let flagged: Vec<&Vertex> = s
+            .vertices
+            .iter()
+            .filter(|v| v.flags & FLAG_BROKEN != 0)
+            .collect();
+        assert!(!flagged.is_empty());
+        // Planet 2 is body 4; its tooth 7 is slot 159 + 6.
+        assert!(flagged.iter().all(|v| v.body == 4 && v.slot == 165));
+        // The truncated tooth reaches only halfway from root to tip.
+        let planet = shape(&gs, gs.teeth.planet, gs.planet_base_radius_m, false);
+        let (root, tip) = planet.root_tip_radii_m();
+        let reach = flagged
+            .iter()
+            .map(|v| f64::from(v.pos_m[0]).hypot(f64::from(v.pos_m[1])))
+            .fold(0.0, f64::max);
+        assert!(
+            (reach - (root + tip) / 2.0).abs() < 1e-6,
+            "reach {reach}, root {root}, tip {tip}"
+        );
+    }
+
+    #[test]
+    fn contact_lights_share_each_mesh_and_darken_the_lost_arc() {
+        let gs = yang();
+        let broken = Breakage {
+            planet: 0,
+            tooth: 1,
+            size: 1.0,
+        };
+        let scene = Scene::build(&gs, Some(broken));
+        let mesh = MeshModel::new(&gs, Some(broken));
+        let mut sim = Simulation::new(
+            &gs,
+            &RunConfig {
+                breakage: Some(broken),
+                ..RunConfig::paper(237.0)
+            },
+        );
+        // Run until planet 1's tooth 1 is inside the sun mesh's path of contact (not at its
+        // very start, x = 0, where even a broken pair still touches).
+        let tooth_one_inside = |sim: &Simulation| {
+            let spin = Pose::of(sim, &gs).planets[0][2]
+                - sim.state().displacement[crate::dynamics::model::CARRIER + 2];
+            mesh.contacts(MeshKind::Sun, 0, spin)
+                .iter()
+                .any(|c| c.planet_tooth == 1 && c.position > 0.05)
+        };
+        let mut steps = 0;
+        while !tooth_one_inside(&sim) {
+            sim.next_sample().unwrap();
+            steps += 1;
+            assert!(steps < 200_000, "tooth 1 never met the sun in 5 s");
+        }
+        let pose = Pose::of(&sim, &gs);
+        let f = scene.frame(&gs, &mesh, &pose, 1.0);
+        for p in 0..gs.planet_count() {
+            let slots = scene.planet_slot[p] as usize..scene.planet_slot[p] as usize + 35;
+            let lit: Vec<f32> = f.lights[slots]
+                .iter()
+                .copied()
+                .filter(|&l| l > 0.0)
+                .collect();
+            // Two meshes, 1–2 pairs each (ε = 1.24), shares of each mesh summing to 1
+            // (planet 1's sun mesh may carry less: its broken tooth is in it).
+            assert!((2..=4).contains(&lit.len()), "planet {p}: {lit:?}");
+            let total: f32 = lit.iter().map(|l| l - 1.0).sum();
+            if p > 0 {
+                assert!((total - 2.0).abs() < 1e-5, "planet {p}: {lit:?}");
+            }
+        }
+        // Planet 1's tooth 1 (p = 1) is in the sun mesh and carries nothing: lit dark.
+        assert_eq!(f.lights[scene.planet_slot[0] as usize], 1.0);
+        // Every mating tooth on the sun and ring is lit too.
+        let sun_lit = f.lights[97..124].iter().filter(|&&l| l > 0.0).count();
+        let ring_lit = f.lights[1..97].iter().filter(|&&l| l > 0.0).count();
+        assert!(
+            (3..=6).contains(&sun_lit) && (3..=6).contains(&ring_lit),
+            "sun {sun_lit}, ring {ring_lit}"
+        );
+        // The planets sit on the carrier radius to within their vibration (< 0.1 mm).
+        for b in &f.bodies[3..] {
+            assert!((b[0].hypot(b[1]) - gs.carrier_radius_m).abs() < 1e-4);
+        }
+    }
+
+    #[test]
+    fn lines_of_action_touch_both_base_circles() {
+        let gs = yang();
+        for (i, (a, b)) in lines_of_action(&gs).into_iter().enumerate() {
+            let psi = gs.planet_angles_rad[i / 2];
+            let c = [
+                gs.carrier_radius_m * psi.cos(),
+                gs.carrier_radius_m * psi.sin(),
+            ];
+            let outer = if i % 2 == 0 {
+                gs.sun_base_radius_m
+            } else {
+                gs.ring_base_radius_m
+            };
+            assert!((a[0].hypot(a[1]) - outer).abs() < 1e-12);
+            assert!(((b[0] - c[0]).hypot(b[1] - c[1]) - gs.planet_base_radius_m).abs() < 1e-12);
+            // Tangent at both ends: the segment is perpendicular to both radii.
+            let d = [b[0] - a[0], b[1] - a[1]];
+            let len = d[0].hypot(d[1]);
+            assert!(
+                (d[0] * a[0] + d[1] * a[1]).abs() / (len * outer) < 1e-9,
+                "line {i}"
+            );
+            let rb = [b[0] - c[0], b[1] - c[1]];
+            assert!(
+                (d[0] * rb[0] + d[1] * rb[1]).abs() / (len * gs.planet_base_radius_m) < 1e-9,
+                "line {i}"
+            );
+        }
+    }
+}

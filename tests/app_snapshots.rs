@@ -1,0 +1,135 @@
+//! Snapshot tests of the explorer, rendered by egui_kittest with wgpu's software adapter
+//! (no display needed): the main window at a fixed simulated instant, the gear view with
+//! a broken tooth, and the plots. `UPDATE_SNAPSHOTS=1 cargo test --test app_snapshots`
+//! rewrites `tests/snapshots/*.png` after an intended change.
+#![cfg(feature = "gui")]
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
+use egui_kittest::{Harness, SnapshotOptions};
+use gearscope::app::Explorer;
+use gearscope::app::gear_view::{self, GearViewInput, GearViewOptions};
+use gearscope::app::settings::Settings;
+use gearscope::app::worker::Halt;
+use gearscope::dynamics::{Pose, RunConfig, Simulation};
+use gearscope::gearset::GearSet;
+use gearscope::mesh::{Breakage, MeshModel};
+use gearscope::render::scene::planet_first_tooth_rad;
+use gearscope::render::{GearPipeline, Scene, View};
+
+/// A renderer whose device has the gear pipeline registered (single-sampled, as
+/// kittest's render pass is).
+fn renderer() -> WgpuTestRenderer {
+    let rs = create_render_state(
+        default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    GearPipeline::register(&rs, 1);
+    WgpuTestRenderer::from_render_state(rs)
+}
+
+/// Software rasterisers differ in the last bit of anti-aliased edges between CPUs;
+/// a few hundred pixels of a 1 MP image may differ, a wrong drawing differs in thousands.
+fn snap_options() -> SnapshotOptions {
+    SnapshotOptions::new().threshold(1.0).max_failed_pixels(400)
+}
+
+/// An explorer that has simulated exactly 0.1 s (p = 1 on planet 1, tooth 1, 237 rpm),
+/// analysed it, and shows t = 0.08 s.
+fn explorer_at_fixed_instant() -> Explorer {
+    let settings = Settings {
+        duration_s: 0.1,
+        analysis_window_s: 0.1,
+        compare_healthy: true,
+        ..Settings::default()
+    };
+    let mut e = Explorer::new(settings, true, || {}).unwrap();
+    // The first ui() frame would start it; start it here instead.
+    let halt = loop {
+        // `new(.., autorun = true)` already sent Run.
+        match e.wait_for_halt(Duration::from_secs(60)) {
+            Some(Halt::Paused) | None => continue,
+            h => break h,
+        }
+    };
+    assert_eq!(halt, Some(Halt::Finished));
+    e.live_options_mut().debug_overlay = false;
+    e.seek(0.08);
+    e
+}
+
+#[test]
+fn main_window_at_a_fixed_instant() {
+    let mut e = explorer_at_fixed_instant();
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .renderer(renderer())
+        .build_ui(move |ui| e.ui(ui));
+    h.run_steps(4);
+    h.snapshot_options("main_window", &snap_options());
+}
+
+#[test]
+fn plots_at_a_fixed_instant() {
+    let mut e = explorer_at_fixed_instant();
+    let mut h = Harness::builder()
+        .with_size([700.0, 760.0])
+        .renderer(renderer())
+        .build_ui(move |ui| e.plots_ui(ui, 760.0));
+    h.run_steps(4);
+    h.snapshot_options("plots", &snap_options());
+}
+
+#[test]
+fn gear_view_with_a_broken_tooth() {
+    let gs = GearSet::load("yang2017").unwrap();
+    // p = 0.6 on planet 1's tooth 3, 2 ms into the run.
+    let broken = Breakage {
+        planet: 0,
+        tooth: 3,
+        size: 0.6,
+    };
+    let mut sim = Simulation::new(
+        &gs,
+        &RunConfig {
+            breakage: Some(broken),
+            ..RunConfig::paper(237.0)
+        },
+    );
+    for _ in 0..80 {
+        sim.next_sample().unwrap();
+    }
+    let pose = Pose::of(&sim, &gs);
+    let scene = Arc::new(Scene::build(&gs, Some(broken)));
+    let mesh = MeshModel::new(&gs, Some(broken));
+    let frame = scene.frame(&gs, &mesh, &pose, 1.0);
+    let firsts: Vec<f64> = (0..3).map(|p| planet_first_tooth_rad(&gs, p)).collect();
+    // Zoomed on planet 1 (3× the fit scale).
+    let centre = [frame.bodies[3][0], frame.bodies[3][1]];
+    let fit = View::fit(scene.extent_m, [480.0, 480.0]);
+    let mut options = GearViewOptions {
+        view: Some(View {
+            centre_m: centre,
+            points_per_m: fit.points_per_m * 2.5,
+        }),
+        ..GearViewOptions::default()
+    };
+    let mut h = Harness::builder()
+        .with_size([480.0, 480.0])
+        .renderer(renderer())
+        .build_ui(move |ui| {
+            let input = GearViewInput {
+                scene: &scene,
+                frame: &frame,
+                broken: Some((0, 3, 0.6)),
+                planet_first_tooth_rad: &firsts,
+                planet_teeth: 35,
+                caption: "planet 1, tooth 3 broken (p = 0.6)".into(),
+            };
+            gear_view::show(ui, &mut options, &input, egui::vec2(480.0, 480.0));
+        });
+    h.run_steps(2);
+    h.snapshot_options("gear_view_broken_tooth", &snap_options());
+}

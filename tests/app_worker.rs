@@ -1,0 +1,133 @@
+//! The explorer's simulation thread: it streams contiguous samples and poses, pauses,
+//! resets to t = 0 with new settings, stops at its duration, and shuts down on drop.
+#![cfg(feature = "gui")]
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+use gearscope::app::worker::{Batch, Command, Halt, RunSetup, Worker};
+use gearscope::dynamics::RunConfig;
+use gearscope::gearset::GearSet;
+use gearscope::mesh::Breakage;
+
+const FS: f64 = 40_000.0;
+
+fn setup(rpm: f64, duration_s: Option<f64>) -> RunSetup {
+    RunSetup {
+        gear_set: GearSet::load("yang2017").unwrap(),
+        config: RunConfig {
+            breakage: Some(Breakage {
+                planet: 0,
+                tooth: 1,
+                size: 1.0,
+            }),
+            ..RunConfig::paper(rpm)
+        },
+        with_healthy: true,
+        duration_s,
+        pose_every: 4,
+    }
+}
+
+/// Batches until `done` says stop (or 20 s pass).
+fn collect(w: &Worker, mut done: impl FnMut(&[Batch]) -> bool) -> Vec<Batch> {
+    let start = Instant::now();
+    let mut out = Vec::new();
+    while !done(&out) {
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "timed out after {} batches",
+            out.len()
+        );
+        if let Some(b) = w.receive_timeout(Duration::from_millis(50)) {
+            out.push(b);
+        }
+    }
+    out
+}
+
+fn samples(b: &[Batch]) -> usize {
+    b.iter().map(|b| b.samples.len()).sum()
+}
+
+#[test]
+fn streams_pauses_resets_and_finishes() {
+    let notified = Arc::new(AtomicUsize::new(0));
+    let n = Arc::clone(&notified);
+    let w = Worker::spawn(setup(237.0, None), move || {
+        n.fetch_add(1, Ordering::Relaxed);
+    })
+    .unwrap();
+    // Paused at start: the first batch carries the t = 0 pose and no samples.
+    let first = collect(&w, |b| !b.is_empty());
+    assert_eq!(first[0].samples.len(), 0);
+    assert_eq!(first[0].poses[0].time_s, 0.0);
+    assert_eq!(first[0].halt, Some(Halt::Paused));
+
+    assert!(w.send(Command::Run));
+    let run = collect(&w, |b| samples(b) >= 4000);
+    let all: Vec<f64> = run
+        .iter()
+        .flat_map(|b| b.samples.iter().map(|s| s.time_s))
+        .collect();
+    // Contiguous at 1/fs from the first sample (t = 25 µs), to rounding.
+    for (i, t) in all.iter().enumerate() {
+        assert!((t - (i + 1) as f64 / FS).abs() < 1e-9, "sample {i} at {t}");
+    }
+    // The healthy twin: one sample per sample, same times.
+    let healthy: usize = run.iter().map(|b| b.healthy.len()).sum();
+    assert_eq!(healthy, all.len());
+    // A pose every 4 samples.
+    let poses: usize = run.iter().map(|b| b.poses.len()).sum();
+    assert_eq!(poses, all.len() / 4);
+    assert!(run.iter().any(|b| b.speed_x_real_time > 0.0));
+    assert!(notified.load(Ordering::Relaxed) >= run.len());
+
+    // Pause: a batch says so, then nothing more is simulated.
+    assert!(w.send(Command::Pause));
+    collect(&w, |b| {
+        b.last().is_some_and(|b| b.halt == Some(Halt::Paused))
+    });
+    std::thread::sleep(Duration::from_millis(200));
+    assert_eq!(samples(&w.receive()), 0, "samples after pause");
+
+    // Reset with another speed: a new run id, paused at t = 0; then it runs from t = 0.
+    assert!(w.send(Command::Reset(Box::new(setup(317.0, Some(0.01))))));
+    let reset = collect(&w, |b| !b.is_empty());
+    assert_eq!(reset[0].run, 1);
+    assert_eq!(reset[0].poses[0].time_s, 0.0);
+    assert!(w.send(Command::Run));
+    let finished = collect(&w, |b| {
+        b.last().is_some_and(|b| b.halt == Some(Halt::Finished))
+    });
+    let times: Vec<f64> = finished
+        .iter()
+        .flat_map(|b| b.samples.iter().map(|s| s.time_s))
+        .collect();
+    // 0.01 s at 40 kHz = 400 samples, the first at 1/fs.
+    assert_eq!(times.len(), 400);
+    assert!((times[0] - 1.0 / FS).abs() < 1e-12 && (times[399] - 0.01).abs() < 1e-9);
+    assert!(finished.iter().all(|b| b.run == 1));
+    // Run after the end does nothing.
+    assert!(w.send(Command::Run));
+    std::thread::sleep(Duration::from_millis(100));
+    assert_eq!(samples(&w.receive()), 0);
+}
+
+#[test]
+fn drop_joins_a_running_thread_that_nobody_reads() {
+    // The UI stops reading (its batch channel fills up) and then drops the handle: the
+    // thread must still stop and be joined.
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let w = Worker::spawn(setup(237.0, None), || {}).unwrap();
+        w.send(Command::Run);
+        std::thread::sleep(Duration::from_millis(300));
+        drop(w);
+        tx.send(()).unwrap();
+    });
+    // Liveness, not speed: a drop that never returns is the failure.
+    rx.recv_timeout(Duration::from_secs(10))
+        .expect("drop did not return within 10 s");
+}
