@@ -1,9 +1,14 @@
 #!/usr/bin/env bash
 # The project's test command (README "Tests"): format, lints, every test in the headless
-# build (--no-default-features) and the default build, and a quick reproduction of the
+# build (--no-default-features) and the default build (which adds the explorer's tests:
+# kittest snapshots on wgpu's software adapter, and a real window under a private Xvfb
+# that tests/app_window.rs starts when DISPLAY is unset), and a quick reproduction of the
 # paper (`gearscope reproduce --quick`, figures and report under target/reproduce-quick).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# winit and Mesa want a private runtime directory (mode 700); without one they warn.
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp/gearscope-xdg-$(id -u)}"
+mkdir -p "$XDG_RUNTIME_DIR" && chmod 700 "$XDG_RUNTIME_DIR"
 cargo fmt --check
 cargo clippy --locked --all-targets --no-default-features -- -D warnings
 cargo test --locked --no-default-features

@@ -8,6 +8,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
+use egui_kittest::kittest::Queryable;
 use egui_kittest::{Harness, SnapshotOptions};
 use gearscope::app::Explorer;
 use gearscope::app::gear_view::{self, GearViewInput, GearViewOptions};
@@ -30,10 +31,14 @@ fn renderer() -> WgpuTestRenderer {
     WgpuTestRenderer::from_render_state(rs)
 }
 
-/// Software rasterisers differ in the last bit of anti-aliased edges between CPUs;
-/// a few hundred pixels of a 1 MP image may differ, a wrong drawing differs in thousands.
-fn snap_options() -> SnapshotOptions {
-    SnapshotOptions::new().threshold(1.0).max_failed_pixels(400)
+/// Software rasterisers can differ in the last bit of edge pixels between CPUs (SIMD
+/// widths): up to 0.2 % of the pixels may differ; a missing or misplaced body, plot line
+/// or label changes far more (a planet alone covers ~2 % of the main window).
+fn snap_options(size: [f32; 2]) -> SnapshotOptions {
+    let pixels = (size[0] * size[1] * 0.002) as usize;
+    SnapshotOptions::new()
+        .threshold(1.0)
+        .max_failed_pixels(pixels)
 }
 
 /// An explorer that has simulated exactly 0.1 s (p = 1 on planet 1, tooth 1, 237 rpm),
@@ -68,7 +73,7 @@ fn main_window_at_a_fixed_instant() {
         .renderer(renderer())
         .build_ui(move |ui| e.ui(ui));
     h.run_steps(4);
-    h.snapshot_options("main_window", &snap_options());
+    h.snapshot_options("main_window", &snap_options([1280.0, 800.0]));
 }
 
 #[test]
@@ -79,7 +84,7 @@ fn plots_at_a_fixed_instant() {
         .renderer(renderer())
         .build_ui(move |ui| e.plots_ui(ui, 760.0));
     h.run_steps(4);
-    h.snapshot_options("plots", &snap_options());
+    h.snapshot_options("plots", &snap_options([700.0, 760.0]));
 }
 
 #[test]
@@ -131,5 +136,39 @@ fn gear_view_with_a_broken_tooth() {
             gear_view::show(ui, &mut options, &input, egui::vec2(480.0, 480.0));
         });
     h.run_steps(2);
-    h.snapshot_options("gear_view_broken_tooth", &snap_options());
+    h.snapshot_options("gear_view_broken_tooth", &snap_options([480.0, 480.0]));
+}
+
+#[test]
+fn hovering_or_clicking_a_time_plot_moves_the_gear_view() {
+    let mut e = explorer_at_fixed_instant();
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_ui(move |ui| e.ui(ui));
+    h.run_steps(3);
+    h.get_by_label_contains("shown t = 0.080000 s");
+    // The stiffness plot spans t = 0.07 … 0.09 s (20 ms around the playhead); a point a
+    // fifth of the way in is an instant in [0.07, 0.08).
+    let plot = h.get_by_label_contains("Mesh stiffness").rect();
+    let at = egui::pos2(plot.left() + 90.0 + 0.2 * 470.0, plot.bottom() + 60.0);
+    h.hover_at(at);
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("shown t = 0.080000 s").is_none());
+    h.get_by_label_contains("shown t = 0.07");
+    // Moving away restores the playhead; a click moves it for good.
+    h.hover_at(egui::pos2(5.0, 790.0));
+    h.run_steps(2);
+    h.get_by_label_contains("shown t = 0.080000 s");
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+        h.run_steps(1);
+    }
+    h.hover_at(egui::pos2(5.0, 790.0));
+    h.run_steps(2);
+    h.get_by_label_contains("shown t = 0.07");
 }

@@ -292,3 +292,13 @@ fn interrupted_run_keeps_its_output() {
         }
     }
 }
+
+/// The headless build has no explorer to open by default: help on stdout, exit 2.
+#[cfg(not(feature = "gui"))]
+#[test]
+fn no_command_in_the_headless_build_prints_help() {
+    let o = gearscope(&[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("simulate"));
+    assert!(stderr(&o).contains("`gui` feature is off"), "{}", stderr(&o));
+}

@@ -83,8 +83,6 @@ pub struct Explorer {
     live: LiveOptions,
     stats: FrameStats,
     last_frame: Option<Instant>,
-    /// Run the simulation as soon as the first batch arrives.
-    autorun: bool,
 }
 
 impl Explorer {
@@ -137,7 +135,6 @@ impl Explorer {
             live: LiveOptions::default(),
             stats: FrameStats::default(),
             last_frame: None,
-            autorun,
         })
     }
 
@@ -326,10 +323,6 @@ impl Explorer {
             .min(0.1);
         self.last_frame = Some(start);
         self.pump();
-        if self.autorun && !self.running && self.halt.is_none() {
-            self.set_running(true);
-            self.autorun = false;
-        }
         let span = self.history.pose_span_s().unwrap_or((0.0, 0.0));
         self.playback.advance(wall_dt, span);
         self.toolbar(ui, span);

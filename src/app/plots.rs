@@ -49,6 +49,16 @@ fn time_plot<'a>(id: &str, window: (f64, f64), height: f32) -> Plot<'a> {
         .x_axis_label("t (s)")
 }
 
+/// Draws the playhead; returns the time under the pointer.
+fn playhead_and_pointer(plot: &mut egui_plot::PlotUi<'_>, playhead_s: f64) -> Option<f64> {
+    plot.add(
+        VLine::new("playhead", playhead_s)
+            .color(PLAYHEAD)
+            .width(1.5),
+    );
+    plot.pointer_coordinate().map(|p| p.x)
+}
+
 fn pointer(r: &egui_plot::PlotResponse<Option<f64>>) -> TimePointer {
     TimePointer {
         hover_s: r.inner.filter(|_| r.response.hovered()),
@@ -116,12 +126,7 @@ pub fn stiffness(
                     .style(LineStyle::dashed_loose()),
                 );
             }
-            plot.add(
-                VLine::new("playhead", playhead_s)
-                    .color(PLAYHEAD)
-                    .width(1.5),
-            );
-            plot.pointer_coordinate().map(|p| p.x)
+            playhead_and_pointer(plot, playhead_s)
         });
     pointer(&r)
 }
@@ -147,12 +152,7 @@ pub fn waveform(
             }
             let pts = decimate_series(&h.times_s, &h.signal_m_per_s2, range, b);
             plot.line(Line::new("ring sensor", PlotPoints::new(pts)).color(PLANET_COLORS[0]));
-            plot.add(
-                VLine::new("playhead", playhead_s)
-                    .color(PLAYHEAD)
-                    .width(1.5),
-            );
-            plot.pointer_coordinate().map(|p| p.x)
+            playhead_and_pointer(plot, playhead_s)
         });
     pointer(&r)
 }
