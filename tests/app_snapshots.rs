@@ -7,8 +7,8 @@
 use std::sync::Arc;
 use std::time::Duration;
 
-use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
 use egui_kittest::kittest::Queryable;
+use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
 use egui_kittest::{Harness, SnapshotOptions};
 use gearscope::app::Explorer;
 use gearscope::app::gear_view::{self, GearViewInput, GearViewOptions};

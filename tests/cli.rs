@@ -300,5 +300,9 @@ fn no_command_in_the_headless_build_prints_help() {
     let o = gearscope(&[]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stdout).contains("simulate"));
-    assert!(stderr(&o).contains("`gui` feature is off"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("`gui` feature is off"),
+        "{}",
+        stderr(&o)
+    );
 }
