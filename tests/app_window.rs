@@ -22,19 +22,29 @@ impl Display {
         {
             return Self { name, server: None };
         }
-        let name = format!(":{}", 90 + std::process::id() % 9);
-        let server = Command::new("Xvfb")
+        // Xvfb picks a free display itself and writes its number to stdout (-displayfd),
+        // so tests running at once each get their own server.
+        let mut server = Command::new("Xvfb")
             .args([
-                name.as_str(),
+                "-displayfd",
+                "1",
                 "-screen",
                 "0",
                 "1280x800x24",
                 "-nolisten",
                 "tcp",
             ])
+            .stdout(std::process::Stdio::piped())
             .spawn()
             .expect("no DISPLAY and no Xvfb: run scripts/setup.sh (installs xvfb)");
-        std::thread::sleep(std::time::Duration::from_millis(1500));
+        let mut line = String::new();
+        std::io::BufRead::read_line(
+            &mut std::io::BufReader::new(server.stdout.take().unwrap()),
+            &mut line,
+        )
+        .unwrap();
+        let name = format!(":{}", line.trim());
+        assert!(name.len() > 1, "Xvfb printed no display number");
         Self {
             name,
             server: Some(server),
@@ -110,4 +120,27 @@ fn bad_settings_are_refused_before_a_window_opens() {
     assert!(stderr(&o).contains("200..=8000"), "{}", stderr(&o));
     let o = gearscope(&["app", "--screenshot", "x.png"]);
     assert_eq!(o.status.code(), Some(2), "--screenshot needs --exit-after");
+}
+
+#[test]
+fn a_screenshot_that_cannot_be_written_fails_the_run() {
+    let display = Display::get();
+    let dir = tempfile::tempdir().unwrap();
+    let xdg = dir.path().join("xdg");
+    std::fs::create_dir(&xdg).unwrap();
+    // The screenshot path is a folder: the PNG cannot be written there.
+    let out = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args(["app", "--exit-after", "1", "--size", "640x480"])
+        .arg("--screenshot")
+        .arg(dir.path())
+        .env("DISPLAY", &display.name)
+        .env("XDG_RUNTIME_DIR", &xdg)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains(&dir.path().display().to_string()),
+        "{}",
+        stderr(&out)
+    );
 }

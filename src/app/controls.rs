@@ -150,7 +150,7 @@ pub fn show(
         ui.add(DragValue::new(&mut s.duration_s).range(0.0..=3600.0).suffix(" s").speed(0.5));
     })
     .response
-    .on_hover_text("history: the ring buffer kept for scrubbing and plots (memory ≈ 45 MB per 10 s with 3 planets). stop at: 0 runs until paused.");
+    .on_hover_text("history: the ring buffer kept for scrubbing and plots (about 60 MB per 10 s with 3 planets and the healthy twin). stop at: 0 runs until paused.");
     let label = if dirty {
         RichText::new("Apply & reset ●").strong()
     } else {

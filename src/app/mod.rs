@@ -31,7 +31,7 @@ use crate::gearset::{GearSet, Kinematics};
 use crate::mesh::MeshModel;
 use crate::render::{Frame, Scene};
 
-pub use window::{AppOptions, run};
+pub use window::{AppError, AppOptions, run};
 
 /// MSAA samples of the window (the gear pass is built to match).
 pub const MSAA_SAMPLES: u32 = 4;

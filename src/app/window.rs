@@ -26,12 +26,25 @@ pub struct AppOptions {
     pub size: [f32; 2],
 }
 
+/// Why the window, or what it was asked to write, failed.
+#[derive(Debug, thiserror::Error)]
+pub enum AppError {
+    #[error("the window failed: {0}")]
+    Window(#[from] eframe::Error),
+    #[error("{0}")]
+    Output(String),
+}
+
+/// What the session wrote: the screenshot's and the statistics' outcomes.
+type Outcomes = Arc<Mutex<Vec<Result<(), String>>>>;
+
 struct Window {
     explorer: Explorer,
     options: AppOptions,
     started: Instant,
     screenshot_requested: bool,
     shot: Arc<Mutex<Option<Result<(), String>>>>,
+    outcomes: Outcomes,
 }
 
 impl eframe::App for Window {
@@ -67,12 +80,29 @@ impl eframe::App for Window {
                 "simulated_s": self.explorer.simulated_s(),
                 "wall_s": self.started.elapsed().as_secs_f64(),
             });
-            if let Err(e) = std::fs::write(path, format!("{json:#}\n")) {
-                eprintln!("error: cannot write {}: {e}", path.display());
-            }
+            let written = std::fs::write(path, format!("{json:#}\n"))
+                .map_err(|e| format!("cannot write {}: {e}", path.display()));
+            self.outcomes
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .push(written);
         }
-        if let Some(Err(e)) = self.shot.lock().ok().and_then(|s| s.clone()) {
-            eprintln!("error: screenshot: {e}");
+        let shot = self.shot.lock().unwrap_or_else(|e| e.into_inner()).take();
+        match (shot, &self.options.screenshot) {
+            (Some(r), _) => self
+                .outcomes
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .push(r),
+            (None, Some(path)) => self
+                .outcomes
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .push(Err(format!(
+                    "no screenshot was taken for {} (the window closed first)",
+                    path.display()
+                ))),
+            (None, None) => {}
         }
     }
 }
@@ -90,8 +120,11 @@ fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), Stri
     .map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// Opens the explorer window and runs it until closed.
-pub fn run(options: AppOptions) -> Result<(), eframe::Error> {
+/// Opens the explorer window and runs it until closed; fails if the window could not
+/// start or a requested screenshot or statistics file was not written.
+pub fn run(options: AppOptions) -> Result<(), AppError> {
+    let outcomes: Outcomes = Arc::default();
+    let written = Arc::clone(&outcomes);
     let size = if options.size[0] > 0.0 {
         options.size
     } else {
@@ -123,7 +156,19 @@ pub fn run(options: AppOptions) -> Result<(), eframe::Error> {
                 started: Instant::now(),
                 screenshot_requested: false,
                 shot: Arc::new(Mutex::new(None)),
+                outcomes: written,
             }))
         }),
-    )
+    )?;
+    let errors: Vec<String> = outcomes
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .iter()
+        .filter_map(|r| r.clone().err())
+        .collect();
+    if errors.is_empty() {
+        Ok(())
+    } else {
+        Err(AppError::Output(errors.join("; ")))
+    }
 }

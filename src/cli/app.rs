@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use gearscope::app::settings::Settings;
-use gearscope::app::{AppOptions, run as run_window};
+use gearscope::app::{AppError, AppOptions, run as run_window};
 use gearscope::signal::BandChoice;
 
 use super::args::{
@@ -133,5 +133,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         stats_out: a.stats_out,
         size: window_size(&a.size)?,
     };
-    run_window(options).map_err(|e| anyhow::anyhow!("the window failed: {e} (on a headless box: scripts/setup.sh, then run under Xvfb as the README shows)"))
+    run_window(options).map_err(|e| match e {
+        AppError::Window(_) => anyhow::anyhow!(
+            "{e} (on a headless box: scripts/setup.sh, then run under Xvfb as the README shows)"
+        ),
+        AppError::Output(_) => anyhow::anyhow!(e),
+    })
 }
