@@ -14,6 +14,9 @@ cargo clippy --locked --all-targets --no-default-features -- -D warnings
 cargo test --locked --no-default-features
 cargo clippy --locked --all-targets -- -D warnings
 cargo test --locked
-out="${CARGO_TARGET_DIR:-target}/reproduce-quick"
-cargo run --locked --profile test -- reproduce --quick --out "$out"
+# The binary `cargo test` just built (test profile, dev-dependency features unified):
+# `cargo run` would rebuild rerun's and egui's crates with other feature sets.
+target="${CARGO_TARGET_DIR:-target}"
+out="$target/reproduce-quick"
+"$target/debug/gearscope" reproduce --quick --out "$out"
 grep -q "Verdicts:" "$out/report.md"
