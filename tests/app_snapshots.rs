@@ -32,10 +32,11 @@ fn renderer() -> WgpuTestRenderer {
 }
 
 /// Software rasterisers can differ in the last bit of edge pixels between CPUs (SIMD
-/// widths): up to 0.2 % of the pixels may differ; a missing or misplaced body, plot line
-/// or label changes far more (a planet alone covers ~2 % of the main window).
+/// widths): up to 0.1 % of the pixels may differ; a missing or misplaced body or plot
+/// line changes far more (a planet alone covers ~2 % of the main window), a relabelled
+/// cursor about as much (one 10-pt label is ~0.05 %).
 fn snap_options(size: [f32; 2]) -> SnapshotOptions {
-    let pixels = (size[0] * size[1] * 0.002) as usize;
+    let pixels = (size[0] * size[1] * 0.001) as usize;
     SnapshotOptions::new()
         .threshold(1.0)
         .max_failed_pixels(pixels)

@@ -197,7 +197,7 @@ impl SpectrumPlot<'_> {
                     plot.line(Line::new("healthy twin", line(hs)).color(HEALTHY));
                 }
                 plot.line(Line::new("faulty run", line(self.spectrum)).color(PLANET_COLORS[0]));
-                // Label height: just above the highest line in view (not the plot's
+                // Labels hang from 15 % above the highest line in view (not from the plot's
                 // bounds, which would feed back into the auto-scaled y range).
                 let in_view = |sp: &Spectrum| {
                     let k0 = (lo.max(0.0) / sp.resolution_hz) as usize;
@@ -207,23 +207,35 @@ impl SpectrumPlot<'_> {
                         .get(k0..k1.max(k0))
                         .map_or(0.0, |a| a.iter().copied().fold(0.0, f64::max))
                 };
-                let top = in_view(self.spectrum).max(self.healthy.map_or(0.0, in_view)) * 1.04;
-                // Cursors in view, at least 1/10 of the width apart so labels stay legible.
+                let top = in_view(self.spectrum).max(self.healthy.map_or(0.0, in_view)) * 1.15;
+                // Cursors in view, at least 1/10 of the width apart so labels stay legible;
+                // first the mesh and fault lines (k f_m, k f_p), then the fault sidebands
+                // (k f_p ± n f_c), the carrier and sun harmonics, the mesh sidebands.
+                let terms = |c: &Cursor| {
+                    let side = c.label.contains(['+', '-']);
+                    let fault = c.label.contains("f_p");
+                    match (fault || c.label.contains("f_m"), side) {
+                        (true, false) => 0,
+                        (true, true) if fault => 1,
+                        (false, _) => 2,
+                        _ => 3,
+                    }
+                };
                 let mut shown: Vec<&Cursor> = self
                     .cursors
                     .iter()
                     .filter(|c| c.hz >= lo && c.hz <= hi)
                     .collect();
-                shown.sort_by(|a, b| a.hz.total_cmp(&b.hz));
+                shown.sort_by(|a, b| terms(a).cmp(&terms(b)).then(a.hz.total_cmp(&b.hz)));
                 let gap = (hi - lo) / 10.0;
-                let mut last = f64::NEG_INFINITY;
-                let mut drawn = 0;
+                let mut chosen: Vec<f64> = Vec::with_capacity(MAX_CURSORS);
                 for c in shown {
-                    if c.hz - last < gap || drawn == MAX_CURSORS {
+                    if chosen.len() == MAX_CURSORS || chosen.iter().any(|&h| (h - c.hz).abs() < gap)
+                    {
                         continue;
                     }
-                    last = c.hz;
-                    drawn += 1;
+                    chosen.push(c.hz);
+                    let drawn = chosen.len();
                     plot.add(
                         VLine::new("", c.hz)
                             .id((self.id, "cursor", drawn))
@@ -239,7 +251,7 @@ impl SpectrumPlot<'_> {
                                 .color(Color32::from_rgb(220, 200, 120)),
                         )
                         .id((self.id, "label", drawn))
-                        .anchor(egui::Align2::CENTER_BOTTOM),
+                        .anchor(egui::Align2::CENTER_TOP),
                     );
                 }
                 let marked: Vec<[f64; 2]> = self
