@@ -200,9 +200,10 @@ impl Explorer {
             return;
         }
         let fs = self.applied.sample_rate_hz;
-        let n = (self.applied.analysis_window_s * fs) as usize;
+        let n = (self.settings.analysis_window_s * fs) as usize;
         let have = self.history.signal_m_per_s2.len();
-        // At least a tenth of the window, and something new since the last one.
+        // At least a tenth of the window. Paused runs are re-analysed too, so that a new
+        // band or window shows without new samples.
         if have < (n / 10).max(256) {
             return;
         }
