@@ -35,7 +35,7 @@ fn buckets(ui: &egui::Ui) -> usize {
     (ui.available_width().max(100.0) as usize).min(4000)
 }
 
-fn time_plot<'a>(id: &str, window: (f64, f64), height: f32) -> Plot<'a> {
+fn time_plot<'a>(id: &str, height: f32) -> Plot<'a> {
     Plot::new(id.to_owned())
         .height(height)
         .legend(Legend::default())
@@ -45,12 +45,12 @@ fn time_plot<'a>(id: &str, window: (f64, f64), height: f32) -> Plot<'a> {
         .allow_boxed_zoom(false)
         .allow_double_click_reset(false)
         .auto_bounds([false, true])
-        .default_x_bounds(window.0, window.1)
         .x_axis_label("t (s)")
 }
 
-/// Draws the playhead; returns the time under the pointer.
-fn playhead_and_pointer(plot: &mut egui_plot::PlotUi<'_>, playhead_s: f64) -> Option<f64> {
+/// Shows `window` (s) and the playhead; returns the time under the pointer.
+fn time_axis(plot: &mut egui_plot::PlotUi<'_>, window: (f64, f64), playhead_s: f64) -> Option<f64> {
+    plot.set_plot_bounds_x(window.0..=window.1);
     plot.add(
         VLine::new("playhead", playhead_s)
             .color(PLAYHEAD)
@@ -88,10 +88,9 @@ pub fn stiffness(
         pts.iter_mut().for_each(|p| p[1] *= scale);
         pts
     };
-    let r = time_plot("stiffness", window, height)
+    let r = time_plot("stiffness", height)
         .y_axis_label("k (10⁸ N/m)")
         .show(ui, |plot| {
-            plot.set_plot_bounds_x(window.0..=window.1);
             if let Some(p) = healthy_planet
                 && h.healthy_stiffness_n_per_m
                     .first()
@@ -126,7 +125,7 @@ pub fn stiffness(
                     .style(LineStyle::dashed_loose()),
                 );
             }
-            playhead_and_pointer(plot, playhead_s)
+            time_axis(plot, window, playhead_s)
         });
     pointer(&r)
 }
@@ -142,17 +141,16 @@ pub fn waveform(
 ) -> TimePointer {
     let range = h.range(window.0, window.1);
     let b = buckets(ui);
-    let r = time_plot("waveform", window, height)
+    let r = time_plot("waveform", height)
         .y_axis_label("s (m/s²)")
         .show(ui, |plot| {
-            plot.set_plot_bounds_x(window.0..=window.1);
             if compare && !h.healthy_signal_m_per_s2.is_empty() {
                 let pts = decimate_series(&h.times_s, &h.healthy_signal_m_per_s2, range.clone(), b);
                 plot.line(Line::new("healthy twin", PlotPoints::new(pts)).color(HEALTHY));
             }
             let pts = decimate_series(&h.times_s, &h.signal_m_per_s2, range, b);
             plot.line(Line::new("ring sensor", PlotPoints::new(pts)).color(PLANET_COLORS[0]));
-            playhead_and_pointer(plot, playhead_s)
+            time_axis(plot, window, playhead_s)
         });
     pointer(&r)
 }

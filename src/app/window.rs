@@ -35,16 +35,29 @@ pub enum AppError {
     Output(String),
 }
 
-/// What the session wrote: the screenshot's and the statistics' outcomes.
+/// What the session wrote, in order: the screenshot's outcome (pushed by its callback),
+/// then the statistics' (pushed on exit).
 type Outcomes = Arc<Mutex<Vec<Result<(), String>>>>;
+
+fn push(outcomes: &Outcomes, r: Result<(), String>) {
+    outcomes.lock().unwrap_or_else(|e| e.into_inner()).push(r);
+}
 
 struct Window {
     explorer: Explorer,
     options: AppOptions,
     started: Instant,
     screenshot_requested: bool,
-    shot: Arc<Mutex<Option<Result<(), String>>>>,
     outcomes: Outcomes,
+}
+
+impl Window {
+    fn outcomes_so_far(&self) -> usize {
+        self.outcomes
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .len()
+    }
 }
 
 impl eframe::App for Window {
@@ -60,17 +73,29 @@ impl eframe::App for Window {
         match (&self.options.screenshot, self.screenshot_requested) {
             (Some(path), false) => {
                 self.screenshot_requested = true;
-                let (path, shot) = (path.clone(), Arc::clone(&self.shot));
+                let (path, outcomes) = (path.clone(), Arc::clone(&self.outcomes));
                 ui.ctx().request_screenshot(move |image| {
-                    *shot.lock().unwrap_or_else(|e| e.into_inner()) = Some(save_png(&path, &image));
+                    push(&outcomes, save_png(&path, &image));
                 });
             }
-            (Some(_), true) if self.shot.lock().map(|s| s.is_none()).unwrap_or(false) => {}
+            // Waiting for the screenshot.
+            (Some(_), true) if self.outcomes_so_far() == 0 => {}
             _ => ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close),
         }
     }
 
     fn on_exit(&mut self) {
+        if let Some(path) = &self.options.screenshot
+            && self.outcomes_so_far() == 0
+        {
+            push(
+                &self.outcomes,
+                Err(format!(
+                    "no screenshot was taken for {} (the window closed first)",
+                    path.display()
+                )),
+            );
+        }
         if let Some(path) = &self.options.stats_out {
             let s = self.explorer.stats().session();
             let json = serde_json::json!({
@@ -82,27 +107,7 @@ impl eframe::App for Window {
             });
             let written = std::fs::write(path, format!("{json:#}\n"))
                 .map_err(|e| format!("cannot write {}: {e}", path.display()));
-            self.outcomes
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .push(written);
-        }
-        let shot = self.shot.lock().unwrap_or_else(|e| e.into_inner()).take();
-        match (shot, &self.options.screenshot) {
-            (Some(r), _) => self
-                .outcomes
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .push(r),
-            (None, Some(path)) => self
-                .outcomes
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .push(Err(format!(
-                    "no screenshot was taken for {} (the window closed first)",
-                    path.display()
-                ))),
-            (None, None) => {}
+            push(&self.outcomes, written);
         }
     }
 }
@@ -155,7 +160,6 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
                 options,
                 started: Instant::now(),
                 screenshot_requested: false,
-                shot: Arc::new(Mutex::new(None)),
                 outcomes: written,
             }))
         }),
