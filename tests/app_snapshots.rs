@@ -11,13 +11,12 @@ use egui_kittest::kittest::Queryable;
 use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
 use egui_kittest::{Harness, SnapshotOptions};
 use gearscope::app::Explorer;
-use gearscope::app::gear_view::{self, GearViewInput, GearViewOptions};
+use gearscope::app::gear_view::{self, BrokenTooth, GearViewInput, GearViewOptions};
 use gearscope::app::settings::Settings;
 use gearscope::app::worker::Halt;
 use gearscope::dynamics::{Pose, RunConfig, Simulation};
 use gearscope::gearset::GearSet;
 use gearscope::mesh::{Breakage, MeshModel};
-use gearscope::render::scene::planet_first_tooth_rad;
 use gearscope::render::{GearPipeline, Scene, View};
 
 /// A renderer whose device has the gear pipeline registered (single-sampled, as
@@ -111,7 +110,6 @@ fn gear_view_with_a_broken_tooth() {
     let scene = Arc::new(Scene::build(&gs, Some(broken)));
     let mesh = MeshModel::new(&gs, Some(broken));
     let frame = scene.frame(&gs, &mesh, &pose, 1.0);
-    let firsts: Vec<f64> = (0..3).map(|p| planet_first_tooth_rad(&gs, p)).collect();
     // Zoomed on planet 1 (3× the fit scale).
     let centre = [frame.bodies[3][0], frame.bodies[3][1]];
     let fit = View::fit(scene.extent_m, [480.0, 480.0]);
@@ -129,9 +127,7 @@ fn gear_view_with_a_broken_tooth() {
             let input = GearViewInput {
                 scene: &scene,
                 frame: &frame,
-                broken: Some((0, 3, 0.6)),
-                planet_first_tooth_rad: &firsts,
-                planet_teeth: 35,
+                broken: Some(BrokenTooth::of(&gs, &broken)),
                 caption: "planet 1, tooth 3 broken (p = 0.6)".into(),
             };
             gear_view::show(ui, &mut options, &input, egui::vec2(480.0, 480.0));

@@ -93,7 +93,10 @@ fn streams_pauses_resets_and_finishes() {
     assert_eq!(samples(&w.receive()), 0, "samples after pause");
 
     // Reset with another speed: a new run id, paused at t = 0; then it runs from t = 0.
-    assert!(w.send(Command::Reset(Box::new(setup(317.0, Some(0.01))))));
+    assert!(w.send(Command::Reset {
+        run: 1,
+        setup: Box::new(setup(317.0, Some(0.01))),
+    }));
     let reset = collect(&w, |b| !b.is_empty());
     assert_eq!(reset[0].run, 1);
     assert_eq!(reset[0].poses[0].time_s, 0.0);

@@ -29,14 +29,34 @@ impl Default for GearViewOptions {
     }
 }
 
+/// Where the broken tooth is, for its label.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BrokenTooth {
+    /// Planet index, 0-based.
+    pub planet: usize,
+    /// Tooth centre angle in the planet's own frame, rad
+    /// ([`crate::gearset::geometry::planet_tooth_angle_rad`]).
+    pub angle_rad: f64,
+    pub label: String,
+}
+
+impl BrokenTooth {
+    /// The breakage `b` of gear set `gs`.
+    pub fn of(gs: &crate::gearset::GearSet, b: &crate::mesh::Breakage) -> Self {
+        Self {
+            planet: b.planet,
+            angle_rad: crate::gearset::geometry::planet_tooth_angle_rad(gs, b.planet, b.tooth),
+            label: format!("tooth {}, p = {:.2}", b.tooth, b.size),
+        }
+    }
+}
+
 /// What the pane needs to draw one frame.
 pub struct GearViewInput<'a> {
     pub scene: &'a Arc<Scene>,
     pub frame: &'a Frame,
-    /// Broken tooth: planet index (0-based), tooth, p.
-    pub broken: Option<(usize, u32, f64)>,
-    pub planet_first_tooth_rad: &'a [f64],
-    pub planet_teeth: u32,
+    /// The broken tooth, labelled beside it.
+    pub broken: Option<BrokenTooth>,
     pub caption: String,
 }
 
@@ -116,17 +136,15 @@ pub fn show(
             FontId::proportional(12.0),
             text,
         );
-        if let Some((planet, tooth, p)) = input.broken {
-            let b = input.frame.bodies[3 + planet];
-            let a = b[2]
-                + input.planet_first_tooth_rad[planet]
-                + f64::from(tooth - 1) * std::f64::consts::TAU / f64::from(input.planet_teeth);
+        if let Some(broken) = &input.broken {
+            let b = input.frame.bodies[3 + broken.planet];
+            let a = b[2] + broken.angle_rad;
             let r = 1.7 * input.scene.planet_tip_m;
             let at = to_screen(b[0] + r * a.cos(), b[1] + r * a.sin());
             painter.text(
                 at,
                 Align2::CENTER_CENTER,
-                format!("tooth {tooth}, p = {p:.2}"),
+                &broken.label,
                 FontId::proportional(12.0),
                 Color32::from_rgb(255, 120, 120),
             );

@@ -5,6 +5,8 @@
 use std::collections::VecDeque;
 use std::ops::Range;
 
+use super::settings::Settings;
+use super::worker::RunSetup;
 use crate::dynamics::{Pose, Sample};
 
 /// A fixed-capacity series of samples and poses, oldest dropped first.
@@ -24,6 +26,17 @@ pub struct History {
 }
 
 impl History {
+    /// Room for the history length and sample rate of `settings`, for `setup`'s meshes and
+    /// pose rate.
+    pub fn for_run(settings: &Settings, setup: &RunSetup) -> Self {
+        Self::new(
+            settings.history_s,
+            settings.sample_rate_hz,
+            setup.pose_every,
+            2 * setup.gear_set.planet_count(),
+        )
+    }
+
     /// Room for `length_s` seconds at `sample_rate_hz`, poses every `pose_every` samples,
     /// for `meshes` meshes.
     pub fn new(length_s: f64, sample_rate_hz: f64, pose_every: u32, meshes: usize) -> Self {
@@ -110,9 +123,13 @@ impl History {
         }
     }
 
-    /// Oldest and newest pose times, s.
-    pub fn pose_span_s(&self) -> Option<(f64, f64)> {
-        Some((self.poses.front()?.time_s, self.poses.back()?.time_s))
+    /// Oldest and newest pose times, s: the range the playhead may take ((0, 0) before
+    /// the first pose).
+    pub fn pose_span_s(&self) -> (f64, f64) {
+        match (self.poses.front(), self.poses.back()) {
+            (Some(a), Some(b)) => (a.time_s, b.time_s),
+            _ => (0.0, 0.0),
+        }
     }
 
     /// The newest `n` signal samples (fewer if the history is shorter), oldest first.

@@ -43,13 +43,23 @@ struct Loaded {
     setup: RunSetup,
     mesh: MeshModel,
     scene: Arc<Scene>,
+    broken: Option<gear_view::BrokenTooth>,
 }
 
 impl Loaded {
     fn new(setup: RunSetup) -> Self {
         let mesh = MeshModel::new(&setup.gear_set, setup.config.breakage);
         let scene = Arc::new(Scene::build(&setup.gear_set, setup.config.breakage));
-        Self { setup, mesh, scene }
+        let broken = setup
+            .config
+            .breakage
+            .map(|b| gear_view::BrokenTooth::of(&setup.gear_set, &b));
+        Self {
+            setup,
+            mesh,
+            scene,
+            broken,
+        }
     }
 
     fn gs(&self) -> &GearSet {
@@ -105,12 +115,7 @@ impl Explorer {
                 )
             }
         };
-        let history = History::new(
-            applied.history_s,
-            applied.sample_rate_hz,
-            setup.pose_every,
-            2 * setup.gear_set.planet_count(),
-        );
+        let history = History::for_run(&applied, &setup);
         let worker = Worker::spawn(setup.clone(), repaint.clone())?;
         let analysis = analysis::AnalysisWorker::spawn(repaint)?;
         if autorun {
@@ -138,40 +143,43 @@ impl Explorer {
         })
     }
 
-    /// Applies the panel's settings: a new run from t = 0 (running if it was).
+    /// Applies the panel's settings: a new run from t = 0 (running if it was). Nothing
+    /// changes if the simulation thread cannot take the reset now.
     fn apply(&mut self) {
-        match self.settings.setup() {
-            Ok(setup) => {
-                self.error = None;
-                self.history = History::new(
-                    self.settings.history_s,
-                    self.settings.sample_rate_hz,
-                    setup.pose_every,
-                    2 * setup.gear_set.planet_count(),
-                );
-                self.loaded = Loaded::new(setup.clone());
-                self.applied = self.settings.clone();
-                self.run += 1;
-                self.latest_analysis = None;
-                self.halt = None;
-                self.playback.time_s = 0.0;
-                self.worker.send(Command::Reset(Box::new(setup)));
-                if self.running {
-                    self.worker.send(Command::Run);
-                }
+        let setup = match self.settings.setup() {
+            Ok(setup) => setup,
+            Err(e) => {
+                self.error = Some(e.to_string());
+                return;
             }
-            Err(e) => self.error = Some(e.to_string()),
+        };
+        let reset = Command::Reset {
+            run: self.run + 1,
+            setup: Box::new(setup.clone()),
+        };
+        if !self.worker.send(reset) {
+            self.error = Some("the simulation thread is busy: press Apply & reset again".into());
+            return;
+        }
+        self.error = None;
+        self.run += 1;
+        self.history = History::for_run(&self.settings, &setup);
+        self.loaded = Loaded::new(setup);
+        self.applied = self.settings.clone();
+        self.latest_analysis = None;
+        self.halt = None;
+        self.playback.time_s = 0.0;
+        if self.running {
+            self.worker.send(Command::Run);
         }
     }
 
-    /// Takes what the threads have sent; returns true if anything arrived.
-    pub fn pump(&mut self) -> bool {
-        let mut any = false;
+    /// Takes what the threads have sent.
+    pub fn pump(&mut self) {
         for b in self.worker.receive() {
             if b.run != self.run {
                 continue;
             }
-            any = true;
             self.history.extend(&b.samples, &b.healthy, &b.poses);
             self.stats.speed(b.speed_x_real_time);
             if let Some(h) = b.halt {
@@ -185,10 +193,8 @@ impl Explorer {
         }
         if let Some(o) = self.analysis.poll() {
             self.latest_analysis = Some(o);
-            any = true;
         }
         self.submit_analysis();
-        any
     }
 
     /// Sends the newest window to the analysis thread when one is due.
@@ -265,7 +271,7 @@ impl Explorer {
 
     /// Lets a test or script move the playhead (paused) to `t`, s.
     pub fn seek(&mut self, t: f64) {
-        let span = self.history.pose_span_s().unwrap_or((0.0, 0.0));
+        let span = self.history.pose_span_s();
         self.playback.seek(t, span);
     }
 
@@ -324,7 +330,7 @@ impl Explorer {
             .min(0.1);
         self.last_frame = Some(start);
         self.pump();
-        let span = self.history.pose_span_s().unwrap_or((0.0, 0.0));
+        let span = self.history.pose_span_s();
         self.playback.advance(wall_dt, span);
         self.toolbar(ui, span);
         egui::Panel::left("controls")
@@ -481,22 +487,10 @@ impl Explorer {
         let t = self.shown_time_s();
         match self.frame_at(t) {
             Some(frame) => {
-                let broken = self
-                    .loaded
-                    .setup
-                    .config
-                    .breakage
-                    .map(|b| (b.planet, b.tooth, b.size));
-                let gs = self.loaded.gs();
-                let firsts: Vec<f64> = (0..gs.planet_count())
-                    .map(|p| crate::render::scene::planet_first_tooth_rad(gs, p))
-                    .collect();
                 let input = gear_view::GearViewInput {
                     scene: &self.loaded.scene,
                     frame: &frame,
-                    broken,
-                    planet_first_tooth_rad: &firsts,
-                    planet_teeth: gs.teeth.planet,
+                    broken: self.loaded.broken.clone(),
                     caption: format!("t = {t:.6} s"),
                 };
                 gear_view::show(ui, &mut self.view, &input, egui::vec2(side, side));
@@ -548,7 +542,7 @@ impl Explorer {
         let b = plots::waveform(ui, &self.history, window, shown, compare, h);
         self.hover_s = a.hover_s.or(b.hover_s);
         if let Some(t) = a.clicked_s.or(b.clicked_s) {
-            let pose_span = self.history.pose_span_s().unwrap_or((0.0, 0.0));
+            let pose_span = self.history.pose_span_s();
             self.playback.seek(t, pose_span);
         }
         match self

@@ -36,8 +36,12 @@ pub enum Command {
     /// Run (or go on running).
     Run,
     Pause,
-    /// Start again from t = 0 with this setup, paused.
-    Reset(Box<RunSetup>),
+    /// Start again from t = 0 with this setup, paused; its batches carry `run`, the id
+    /// the UI chose, so the two sides cannot disagree on which run is current.
+    Reset {
+        run: u64,
+        setup: Box<RunSetup>,
+    },
     Shutdown,
 }
 
@@ -212,12 +216,11 @@ impl Thread {
                 self.running = false;
                 self.pending.halt = Some(Halt::Paused);
             }
-            Command::Reset(setup) => {
+            Command::Reset { run, setup } => {
                 self.run = Run::new(*setup);
-                self.run_id += 1;
+                self.run_id = run;
                 self.running = false;
                 self.pending = Batch {
-                    run: self.run_id,
                     poses: vec![Pose::of(&self.run.sim, &self.run.setup.gear_set)],
                     halt: Some(Halt::Paused),
                     ..Batch::default()
@@ -252,7 +255,6 @@ impl Thread {
     }
 
     fn run(mut self) {
-        let fs = self.run.setup.config.sample_rate_hz;
         loop {
             // Commands first; block on them while paused with nothing left to send.
             let idle = !self.running && self.flush(0.0);
@@ -282,7 +284,8 @@ impl Thread {
                 continue;
             }
             // Simulate for about one batch of wall time, unless the UI is far behind.
-            let held_s = self.pending.samples.len() as f64 / fs;
+            // The current run's rate: a reset may have changed it.
+            let held_s = self.pending.samples.len() as f64 / self.run.setup.config.sample_rate_hz;
             if held_s >= MAX_PENDING_S {
                 if !self.flush(0.0)
                     && let Err(RecvTimeoutError::Disconnected) = self.wait(Duration::from_millis(2))

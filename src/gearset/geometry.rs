@@ -11,6 +11,46 @@
 
 use std::f64::consts::{PI, TAU};
 
+use super::GearSet;
+
+/// The three gears of a gear set as drawn, and where their teeth are: what the recorder
+/// and the explorer share.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GearShapes {
+    pub sun: GearShape,
+    pub ring: GearShape,
+    pub planet: GearShape,
+}
+
+impl GearShapes {
+    /// The sun, ring and planet of `gs`.
+    pub fn of(gs: &GearSet) -> Self {
+        let shape = |teeth, base_radius_m, internal| GearShape {
+            teeth,
+            base_radius_m,
+            pressure_angle_rad: gs.pressure_angle_rad,
+            internal,
+        };
+        Self {
+            sun: shape(gs.teeth.sun, gs.sun_base_radius_m, false),
+            ring: shape(gs.teeth.ring, gs.ring_base_radius_m, true),
+            planet: shape(gs.teeth.planet, gs.planet_base_radius_m, false),
+        }
+    }
+
+    /// Outer radius of the ring's housing, m (1.12 × its pitch radius).
+    pub fn housing_radius_m(&self) -> f64 {
+        self.ring.pitch_radius_m() * 1.12
+    }
+}
+
+/// Centre angle of tooth `tooth` (1-based) of planet `planet` (0-based) in the planet's
+/// own frame, rad: tooth 1 faces the sun at t = 0 (it starts in the sun mesh), the others
+/// follow a pitch apart.
+pub fn planet_tooth_angle_rad(gs: &GearSet, planet: usize, tooth: u32) -> f64 {
+    gs.planet_angles_rad[planet] + PI + (f64::from(tooth) - 1.0) * TAU / f64::from(gs.teeth.planet)
+}
+
 /// The involute function inv(φ) = tan φ − φ.
 fn inv(phi: f64) -> f64 {
     phi.tan() - phi

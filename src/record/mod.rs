@@ -23,7 +23,7 @@ use std::f64::consts::TAU;
 use rerun::{RecordingStream, TimeColumn};
 
 use crate::dynamics::{Pose, Sample};
-use crate::gearset::geometry::GearShape;
+use crate::gearset::geometry::{GearShapes, planet_tooth_angle_rad};
 use crate::gearset::{GearSet, Kinematics};
 use crate::mesh::MeshKind;
 use crate::signal::{AnalysisOptions, Analyzer, BandChoice};
@@ -195,15 +195,8 @@ impl Recorder {
         )
         .map_err(rr)?;
         let n = gs.planet_count();
-        let shape = |teeth, base, internal| GearShape {
-            teeth,
-            base_radius_m: base,
-            pressure_angle_rad: gs.pressure_angle_rad,
-            internal,
-        };
-        let sun = shape(gs.teeth.sun, gs.sun_base_radius_m, false);
-        let ring = shape(gs.teeth.ring, gs.ring_base_radius_m, true);
-        let planet = shape(gs.teeth.planet, gs.planet_base_radius_m, false);
+        let shapes = GearShapes::of(gs);
+        let GearShapes { sun, ring, planet } = shapes;
         let grey = rerun::Color::from_rgb(90, 90, 90);
         let strip =
             |path: String, pts: Vec<[f32; 2]>, color: rerun::Color| -> Result<(), RecordError> {
@@ -225,10 +218,9 @@ impl Recorder {
             mm_outline(&ring.outline(0.0, None)),
             grey,
         )?;
-        let outer = gs.ring_base_radius_m / gs.pressure_angle_rad.cos() * 1.12;
         strip(
             "gearbox/ring/housing".into(),
-            mm_outline(&circle(outer, 180)),
+            mm_outline(&circle(shapes.housing_radius_m(), 180)),
             grey,
         )?;
         let rc = gs.carrier_radius_m;
@@ -243,12 +235,10 @@ impl Recorder {
                 .with_radii([0.6]),
         )
         .map_err(rr)?;
-        for (p, &psi) in gs.planet_angles_rad.iter().enumerate() {
-            // Tooth 1 of every planet faces the sun at t = 0 (it is in the sun mesh).
-            let first = psi + std::f64::consts::PI;
+        for p in 0..n {
             strip(
                 format!("gearbox/planet_{}", p + 1),
-                mm_outline(&planet.outline(first, None)),
+                mm_outline(&planet.outline(planet_tooth_angle_rad(gs, p, 1), None)),
                 rerun::Color::from_rgb(60, 160, 90),
             )?;
         }
@@ -270,16 +260,8 @@ impl Recorder {
 
     /// Draws the broken tooth (truncated by `p`, red) on planet `planet` (0-based), tooth `tooth`.
     pub fn log_broken_tooth(&self, planet: usize, tooth: u32, p: f64) -> Result<(), RecordError> {
-        let gs = &self.gs;
-        let shape = GearShape {
-            teeth: gs.teeth.planet,
-            base_radius_m: gs.planet_base_radius_m,
-            pressure_angle_rad: gs.pressure_angle_rad,
-            internal: false,
-        };
-        let first = gs.planet_angles_rad[planet] + std::f64::consts::PI;
-        let centre = first + f64::from(tooth - 1) * TAU / f64::from(gs.teeth.planet);
-        let pts = mm_outline(&shape.tooth(centre, p));
+        let centre = planet_tooth_angle_rad(&self.gs, planet, tooth);
+        let pts = mm_outline(&GearShapes::of(&self.gs).planet.tooth(centre, p));
         self.rec
             .log_static(
                 format!("gearbox/planet_{}/broken_tooth", planet + 1),

@@ -13,7 +13,7 @@ use bytemuck::{Pod, Zeroable};
 
 use crate::dynamics::Pose;
 use crate::gearset::GearSet;
-use crate::gearset::geometry::GearShape;
+use crate::gearset::geometry::{GearShape, GearShapes, planet_tooth_angle_rad};
 use crate::mesh::{Breakage, MeshKind, MeshModel};
 
 /// Bodies the pass can move: carrier, ring, sun and up to 13 planets.
@@ -58,21 +58,6 @@ pub struct Scene {
 }
 
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
-
-fn shape(gs: &GearSet, teeth: u32, base: f64, internal: bool) -> GearShape {
-    GearShape {
-        teeth,
-        base_radius_m: base,
-        pressure_angle_rad: gs.pressure_angle_rad,
-        internal,
-    }
-}
-
-/// Where planet tooth 1 points at t = 0 in the planet's own frame: at the sun (the
-/// recorder's convention too).
-pub fn planet_first_tooth_rad(gs: &GearSet, planet: usize) -> f64 {
-    gs.planet_angles_rad[planet] + PI
-}
 
 /// What a triangle belongs to: body, tooth light slot and flags.
 #[derive(Clone, Copy)]
@@ -207,10 +192,9 @@ impl Scene {
             v: Vec::new(),
             next_slot: 1,
         };
-        let sun = shape(gs, gs.teeth.sun, gs.sun_base_radius_m, false);
-        let ring = shape(gs, gs.teeth.ring, gs.ring_base_radius_m, true);
-        let planet = shape(gs, gs.teeth.planet, gs.planet_base_radius_m, false);
-        let housing = ring.pitch_radius_m() * 1.12;
+        let shapes = GearShapes::of(gs);
+        let GearShapes { sun, ring, planet } = shapes;
+        let housing = shapes.housing_radius_m();
         let rc = gs.carrier_radius_m;
         let (planet_root, _) = planet.root_tip_radii_m();
         // Carrier plate: hub and arms, under everything.
@@ -234,7 +218,7 @@ impl Scene {
             let body = SUN + 1 + p as u32;
             planet_slot.push(b.gear(
                 &planet,
-                planet_first_tooth_rad(gs, p),
+                planet_tooth_angle_rad(gs, p, 1),
                 cut,
                 0.3 * planet_root,
                 body,
@@ -315,9 +299,7 @@ impl Scene {
                     f.lights[Self::slot(self.planet_slot[i], c.planet_tooth)] = light;
                     // The mating tooth: the planet tooth's offset from the mesh direction,
                     // in pitches, rolled onto the other gear (opposite sense on the sun).
-                    let tooth_at = planet_first_tooth_rad(gs, i)
-                        + pl[2]
-                        + f64::from(c.planet_tooth - 1) * TAU / z_planet;
+                    let tooth_at = pl[2] + planet_tooth_angle_rad(gs, i, c.planet_tooth);
                     let (facing, sense, z, body_angle, first) = match kind {
                         MeshKind::Sun => (orbit + PI, -1.0, z_sun, pose.sun[2], self.sun_slot),
                         MeshKind::Ring => (orbit, 1.0, z_ring, pose.ring[2], self.ring_slot),
@@ -416,8 +398,7 @@ mod tests {
         // Planet 2 is body 4; its tooth 7 is slot 159 + 6.
         assert!(flagged.iter().all(|v| v.body == 4 && v.slot == 165));
         // The truncated tooth reaches only halfway from root to tip.
-        let planet = shape(&gs, gs.teeth.planet, gs.planet_base_radius_m, false);
-        let (root, tip) = planet.root_tip_radii_m();
+        let (root, tip) = GearShapes::of(&gs).planet.root_tip_radii_m();
         let reach = flagged
             .iter()
             .map(|v| f64::from(v.pos_m[0]).hypot(f64::from(v.pos_m[1])))
