@@ -1,34 +1,56 @@
 //! Newmark steps per second of the 18-DOF yang2017 model with time-varying mesh stiffness,
-//! a broken tooth and Rayleigh damping (`cargo bench --bench stepper`).
+//! a broken tooth and Rayleigh damping (`cargo bench --bench stepper`): the paper's linear
+//! contact, and the `separation` and `backlash` contact laws (issue 11; the validity
+//! monitor runs in every case, as in every run).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use gearscope::dynamics::{RunConfig, Simulation};
-use gearscope::gearset::GearSet;
+use gearscope::gearset::{ContactModel, GearSet};
 use gearscope::mesh::Breakage;
 
 fn steps(c: &mut Criterion) {
-    let gs = GearSet::load("yang2017").unwrap();
     let mut config = RunConfig::paper(237.0);
     config.breakage = Some(Breakage {
         planet: 0,
         tooth: 1,
         size: 1.0,
     });
-    let mut sim = Simulation::new(&gs, &config);
-    // Past the start-up, so the load and the mesh impulses are on.
-    for _ in 0..8_000 {
-        sim.next_sample().unwrap();
-    }
     const STEPS: u64 = 100_000;
     let mut group = c.benchmark_group("newmark");
     group.throughput(Throughput::Elements(STEPS));
-    group.bench_function("yang2017_18dof_steps", |b| {
-        b.iter(|| {
-            for _ in 0..STEPS {
-                sim.step().unwrap();
-            }
-        })
-    });
+    for (name, contact) in [
+        ("yang2017_18dof_steps", ContactModel::Linear),
+        ("yang2017_18dof_steps_separation", ContactModel::Separation),
+        ("yang2017_18dof_steps_backlash", ContactModel::Backlash),
+    ] {
+        let mut gs = GearSet::load("yang2017").unwrap();
+        gs.mesh.contact.model = contact;
+        gs.mesh.contact.sun_backlash_m = 50e-6;
+        gs.mesh.contact.ring_backlash_m = 50e-6;
+        let mut sim = Simulation::new(&gs, &config);
+        sim.judge_from(0.2);
+        // Past the start-up, so the load and the mesh impulses are on.
+        for _ in 0..8_000 {
+            sim.next_sample().unwrap();
+        }
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                for _ in 0..STEPS {
+                    sim.step().unwrap();
+                }
+            })
+        });
+        if contact == ContactModel::Linear {
+            // Whole samples: the sensor and the validity monitor on top of 25 steps each.
+            group.bench_function("yang2017_18dof_steps_via_samples", |b| {
+                b.iter(|| {
+                    for _ in 0..STEPS / 25 {
+                        sim.next_sample().unwrap();
+                    }
+                })
+            });
+        }
+    }
     group.finish();
 }
 

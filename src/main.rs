@@ -14,6 +14,8 @@ fn main() -> ExitCode {
             eprintln!("error: {e:#}");
             if e.downcast_ref::<cli::UsageError>().is_some() {
                 ExitCode::from(2)
+            } else if e.downcast_ref::<cli::InvalidRun>().is_some() {
+                ExitCode::from(3)
             } else if e.downcast_ref::<cli::Interrupted>().is_some() {
                 ExitCode::from(130)
             } else {

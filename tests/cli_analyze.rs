@@ -124,7 +124,8 @@ fn csv_without_time_needs_fs_and_bad_cells_name_row_and_column() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--fs"));
     let v = analyze_json(&p, &["--fs", "1000", "--band", "20:200"]);
-    assert_eq!(v["n_samples"], 500);
+    // The default window of a 0.5-s signal skips its first 20 % (the --analyze-from rule).
+    assert_eq!(v["n_samples"], 400);
 
     std::fs::write(&p, format!("time_s,accel\n0,1\n0.001,2\n0.002,abc\n{body}")).unwrap();
     let o = gearscope(&["analyze", "--input", p.to_str().unwrap()]);

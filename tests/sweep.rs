@@ -21,7 +21,8 @@ fn short() -> SweepSettings {
 fn small_sweep_shape_order_and_fault_effect() {
     let gs = GearSet::load("yang2017").unwrap();
     let grid = Grid::new(vec![0.0, 1.0], vec![117.0, 237.0]).unwrap();
-    let (rows, failures) = run_sweep(&gs, &grid, &short(), Shard::all(), 2, &|_| {}).unwrap();
+    let out = run_sweep(&gs, &grid, &short(), Shard::all(), 2, &|_| {}).unwrap();
+    let (rows, failures) = (out.rows, out.failures);
     assert!(failures.is_empty(), "{failures:?}");
     let keys: Vec<(usize, f64, f64)> = rows
         .iter()
@@ -43,7 +44,9 @@ fn small_sweep_shape_order_and_fault_effect() {
             rows[2 + s],
             rows[s]
         );
-        assert!(rows[2 + s].env_fp > rows[s].env_fp);
+        // A 0.3-s window has 3.3-Hz bins: f_p lies within 2 bins of 3f_c (1.0 Hz away at
+        // 237 rpm, 0.5 Hz at 117), so its amplitude is not reported as a number.
+        assert!(rows[2 + s].env_fp.is_nan() && rows[s].env_fp.is_nan());
     }
     // Mean carrier speed: Table 3's 0.992 slip, already in 0.3–0.6 s (within 0.5 %).
     for r in &rows {
@@ -67,7 +70,8 @@ fn a_failed_point_does_not_lose_the_others() {
         band: BandChoice::Fixed(1700.0, 2500.0),
         ..short()
     };
-    let (rows, failures) = run_sweep(&gs, &grid, &settings, Shard::all(), 2, &|_| {}).unwrap();
+    let out = run_sweep(&gs, &grid, &settings, Shard::all(), 2, &|_| {}).unwrap();
+    let (rows, failures) = (out.rows, out.failures);
     assert_eq!(rows.iter().map(|r| r.index).collect::<Vec<_>>(), vec![0, 2]);
     assert_eq!(failures.len(), 1);
     assert_eq!(failures[0].point.index, 1);
@@ -148,6 +152,8 @@ fn shard_and_merge_equal_the_unsharded_sweep() {
         "env_fp",
         "env_fp_minus_fc",
         "env_fp_plus_fc",
+        "verdict",
+        "contact_loss_max",
     ] {
         assert!(list[0].get(key).is_some(), "{key}");
     }
@@ -204,16 +210,16 @@ fn bad_lists_shards_and_merges_exit_2() {
         &["sweep", "merge", &a, &a, "--out", &p("m.csv")],
         "appears in",
     );
-    let v2 = p("v2.csv");
+    let v3 = p("v3.csv");
     std::fs::write(
-        &v2,
+        &v3,
         std::fs::read_to_string(&a)
             .unwrap()
-            .replace("# gearscope-sweep v1", "# gearscope-sweep v2"),
+            .replace("# gearscope-sweep v2", "# gearscope-sweep v3"),
     )
     .unwrap();
     assert_usage(
-        &["sweep", "merge", &a, &v2, "--out", &p("m.csv")],
+        &["sweep", "merge", &a, &v3, "--out", &p("m.csv")],
         "format versions differ",
     );
     let junk = p("junk.csv");
@@ -292,7 +298,9 @@ fn reproduce_quick_writes_every_figure_and_verdict() {
     for c in &claims {
         let verdict = c.split('|').nth(6).unwrap().trim();
         assert!(
-            verdict.starts_with("reproduced") || verdict.starts_with("differs"),
+            verdict.starts_with("reproduced")
+                || verdict.starts_with("differs")
+                || verdict.starts_with("unresolved"),
             "{c}"
         );
     }

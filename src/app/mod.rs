@@ -7,6 +7,7 @@
 
 pub mod analysis;
 pub mod controls;
+mod facts;
 pub mod gear_view;
 pub mod history;
 pub mod playback;
@@ -27,6 +28,7 @@ use settings::Settings;
 use stats::FrameStats;
 use worker::{Command, Halt, RunSetup, Worker};
 
+use crate::dynamics::Validity;
 use crate::gearset::{GearSet, Kinematics};
 use crate::mesh::MeshModel;
 use crate::render::{Frame, Scene};
@@ -87,6 +89,10 @@ pub struct Explorer {
     /// The user wants the simulation running.
     running: bool,
     halt: Option<Halt>,
+    /// The running simulation's validity verdict, newest.
+    validity: Option<Validity>,
+    /// The stage's largest Floquet multiplier at the applied speed.
+    max_multiplier: Option<Result<f64, String>>,
     playback: Playback,
     hover_s: Option<f64>,
     view: GearViewOptions,
@@ -134,6 +140,8 @@ impl Explorer {
             run: 0,
             running: autorun,
             halt: None,
+            validity: None,
+            max_multiplier: None,
             playback: Playback::default(),
             hover_s: None,
             view: GearViewOptions::default(),
@@ -168,6 +176,8 @@ impl Explorer {
         self.applied = self.settings.clone();
         self.latest_analysis = None;
         self.halt = None;
+        self.validity = None;
+        self.max_multiplier = None;
         self.playback.time_s = 0.0;
         if self.running {
             self.worker.send(Command::Run);
@@ -182,6 +192,12 @@ impl Explorer {
             }
             self.history.extend(&b.samples, &b.healthy, &b.poses);
             self.stats.speed(b.speed_x_real_time);
+            if b.validity.is_some() {
+                self.validity = b.validity;
+            }
+            if b.max_multiplier.is_some() {
+                self.max_multiplier = b.max_multiplier;
+            }
             if let Some(h) = b.halt {
                 if h != Halt::Paused {
                     self.running = false;
@@ -333,6 +349,7 @@ impl Explorer {
         let span = self.history.pose_span_s();
         self.playback.advance(wall_dt, span);
         self.toolbar(ui, span);
+        facts::validity_banner(ui, self.validity.as_ref());
         egui::Panel::left("controls")
             .resizable(true)
             .default_size(270.0)
@@ -374,7 +391,8 @@ impl Explorer {
             self.apply();
         }
         ui.separator();
-        frequency_help(ui, &self.loaded.kinematics(self.applied.set_speed_rpm));
+        facts::frequency_help(ui, &self.loaded.kinematics(self.applied.set_speed_rpm));
+        facts::stability_row(ui, self.max_multiplier.as_ref());
     }
 
     fn toolbar(&mut self, ui: &mut egui::Ui, span: (f64, f64)) {
@@ -602,36 +620,4 @@ fn run_settings_differ(a: &Settings, b: &Settings) -> bool {
         ..s.clone()
     };
     strip(a) != strip(b)
-}
-
-/// The characteristic frequencies at the set speed, each with a tooltip for students.
-fn frequency_help(ui: &mut egui::Ui, k: &Kinematics) {
-    ui.heading("Characteristic frequencies");
-    let rows = [
-        (
-            "f_c",
-            k.carrier_hz,
-            "Carrier rotation frequency: the planets pass the fixed ring sensor N times per carrier turn, so the signal is modulated at f_c and N·f_c.",
-        ),
-        ("f_s", k.sun_hz, "Sun rotation frequency (absolute)."),
-        (
-            "f_p",
-            k.planet_hz,
-            "Planet spin frequency relative to the carrier: a broken planet tooth meets the sun and the ring once each per planet turn, so the fault repeats at f_p (with sidebands f_p ± f_c as the planet travels past the sensor).",
-        ),
-        (
-            "f_m",
-            k.model_mesh_hz,
-            "Mesh frequency (model rate): tooth pairs enter and leave contact at f_m; its harmonics dominate the spectrum, flanked by sidebands at multiples of f_c.",
-        ),
-    ];
-    egui::Grid::new("frequencies").striped(true).show(ui, |ui| {
-        for (name, hz, help) in rows {
-            ui.label(name).on_hover_text(help);
-            ui.monospace(format!("{hz:9.3} Hz")).on_hover_text(help);
-            ui.end_row();
-        }
-    });
-    ui.label("Sidebands: a line at f ± k·f_c is the line f modulated by the carrier's turn; hover a name for more.")
-        .on_hover_text("In the envelope spectrum the fault shows at f_p and f_p ∓ f_c; in the spectrum as sidebands of n·f_m.");
 }

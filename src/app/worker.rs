@@ -7,7 +7,7 @@ use std::sync::mpsc::{self, Receiver, RecvTimeoutError, SyncSender, TryRecvError
 use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
 
-use crate::dynamics::{Pose, RunConfig, Sample, SimError, Simulation};
+use crate::dynamics::{Pose, RunConfig, Sample, SimError, Simulation, Validity, stability};
 use crate::gearset::GearSet;
 
 /// Seconds of simulated samples the thread holds back while the UI is behind.
@@ -16,6 +16,9 @@ pub const MAX_PENDING_S: f64 = 0.5;
 const BATCHES_IN_FLIGHT: usize = 4;
 /// Wall time between batches, s (about one per displayed frame).
 const BATCH_WALL_S: f64 = 0.015;
+/// The validity verdict judges the run from this time on, s (the CLI's default for runs
+/// of 2 s or more).
+pub const JUDGE_FROM_S: f64 = 1.0;
 
 /// What a run simulates.
 #[derive(Debug, Clone)]
@@ -68,6 +71,11 @@ pub struct Batch {
     pub speed_x_real_time: f64,
     /// None while running.
     pub halt: Option<Halt>,
+    /// The run's validity verdict so far (batches with samples).
+    pub validity: Option<Validity>,
+    /// The largest Floquet multiplier of the run's stage at its set speed (first batch
+    /// of a run), or why it could not be computed.
+    pub max_multiplier: Option<Result<f64, String>>,
 }
 
 /// Handle of the simulation thread; dropping it shuts the thread down and joins it.
@@ -132,7 +140,8 @@ struct Run {
 
 impl Run {
     fn new(setup: RunSetup) -> Self {
-        let sim = Simulation::new(&setup.gear_set, &setup.config);
+        let mut sim = Simulation::new(&setup.gear_set, &setup.config);
+        sim.judge_from(JUDGE_FROM_S);
         let healthy = (setup.with_healthy && setup.config.breakage.is_some()).then(|| {
             let config = RunConfig {
                 breakage: None,
@@ -164,6 +173,14 @@ impl Run {
         Ok(())
     }
 
+    /// The largest Floquet multiplier of the stage at the set speed (healthy, linear).
+    fn max_multiplier(&self) -> Result<f64, String> {
+        let c = &self.setup.config;
+        stability(&self.setup.gear_set, c.set_speed_rpm, c.dt_s)
+            .map(|s| s.max_multiplier)
+            .map_err(|e| e.to_string())
+    }
+
     fn finished(&self) -> bool {
         self.setup
             .duration_s
@@ -188,10 +205,13 @@ impl Thread {
         batches: SyncSender<Batch>,
         notify: Box<dyn Fn() + Send>,
     ) -> Self {
-        let mut pending = Batch::default();
         let run = Run::new(setup);
-        pending.poses.push(Pose::of(&run.sim, &run.setup.gear_set));
-        pending.halt = Some(Halt::Paused);
+        let pending = Batch {
+            poses: vec![Pose::of(&run.sim, &run.setup.gear_set)],
+            halt: Some(Halt::Paused),
+            max_multiplier: Some(run.max_multiplier()),
+            ..Batch::default()
+        };
         Self {
             run,
             run_id: 0,
@@ -223,6 +243,7 @@ impl Thread {
                 self.pending = Batch {
                     poses: vec![Pose::of(&self.run.sim, &self.run.setup.gear_set)],
                     halt: Some(Halt::Paused),
+                    max_multiplier: Some(self.run.max_multiplier()),
                     ..Batch::default()
                 };
             }
@@ -241,6 +262,9 @@ impl Thread {
         }
         let mut batch = std::mem::take(&mut self.pending);
         batch.run = self.run_id;
+        if !batch.samples.is_empty() {
+            batch.validity = Some(self.run.sim.validity());
+        }
         batch.speed_x_real_time = speed;
         match self.batches.try_send(batch) {
             Ok(()) => {

@@ -28,7 +28,8 @@ pub struct Args {
     #[arg(long, default_value = "1700:2500")]
     band: String,
     /// Analysed time window `START:END` in s (either may be empty; default: all but the
-    /// first second, as the paper drops the start-up; the whole signal if it is ≤ 1 s).
+    /// first second, as the paper drops the start-up, for a signal of at least 2 s; else
+    /// all but its first 20 %).
     #[arg(long)]
     window: Option<String>,
     /// FFT window.
@@ -131,8 +132,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let (a, b) = parse_pair(w, "window")?;
             (a.unwrap_or(0.0), b.unwrap_or(duration))
         }
-        None if duration > 1.0 => (1.0, duration),
-        None => (0.0, duration),
+        None => (super::verdict::analyze_from(None, duration)?, duration),
     };
     if !(start >= 0.0 && end <= duration + 0.5 / fs && start < end) {
         return Err(usage(format!(

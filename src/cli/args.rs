@@ -4,7 +4,7 @@ use std::path::Path;
 
 use anyhow::Context;
 use gearscope::dynamics::RunConfig;
-use gearscope::gearset::{GearSet, MassMatrixVariant};
+use gearscope::gearset::{ContactModel, GearSet, MassMatrixVariant};
 use gearscope::mesh::Breakage;
 
 /// A bad command-line value or input file: the binary exits with status 2.
@@ -84,6 +84,14 @@ pub struct PresetArgs {
     /// Rayleigh β in s (overrides the preset; the paper: 2.12e-7).
     #[arg(long, value_parser = non_negative, allow_negative_numbers = true)]
     pub beta: Option<f64>,
+    /// Mesh contact law (overrides the preset's `[mesh] contact`): linear (the paper: the
+    /// springs also pull), separation (no force while the teeth are apart) or backlash (a
+    /// dead zone, then back-flank contact; needs --backlash-um or the preset's widths).
+    #[arg(long, value_enum)]
+    pub contact: Option<ContactModel>,
+    /// Backlash along the line of action, µm: one value for both mesh types, or SUN,RING.
+    #[arg(long, value_name = "UM[,UM]")]
+    pub backlash_um: Option<String>,
 }
 
 impl PresetArgs {
@@ -98,6 +106,36 @@ impl PresetArgs {
         }
         if let Some(b) = self.beta {
             gs.damping.beta_s = b;
+        }
+        let contact = &mut gs.mesh.contact;
+        if let Some(c) = self.contact {
+            contact.model = c;
+        }
+        if let Some(list) = &self.backlash_um {
+            let v = super::parse::float_list(list, "backlash-um")?;
+            let (sun, ring) = match v[..] {
+                [b] => (b, b),
+                [s, r] => (s, r),
+                _ => {
+                    return Err(usage(format!(
+                        "invalid value `{list}` for --backlash-um: give one width in µm or SUN,RING"
+                    )));
+                }
+            };
+            contact.sun_backlash_m = sun * 1e-6;
+            contact.ring_backlash_m = ring * 1e-6;
+        }
+        if let Err((field, why)) = contact.check() {
+            let option = if self.backlash_um.is_some() || self.contact.is_some() {
+                "--backlash-um"
+            } else {
+                "the preset's"
+            };
+            return Err(usage(format!(
+                "{option} {field} {why} (preset `{}`, contact {})",
+                gs.name,
+                contact.model.name()
+            )));
         }
         Ok(gs)
     }

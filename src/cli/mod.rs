@@ -12,13 +12,16 @@ mod presets;
 mod record;
 mod reproduce;
 mod simulate;
+mod stability;
 mod stiffness;
 mod sweep;
+mod verdict;
 
 use clap::{Parser, Subcommand};
 
 pub use args::UsageError;
 pub use interrupt::Interrupted;
+pub use verdict::InvalidRun;
 
 /// gearscope: see how a broken planet tooth shakes a planetary gearbox.
 ///
@@ -52,6 +55,8 @@ enum Command {
     Analyze(analyze::Args),
     /// Run a breakage × speed grid in parallel (the paper's 56 runs by default), or merge shards.
     Sweep(sweep::Args),
+    /// Parametric stability: Floquet multipliers at a speed, or a stability map over a range.
+    Stability(stability::Args),
     /// Rerun the paper's study: figures (PNG), Tables 2-3 and a claim-by-claim report.md.
     Reproduce(reproduce::Args),
     /// List the built-in presets, or print one (with its errata).
@@ -73,6 +78,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Record(a) => record::run(a),
         Command::Analyze(a) => analyze::run(a),
         Command::Sweep(a) => sweep::run(a),
+        Command::Stability(a) => stability::run(a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Presets(a) => presets::run(a),
     }

@@ -11,6 +11,7 @@ use gearscope::record::{RecordOptions, Recorder};
 use super::args::{PresetArgs, RunArgs, check_output_dir, positive, progress, usage};
 use super::interrupt::{self, Interrupted};
 use super::parse::band_choice;
+use super::verdict::{VerdictArgs, analyze_from};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -31,12 +32,15 @@ pub struct Args {
     /// Animation frames per second of simulated time.
     #[arg(long, default_value_t = 500.0, value_parser = positive, allow_negative_numbers = true)]
     animation_rate: f64,
-    /// Start of the analysed window for the final spectra, s.
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    analyze_from: f64,
+    /// Start of the analysed window for the final spectra and the validity verdict, s
+    /// (default: 1 s for runs of at least 2 s, else the first 20 % of the run skipped).
+    #[arg(long, allow_negative_numbers = true)]
+    analyze_from: Option<f64>,
     /// Demodulation band `LO:HI` in Hz, or `auto`.
     #[arg(long, default_value = "1700:2500")]
     band: String,
+    #[command(flatten)]
+    verdict: VerdictArgs,
 }
 
 fn parameters(gs: &GearSet, a: &Args, config: &RunConfig) -> String {
@@ -117,12 +121,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let gs = a.preset.load()?;
     let (config, samples) = a.run.config(&gs)?;
     let band = band_choice(&a.band)?;
-    if !(a.analyze_from >= 0.0 && a.analyze_from < a.run.duration) {
-        return Err(usage(format!(
-            "invalid value {} for --analyze-from: allowed [0, {}) s (before the end of the run)",
-            a.analyze_from, a.run.duration
-        )));
-    }
+    let from = analyze_from(a.analyze_from, a.run.duration)?;
+    a.verdict.check()?;
     let builder = rerun::RecordingStreamBuilder::new("gearscope")
         .with_blueprint(gearscope::record::blueprint(gs.planet_count()));
     let rec = match (&a.out, &a.connect) {
@@ -145,7 +145,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     };
     let opts = RecordOptions {
         animation_hz: a.animation_rate,
-        analyze_from_s: a.analyze_from,
+        analyze_from_s: from,
         band,
     };
     let mut recorder = Recorder::new(
@@ -161,7 +161,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     interrupt::install();
     let bar = progress(samples, "record")?;
-    let mut sim = (!a.stiffness_only).then(|| Simulation::new(&gs, &config));
+    let mut sim = (!a.stiffness_only).then(|| {
+        let mut sim = Simulation::new(&gs, &config);
+        sim.judge_from(from);
+        sim
+    });
     let mesh = MeshModel::new(&gs, config.breakage);
     for i in 0..samples {
         let due = recorder.frame_due();
@@ -183,7 +187,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             Ok((s, pose)) => recorder.push(&s, pose.as_ref())?,
             Err(e) => {
                 bar.abandon();
-                recorder.finish(&format!("incomplete: {e}"))?;
+                recorder.finish(&format!("incomplete: {e}"), None)?;
                 anyhow::bail!(
                     "{e}; the {i} samples before it were recorded (run/status says incomplete)"
                 );
@@ -197,7 +201,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                     "interrupted at t = {:.6} s",
                     (i + 1) as f64 / config.sample_rate_hz
                 );
-                recorder.finish(&format!("incomplete: {why}"))?;
+                let v = sim.as_ref().map(Simulation::validity);
+                recorder.finish(&format!("incomplete: {why}"), v.as_ref())?;
                 return Err(Interrupted(format!(
                     "{why}; the recording so far is complete and valid"
                 ))
@@ -206,7 +211,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         }
     }
     bar.finish_and_clear();
-    recorder.finish(&format!("complete: {samples} samples"))?;
+    let validity = sim.as_ref().map(Simulation::validity);
+    recorder.finish(&format!("complete: {samples} samples"), validity.as_ref())?;
     if let Some(out) = &a.out {
         let size = std::fs::metadata(out).map(|m| m.len()).unwrap_or(0);
         eprintln!(
@@ -215,5 +221,12 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             size as f64 / 1e6
         );
     }
-    Ok(())
+    match (&validity, &a.out) {
+        (Some(v), Some(out)) => a.verdict.report(v, config.set_speed_rpm, out),
+        (Some(v), None) => {
+            a.verdict
+                .report(v, config.set_speed_rpm, std::path::Path::new("the stream"))
+        }
+        (None, _) => Ok(()),
+    }
 }

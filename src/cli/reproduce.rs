@@ -52,10 +52,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("{}", f.display());
     }
     eprintln!(
-        "sweep {:.1} s; report: {} reproduced, {} differ -> {}",
+        "sweep {:.1} s; report: {} reproduced, {} differ, {} unresolved -> {}",
         summary.sweep_seconds,
         summary.reproduced,
         summary.differs,
+        summary.unresolved,
         args.out.join("report.md").display()
     );
     Ok(())

@@ -7,6 +7,7 @@ use gearscope::io::{Format, SampleWriter};
 
 use super::args::{PresetArgs, RunArgs, check_output_dir, progress, usage};
 use super::interrupt::{self, Interrupted};
+use super::verdict::{VerdictArgs, analyze_from};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -18,6 +19,12 @@ pub struct Args {
     /// stiffness columns) or `.wav` (32-bit float sensor signal).
     #[arg(long)]
     out: PathBuf,
+    /// Start of the window the validity verdict judges, s (default: 1 s for runs of at
+    /// least 2 s, else the first 20 % of the run skipped).
+    #[arg(long, allow_negative_numbers = true)]
+    analyze_from: Option<f64>,
+    #[command(flatten)]
+    verdict: VerdictArgs,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -30,9 +37,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ))
     })?;
     check_output_dir(&args.out)?;
+    args.verdict.check()?;
+    let from = analyze_from(args.analyze_from, args.run.duration)?;
     let mut writer =
         SampleWriter::create(&args.out, format, gs.planet_count(), config.sample_rate_hz)?;
     let mut sim = Simulation::new(&gs, &config);
+    sim.judge_from(from);
     interrupt::install();
     let bar = progress(samples, "simulate")?;
     for i in 0..samples {
@@ -62,7 +72,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     }
     bar.finish_and_clear();
-    writer.finish()?;
+    let validity = sim.validity();
+    // Only an invalid run is marked in the file (a warning is on stderr and in the JSON),
+    // so a warned-about CSV still parses as a plain table.
+    if validity.verdict != gearscope::dynamics::Verdict::Invalid {
+        writer.finish()?;
+    } else {
+        writer.finish_marked(&format!(
+            "{}: {}",
+            validity.verdict.name(),
+            validity.reasons.join("; ")
+        ))?;
+    }
     let t0 = sim
         .state()
         .load_on_since_s
@@ -71,5 +92,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "wrote {samples} samples to {} (load on at t0 = {t0})",
         args.out.display()
     );
-    Ok(())
+    args.verdict
+        .report(&validity, config.set_speed_rpm, &args.out)
 }

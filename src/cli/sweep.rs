@@ -9,6 +9,7 @@ use gearscope::sweep::{
 
 use super::args::{PresetArgs, check_output_dir, positive, usage};
 use super::parse::{band_choice, float_list};
+use super::verdict::analyze_from;
 
 #[derive(Debug, clap::Args)]
 #[command(args_conflicts_with_subcommands = true)]
@@ -48,9 +49,10 @@ pub struct RunSweep {
     /// Simulated time per point, s.
     #[arg(long, default_value_t = 5.0, value_parser = positive, allow_negative_numbers = true)]
     duration: f64,
-    /// Start of the analysed window, s (default 1: the last 4 s of the paper's 5).
-    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
-    analyze_from: f64,
+    /// Start of the analysed window, s (default: 1 s, the last 4 s of the paper's 5, for
+    /// runs of at least 2 s; else the first 20 % of the run skipped).
+    #[arg(long, allow_negative_numbers = true)]
+    analyze_from: Option<f64>,
     /// Demodulation band `LO:HI` in Hz, or `auto`.
     #[arg(long, default_value = "1700:2500")]
     band: String,
@@ -114,12 +116,7 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
         Some(s) => Shard::parse(s).map_err(usage)?,
         None => Shard::all(),
     };
-    if !(a.analyze_from >= 0.0 && a.analyze_from < a.duration) {
-        return Err(usage(format!(
-            "invalid value {} for --analyze-from: allowed [0, {}) s (before the end of the run)",
-            a.analyze_from, a.duration
-        )));
-    }
+    let from = analyze_from(a.analyze_from, a.duration)?;
     let n = gs.planet_count();
     if a.planet == 0 || a.planet > n {
         return Err(usage(format!(
@@ -135,7 +132,7 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
     }
     let settings = SweepSettings {
         duration_s: a.duration,
-        analyze_from_s: a.analyze_from,
+        analyze_from_s: from,
         band: band_choice(&a.band)?,
         planet: a.planet - 1,
         tooth: a.tooth,
@@ -161,8 +158,9 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
         .progress_chars("=> "),
     );
     let start = std::time::Instant::now();
-    let (rows, failures) = run_sweep(&gs, &grid, &settings, shard, jobs, &|k| bar.inc(k))?;
+    let outcome = run_sweep(&gs, &grid, &settings, shard, jobs, &|k| bar.inc(k))?;
     bar.finish_and_clear();
+    print_warnings(&outcome.warnings);
     let secs = start.elapsed().as_secs_f64();
     let steps = points as f64 * settings.duration_s / settings.dt_s;
     eprintln!(
@@ -172,11 +170,14 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
     let file = SweepFile {
         version: FORMAT_VERSION,
         settings: format!(
-            "preset={} mass_matrix={:?} alpha={} beta={} duration_s={} analyze_from_s={} band={} dt_s={} sample_rate_hz={} planet={} tooth={}",
+            "preset={} mass_matrix={:?} alpha={} beta={} contact={} backlash_um={},{} duration_s={} analyze_from_s={} band={} dt_s={} sample_rate_hz={} planet={} tooth={}",
             gs.name,
             gs.mass_matrix,
             gs.damping.alpha_per_s,
             gs.damping.beta_s,
+            gs.mesh.contact.model.name(),
+            gs.mesh.contact.sun_backlash_m * 1e6,
+            gs.mesh.contact.ring_backlash_m * 1e6,
             settings.duration_s,
             settings.analyze_from_s,
             a.band.trim(),
@@ -191,8 +192,8 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
             join(&grid.speeds_rpm)
         ),
         shard: format!("{}/{}", shard.k, shard.n),
-        rows,
-        failures,
+        rows: outcome.rows,
+        failures: outcome.failures,
     };
     print_table(&file);
     if let Some(out) = &a.out {
@@ -206,21 +207,39 @@ fn join(v: &[f64]) -> String {
     v.iter().map(f64::to_string).collect::<Vec<_>>().join(",")
 }
 
+/// The first 20 warnings on stderr, then how many more there were.
+fn print_warnings(w: &[String]) {
+    const SHOWN: usize = 20;
+    for x in w.iter().take(SHOWN) {
+        eprintln!("warning: {x}");
+    }
+    if w.len() > SHOWN {
+        eprintln!("warning: … and {} more", w.len() - SHOWN);
+    }
+}
+
 fn print_table(f: &SweepFile) {
-    let widths = [5, 8, 9, 11, 10, 10, 7, 8, 9, 15, 15];
+    // Widths of COLUMNS; the verdict (text) is column 11.
+    let widths = [5, 8, 9, 11, 10, 10, 7, 8, 9, 15, 15, 7, 16];
     let header: Vec<String> = COLUMNS
         .iter()
         .zip(widths)
         .map(|(c, w)| format!("{c:>w$}"))
         .collect();
     println!("{}", header.join(" "));
+    let numeric: Vec<usize> = widths
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != 11)
+        .map(|(_, w)| *w)
+        .collect();
     for r in &f.rows {
-        let v = r.values();
-        let cells: Vec<String> = v
+        let mut cells: Vec<String> = r
+            .values()
             .iter()
-            .zip(widths)
+            .zip(&numeric)
             .enumerate()
-            .map(|(i, (x, w))| {
+            .map(|(i, (x, &w))| {
                 if i < 3 {
                     format!("{x:>w$}")
                 } else {
@@ -228,6 +247,7 @@ fn print_table(f: &SweepFile) {
                 }
             })
             .collect();
+        cells.insert(11, format!("{:>7}", r.verdict.name()));
         println!("{}", cells.join(" "));
     }
 }

@@ -8,6 +8,14 @@
 //! c_k k_j w_j w_jᵀ, so the step uses the precomputed A0⁻¹, Z = A0⁻¹W and G = WᵀZ and a
 //! small Sherman–Morrison–Woodbury system (I + S G S) t = S Wᵀ A0⁻¹ b, S = √(c_k k),
 //! solved by LDLᵀ.
+//!
+//! The contact law ([`ContactModel`]) acts on each mesh's compression c_j = −w_j·q̃
+//! (carrier frame, at the predictor; the model's mesh vectors are oriented so that the
+//! loaded teeth have w·q < 0, i.e. c > 0 in operation): `separation` and `backlash` set
+//! k_j to 0 for the step where the teeth are apart (c < 0), and `backlash` shifts the
+//! back flank's force by k_j b_j, so the rank-one structure, and with it the step's cost,
+//! is unchanged. Every law counts the steps with c_j < 0 per mesh (the validity
+//! verdict's contact loss).
 
 // The step walks several fixed-size arrays in lockstep; index loops say that more plainly
 // than nested zips and compile to the same unrolled code.
@@ -17,6 +25,7 @@ use nalgebra::DMatrix;
 
 use super::config::SimError;
 use super::model::{self, CENTRAL_TRANSLATIONS, Model};
+use crate::gearset::{Contact, ContactModel};
 use crate::mesh::MeshModel;
 
 /// Constants of the step that do not depend on the state.
@@ -28,6 +37,12 @@ pub struct StepParams {
     pub drive_torque_n_m: f64,
     pub sun_load_n_m: f64,
     pub omega_set: f64,
+    /// The mesh contact law and backlash widths.
+    pub contact: Contact,
+    /// The carrier speed the state's θ̇_c is measured from, rad/s: 0 in a run; Ω in the
+    /// Floquet analysis, whose states are perturbations of the steady rotation with the
+    /// load on from the start, so Eq. 16's load enters by its change, −2 T_s δθ̇_c / Ω.
+    pub reference_speed_rad_s: f64,
 }
 
 /// What the simulation needs from a kernel, whatever its sizes.
@@ -37,12 +52,28 @@ pub trait Kernel: std::fmt::Debug + Send {
     fn displacement(&self) -> &[f64];
     fn velocity(&self) -> &[f64];
     fn acceleration(&self) -> &[f64];
-    /// Mesh stiffness used in the last step, N/m.
+    /// Mesh stiffness used in the last step, N/m (0 where the contact law opened a mesh).
     fn mesh_stiffness(&self) -> &[f64];
+    /// Each mesh's compression along its line of action at the last step's predictor, m
+    /// (positive: the teeth press on each other; negative: they are apart).
+    fn mesh_compression(&self) -> &[f64];
+    /// Steps so far with the teeth apart, per mesh.
+    fn contact_loss_steps(&self) -> &[u64];
     fn step_count(&self) -> u64;
     /// t₀ once the load is on, s.
     fn load_on_since(&self) -> Option<f64>;
     fn set_state(&mut self, mesh: &MeshModel, q: &[f64], v: &[f64], a: &[f64]);
+}
+
+/// The side of its contact law a mesh is on during a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Engaged {
+    /// Drive flank in contact (always, for the linear law).
+    Front,
+    /// Teeth apart: no force.
+    Open,
+    /// Back flank in contact (backlash).
+    Back,
 }
 
 /// A spring with three entries (a planet bearing), constant stiffness.
@@ -98,6 +129,11 @@ pub struct Core<const D: usize, const M: usize> {
     v: [f64; D],
     a: [f64; D],
     mesh_k: [f64; M],
+    contact: ContactModel,
+    /// Backlash b_j per mesh, m.
+    backlash: [f64; M],
+    compression: [f64; M],
+    loss_steps: [u64; M],
     step: u64,
     t0: Option<f64>,
 }
@@ -156,7 +192,6 @@ impl<const D: usize, const M: usize> Core<D, M> {
             }
         }
         Self {
-            p,
             c_k,
             mass_diag,
             mass_off,
@@ -170,8 +205,19 @@ impl<const D: usize, const M: usize> Core<D, M> {
             v: [0.0; D],
             a: [0.0; D],
             mesh_k: [0.0; M],
+            contact: p.contact.model,
+            backlash: std::array::from_fn(|j| {
+                if j < M / 2 {
+                    p.contact.sun_backlash_m
+                } else {
+                    p.contact.ring_backlash_m
+                }
+            }),
+            compression: [0.0; M],
+            loss_steps: [0; M],
+            t0: (p.reference_speed_rad_s > 0.0).then_some(0.0),
+            p,
             step: 0,
-            t0: None,
         }
     }
 
@@ -184,66 +230,24 @@ impl<const D: usize, const M: usize> Core<D, M> {
         mesh.all_stiffness(&spins[..n], &mut self.mesh_k);
     }
 
+    /// Which side of the contact law a mesh of compression `c` (m) is on.
     #[inline(always)]
-    fn step_once(&mut self, mesh: &MeshModel) -> Result<(), SimError> {
-        let p = &self.p;
-        let dt = p.dt;
-        let (h2, h4) = (dt / 2.0, dt * dt / 4.0);
-        let th_c = model::CARRIER + 2;
-        // Load switching at the start of the step (Eq. 16), with θ̇_c(t_n).
-        let wc = self.v[th_c];
-        if self.t0.is_none() && wc >= p.omega_set {
-            self.t0 = Some(self.step as f64 * dt);
+    fn engaged(&self, j: usize, c: f64) -> Engaged {
+        match self.contact {
+            ContactModel::Linear => Engaged::Front,
+            _ if c >= 0.0 => Engaged::Front,
+            ContactModel::Separation => Engaged::Open,
+            ContactModel::Backlash if c >= -self.backlash[j] => Engaged::Open,
+            ContactModel::Backlash => Engaged::Back,
         }
-        let sun_torque = if self.t0.is_some() {
-            let r = wc / p.omega_set;
-            -p.sun_load_n_m * r * r
-        } else {
-            0.0
-        };
-        // Predictor.
-        let mut qt = [0.0; D];
-        let mut vt = [0.0; D];
-        for i in 0..D {
-            qt[i] = self.q[i] + dt * self.v[i] + h4 * self.a[i];
-            vt[i] = self.v[i] + h2 * self.a[i];
-        }
-        self.update_mesh(mesh, &qt);
-        let p = &self.p;
-        // Carrier frame at the predicted carrier angle: u = T(q̃ + β ṽ), vr = T ṽ.
-        let (sn, cs) = qt[th_c].sin_cos();
-        let mut u = [0.0; D];
-        let mut vr = vt;
-        for i in 0..D {
-            u[i] = qt[i] + p.beta * vt[i];
-        }
-        for b in CENTRAL_TRANSLATIONS {
-            rotate(&mut u, b, cs, sn);
-            rotate(&mut vr, b, cs, sn);
-        }
-        // b = F − αM ṽ − K(q̃ + β ṽ), K applied element by element.
-        let mut rhs = [0.0; D];
-        for i in 0..D {
-            rhs[i] = -self.diag_k[i] * u[i] - p.alpha * self.mass_diag[i] * vr[i];
-        }
-        rhs[th_c] += p.drive_torque_n_m;
-        rhs[model::SUN + 2] += sun_torque;
-        for &(i, j, m) in &self.mass_off {
-            rhs[i] -= p.alpha * m * vr[j];
-        }
-        for s in &self.springs {
-            let f =
-                s.k * (s.val[0] * u[s.idx[0]] + s.val[1] * u[s.idx[1]] + s.val[2] * u[s.idx[2]]);
-            for k in 0..3 {
-                rhs[s.idx[k]] -= f * s.val[k];
-            }
-        }
-        for (w, &k) in self.w.iter().zip(&self.mesh_k) {
-            w.axpy(-k * w.dot(&u), &mut rhs);
-        }
+    }
+
+    /// y = (A0 + Σ c_k k_j w_j w_jᵀ)⁻¹ b with the current mesh stiffness (carrier frame).
+    #[inline(always)]
+    fn solve(&self, rhs: &[f64; D], dt: f64) -> Result<[f64; D], SimError> {
         // y = A0⁻¹ b, column by column (vectorisable).
         let mut y = [0.0; D];
-        for (col, &bj) in self.a0_inv_cols.iter().zip(&rhs) {
+        for (col, &bj) in self.a0_inv_cols.iter().zip(rhs) {
             for i in 0..D {
                 y[i] += col[i] * bj;
             }
@@ -265,6 +269,121 @@ impl<const D: usize, const M: usize> Core<D, M> {
             let f = tj * sj;
             for i in 0..D {
                 y[i] -= col[i] * f;
+            }
+        }
+        Ok(y)
+    }
+
+    #[inline(always)]
+    fn step_once(&mut self, mesh: &MeshModel) -> Result<(), SimError> {
+        let p = &self.p;
+        let dt = p.dt;
+        let (h2, h4) = (dt / 2.0, dt * dt / 4.0);
+        let th_c = model::CARRIER + 2;
+        // Load switching at the start of the step (Eq. 16), with θ̇_c(t_n).
+        let wc = self.v[th_c];
+        if self.t0.is_none() && wc + p.reference_speed_rad_s >= p.omega_set {
+            self.t0 = Some(self.step as f64 * dt);
+        }
+        // −T_s ((w + w₀)² − w₀²)/Ω² = −T_s (w/Ω)((w + 2w₀)/Ω): with w₀ = 0 (a run) the
+        // paper's −T_s (θ̇_c/Ω)², with w₀ = Ω its change, free of cancellation.
+        let sun_torque = if self.t0.is_some() {
+            let r = wc / p.omega_set;
+            let s = (wc + 2.0 * p.reference_speed_rad_s) / p.omega_set;
+            -p.sun_load_n_m * r * s
+        } else {
+            0.0
+        };
+        // Predictor.
+        let mut qt = [0.0; D];
+        let mut vt = [0.0; D];
+        for i in 0..D {
+            qt[i] = self.q[i] + dt * self.v[i] + h4 * self.a[i];
+            vt[i] = self.v[i] + h2 * self.a[i];
+        }
+        self.update_mesh(mesh, &qt);
+        let p = &self.p;
+        // Carrier frame at the predicted carrier angle: qr = T q̃, vr = T ṽ,
+        // u = T(q̃ + β ṽ).
+        let (sn, cs) = qt[th_c].sin_cos();
+        let mut u = [0.0; D];
+        for i in 0..D {
+            u[i] = qt[i] + p.beta * vt[i];
+        }
+        let mut qr = qt;
+        let mut vr = vt;
+        for b in CENTRAL_TRANSLATIONS {
+            rotate(&mut u, b, cs, sn);
+            rotate(&mut vr, b, cs, sn);
+            rotate(&mut qr, b, cs, sn);
+        }
+        // Contact state of each mesh from the predictor's compression c_j = −w_j·q̃.
+        let k_geom = self.mesh_k;
+        let mut state = [Engaged::Front; M];
+        for j in 0..M {
+            let d = -self.w[j].dot(&qr);
+            self.compression[j] = d;
+            // Contact lost: teeth that the stiffness function puts in contact are apart.
+            self.loss_steps[j] += u64::from(d < 0.0 && k_geom[j] > 0.0);
+            state[j] = self.engaged(j, d);
+        }
+        // b = F − αM ṽ − K(q̃ + β ṽ), K applied element by element; the meshes below.
+        let mut base = [0.0; D];
+        for i in 0..D {
+            base[i] = -self.diag_k[i] * u[i] - p.alpha * self.mass_diag[i] * vr[i];
+        }
+        base[th_c] += p.drive_torque_n_m;
+        base[model::SUN + 2] += sun_torque;
+        for &(i, j, m) in &self.mass_off {
+            base[i] -= p.alpha * m * vr[j];
+        }
+        for s in &self.springs {
+            let f =
+                s.k * (s.val[0] * u[s.idx[0]] + s.val[1] * u[s.idx[1]] + s.val[2] * u[s.idx[2]]);
+            for k in 0..3 {
+                base[s.idx[k]] -= f * s.val[k];
+            }
+        }
+        // Solve with the contact state; for `separation`/`backlash`, re-solve while the
+        // corrector's compression puts a mesh in another state (an active-set iteration:
+        // switching on the predictor alone lets chattering contacts gain energy). Each mesh
+        // changes state at most once per step, so the loop ends; a mesh caught between
+        // two states keeps its second one.
+        let mut changed = [false; M];
+        let mut y;
+        loop {
+            let mut offset = [0.0; M];
+            for j in 0..M {
+                self.mesh_k[j] = match state[j] {
+                    Engaged::Front => k_geom[j],
+                    Engaged::Open => 0.0,
+                    Engaged::Back => {
+                        offset[j] = -self.backlash[j];
+                        k_geom[j]
+                    }
+                };
+            }
+            let mut rhs = base;
+            for j in 0..M {
+                let w = &self.w[j];
+                w.axpy(-self.mesh_k[j] * (w.dot(&u) + offset[j]), &mut rhs);
+            }
+            y = self.solve(&rhs, dt)?;
+            if self.contact == ContactModel::Linear {
+                break;
+            }
+            let mut again = false;
+            for j in 0..M {
+                let c = -(self.w[j].dot(&qr) + h4 * self.w[j].dot(&y));
+                let now = self.engaged(j, c);
+                if now != state[j] && !changed[j] {
+                    state[j] = now;
+                    changed[j] = true;
+                    again = true;
+                }
+            }
+            if !again {
+                break;
             }
         }
         for b in CENTRAL_TRANSLATIONS {
@@ -303,6 +422,14 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
 
     fn mesh_stiffness(&self) -> &[f64] {
         &self.mesh_k
+    }
+
+    fn mesh_compression(&self) -> &[f64] {
+        &self.compression
+    }
+
+    fn contact_loss_steps(&self) -> &[u64] {
+        &self.loss_steps
     }
 
     fn step_count(&self) -> u64 {

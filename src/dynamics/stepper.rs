@@ -4,6 +4,7 @@
 use super::config::{RunConfig, SimError};
 use super::kernel::{self, Kernel, StepParams};
 use super::model::{self, Model};
+use super::validity::{Validity, ValidityMonitor};
 use crate::gearset::GearSet;
 use crate::mesh::{MeshKind, MeshModel, MeshState};
 
@@ -78,6 +79,7 @@ pub struct Simulation {
     steps_per_sample: u64,
     sensor_radius_m: f64,
     planets: usize,
+    monitor: ValidityMonitor,
 }
 
 impl Simulation {
@@ -93,6 +95,8 @@ impl Simulation {
             drive_torque_n_m: drive,
             sun_load_n_m: drive / gs.load_ratio,
             omega_set: config.set_speed_rpm * std::f64::consts::TAU / 60.0,
+            contact: gs.mesh.contact,
+            reference_speed_rad_s: 0.0,
         };
         let mut kernel = kernel::for_model(&model, params);
         let mesh_model = MeshModel::new(gs, config.breakage);
@@ -114,7 +118,33 @@ impl Simulation {
             steps_per_sample: config.steps_per_sample().unwrap_or(1),
             sensor_radius_m: gs.sensor_radius_m,
             planets: model.planets,
+            monitor: ValidityMonitor::new(config.set_speed_rpm, 0.0, gs.mesh.contact.model),
         }
+    }
+
+    /// Judges the run's validity from `analyze_from_s` on (default 0: the whole run);
+    /// call before the first sample.
+    pub fn judge_from(&mut self, analyze_from_s: f64) {
+        self.monitor = ValidityMonitor::new(
+            self.monitor.set_rpm(),
+            analyze_from_s,
+            self.monitor.contact(),
+        );
+    }
+
+    /// The run's validity verdict so far (see [`super::validity`]).
+    pub fn validity(&self) -> Validity {
+        self.monitor.validity(
+            self.kernel.contact_loss_steps(),
+            self.kernel.step_count(),
+            self.kernel.load_on_since(),
+        )
+    }
+
+    /// Each mesh's compression along its line of action at the last step's predictor, m
+    /// (positive while the teeth press on each other; negative: apart).
+    pub fn mesh_compression_m(&self) -> &[f64] {
+        self.kernel.mesh_compression()
     }
 
     /// Time steps per sensor sample.
@@ -186,13 +216,20 @@ impl Simulation {
         let k = self.kernel.mesh_stiffness();
         let mut mesh = [0.0; MAX_MESHES];
         mesh[..k.len()].copy_from_slice(k);
-        Ok(Sample {
+        let sample = Sample {
             time_s: self.time_s(),
             signal_m_per_s2: a[model::RING + 1] + self.sensor_radius_m * a[model::RING + 2],
             carrier_speed_rpm: v[model::CARRIER + 2] * rpm,
             sun_speed_rpm: v[model::SUN + 2] * rpm,
             mesh,
             meshes: k.len(),
-        })
+        };
+        self.monitor.observe(
+            &sample,
+            self.kernel.contact_loss_steps(),
+            self.kernel.step_count(),
+            self.kernel.load_on_since().is_some(),
+        );
+        Ok(sample)
     }
 }

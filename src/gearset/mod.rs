@@ -4,6 +4,7 @@
 //! readings that the paper leaves open (see `../shared/model-notes.md`): each one is a
 //! field here and a commented line in the preset, never a constant in the code.
 
+mod contact;
 pub mod geometry;
 mod kinematics;
 mod preset;
@@ -12,6 +13,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+pub use contact::{Contact, ContactModel, MAX_BACKLASH_UM};
 pub use kinematics::Kinematics;
 pub use preset::BUILTIN;
 
@@ -82,6 +84,8 @@ pub struct MeshParams {
     /// Δκ_p of Eq. 9: planet tooth number in the ring mesh minus the one in the sun mesh
     /// at the start (default ⌊z_p/2⌋ + 1).
     pub ring_tooth_offset: u32,
+    /// The contact law when teeth separate (default `linear`, the paper's).
+    pub contact: Contact,
 }
 
 /// Rayleigh damping C = αM + βK(q).

@@ -7,8 +7,8 @@
 use serde::Deserialize;
 
 use super::{
-    Bearings, Bodies, Damping, Erratum, GearSet, GearSetError, MassMatrixVariant, MeshParams,
-    Teeth, Torsion,
+    Bearings, Bodies, Contact, ContactModel, Damping, Erratum, GearSet, GearSetError,
+    MassMatrixVariant, MeshParams, Teeth, Torsion,
 };
 
 /// Built-in presets: name, description and TOML text (shipped in `assets/presets/`).
@@ -100,6 +100,12 @@ struct MeshFile {
     sun_ring_phase_pitch: f64,
     #[serde(default)]
     ring_tooth_offset: Option<i64>,
+    #[serde(default)]
+    contact: ContactModel,
+    #[serde(default)]
+    sun_backlash_um: f64,
+    #[serde(default)]
+    ring_backlash_um: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -311,6 +317,14 @@ impl PresetFile {
                 ));
             }
         };
+        let contact = Contact {
+            model: m.contact,
+            sun_backlash_m: m.sun_backlash_um * 1e-6,
+            ring_backlash_m: m.ring_backlash_um * 1e-6,
+        };
+        contact
+            .check()
+            .map_err(|(field, why)| c.fail(&format!("mesh.{field}"), why))?;
         let default_ratio = 1.0 + teeth.ring as f64 / teeth.sun as f64;
         let gs = GearSet {
             name: self.name,
@@ -359,6 +373,7 @@ impl PresetFile {
                     true,
                 )?,
                 ring_tooth_offset,
+                contact,
             },
             bearings_n_per_m: Bearings(c.bodies(
                 "bearings_n_per_m",

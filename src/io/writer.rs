@@ -3,7 +3,9 @@
 //! Samples go to disk as they are produced, so a run never holds its history in memory.
 //! A run that stops early is still flushed and marked incomplete: CSV gets a final
 //! `# incomplete: …` comment line; WAV gets a sidecar file `FILE.incomplete` with the
-//! reason (the WAV itself stays valid and holds every sample written).
+//! reason (the WAV itself stays valid and holds every sample written). A complete run
+//! whose validity verdict is `invalid` is marked the same way with `# validity: …` or
+//! `FILE.validity`.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -128,10 +130,17 @@ impl SampleWriter {
 
     /// Flushes and closes a file whose run stopped early, marking it incomplete.
     pub fn finish_incomplete(self, reason: &str) -> Result<(), WriteError> {
-        self.close(Some(reason))
+        self.close(Some(("incomplete", reason)))
     }
 
-    fn close(self, incomplete: Option<&str>) -> Result<(), WriteError> {
+    /// Flushes and closes a complete file whose validity verdict is `invalid`: a CSV gets
+    /// a last line `# validity: TEXT`, a WAV a sidecar `FILE.validity` holding TEXT.
+    pub fn finish_marked(self, validity: &str) -> Result<(), WriteError> {
+        self.close(Some(("validity", validity)))
+    }
+
+    /// `mark` is (kind, text): a `# kind: text` line, or the sidecar `FILE.kind`.
+    fn close(self, mark: Option<(&str, &str)>) -> Result<(), WriteError> {
         let path = self.path.clone();
         let err = |e: &dyn std::fmt::Display| WriteError::Io {
             path: path.display().to_string(),
@@ -139,17 +148,16 @@ impl SampleWriter {
         };
         match self.inner {
             Inner::Csv(mut w) => {
-                if let Some(reason) = incomplete {
-                    writeln!(w, "# incomplete: {reason}").map_err(|e| err(&e))?;
+                if let Some((kind, text)) = mark {
+                    writeln!(w, "# {kind}: {}", text.replace('\n', " ")).map_err(|e| err(&e))?;
                 }
                 w.flush().map_err(|e| err(&e))?;
             }
             Inner::Wav(w) => {
                 w.finalize().map_err(|e| err(&e))?;
-                if let Some(reason) = incomplete {
-                    let side = incomplete_marker(&path);
-                    std::fs::write(&side, format!("incomplete: {reason}\n"))
-                        .map_err(|e| err(&e))?;
+                if let Some((kind, text)) = mark {
+                    let side = marker(&path, kind);
+                    std::fs::write(&side, format!("{kind}: {text}\n")).map_err(|e| err(&e))?;
                 }
             }
         }
@@ -159,8 +167,14 @@ impl SampleWriter {
 
 /// The sidecar that marks a WAV file as incomplete: `FILE.incomplete`.
 pub fn incomplete_marker(path: &Path) -> PathBuf {
+    marker(path, "incomplete")
+}
+
+/// The sidecar `FILE.kind` of a WAV file.
+pub fn marker(path: &Path, kind: &str) -> PathBuf {
     let mut s = path.as_os_str().to_owned();
-    s.push(".incomplete");
+    s.push(".");
+    s.push(kind);
     PathBuf::from(s)
 }
 

@@ -13,7 +13,8 @@
 //!   abscissa (Hz) of the analysed window; `analysis/envelope_cursors`: the fault cursors
 //!   as bars; `analysis/peaks`: the labelled peaks (Markdown);
 //! - `run/parameters`: the preset, its errata and the run settings (Markdown);
-//!   `run/status`: complete, or why the run stopped.
+//!   `run/status`: complete, or why the run stopped, with the validity verdict;
+//!   `run/validity`: the verdict, its reasons and numbers (Markdown with the JSON).
 //!
 //! Long series go out with `send_columns` in blocks of 0.1 s; the file's footer is
 //! written when the stream is dropped or flushed, on every path.
@@ -22,11 +23,11 @@ use std::f64::consts::TAU;
 
 use rerun::{RecordingStream, TimeColumn};
 
-use crate::dynamics::{Pose, Sample};
+use crate::dynamics::{Pose, Sample, Validity};
 use crate::gearset::geometry::{GearShapes, planet_tooth_angle_rad};
 use crate::gearset::{GearSet, Kinematics};
 use crate::mesh::MeshKind;
-use crate::signal::{AnalysisOptions, Analyzer, BandChoice};
+use crate::signal::{AnalysisOptions, Analyzer, BandChoice, line_value};
 
 /// Timeline of every time series.
 pub const TIMELINE: &str = "sim_time";
@@ -402,12 +403,28 @@ impl Recorder {
         Ok(())
     }
 
-    /// Sends what is buffered, the analysis (runs with a signal) and the status, then flushes.
-    pub fn finish(mut self, status: &str) -> Result<(), RecordError> {
+    /// Sends what is buffered, the analysis (runs with a signal), the validity verdict
+    /// (dynamic runs) and the status, then flushes.
+    pub fn finish(mut self, status: &str, validity: Option<&Validity>) -> Result<(), RecordError> {
         self.send_columns()?;
         if self.with_signal && self.analysed.len() >= 1024 {
             self.log_analysis()?;
         }
+        let status = match validity {
+            Some(v) => {
+                let json = serde_json::to_string_pretty(v).unwrap_or_default();
+                let mut md = format!("## Validity: **{}**\n\n", v.verdict.name());
+                for r in &v.reasons {
+                    md.push_str(&format!("- {r}\n"));
+                }
+                md.push_str(&format!("\n```json\n{json}\n```\n"));
+                self.rec
+                    .log_static("run/validity", &rerun::TextDocument::from_markdown(md))
+                    .map_err(rr)?;
+                format!("{status}; validity: {}", v.verdict.name())
+            }
+            None => status.to_string(),
+        };
         self.rec
             .log_static(
                 "run/status",
@@ -457,11 +474,17 @@ impl Recorder {
         let wanted = [
             "f_c", "2f_c", "f_s", "f_p", "2f_p", "3f_p", "f_p-f_c", "f_p+f_c",
         ];
+        // Only resolved lines become bars; the others are named in analysis/peaks.
+        let mut unresolved = Vec::new();
         let cursors = a
             .cursors
             .iter()
             .filter(|c| wanted.contains(&c.label.as_str()) && c.hz <= opts.envelope_max_hz)
-            .map(|c| (c.hz, crate::sweep::amplitude_at(&a.envelope, c.hz)))
+            .filter_map(|c| {
+                let v = line_value(&a.envelope, c.hz, &c.label, &a.cursors);
+                unresolved.extend(v.warning(&c.label));
+                v.or_nan().is_finite().then(|| (c.hz, v.or_nan()))
+            })
             .unzip();
         chart("analysis/envelope_cursors", cursors, (120, 120, 120))?;
         let mut md = format!(
@@ -486,6 +509,12 @@ impl Recorder {
                 p.amplitude,
                 p.label.as_deref().unwrap_or("")
             ));
+        }
+        if !unresolved.is_empty() {
+            md.push_str("\n### Unresolved envelope cursors (not in analysis/envelope_cursors)\n\n");
+            for w in &unresolved {
+                md.push_str(&format!("- {w}\n"));
+            }
         }
         md.push_str("\n### Envelope peaks\n\n| Hz | amplitude | label |\n|---|---|---|\n");
         for p in &a.envelope_peaks {

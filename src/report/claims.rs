@@ -39,6 +39,18 @@ fn verdict(ok: bool, differs: String) -> String {
     }
 }
 
+/// [`verdict`] for a claim on line amplitudes: `unresolved` when one of them is NaN (the
+/// line is closer than 2 analysis bins to another cursor), never a misleading "differs".
+fn line_verdict(values: &[f64], ok: bool, differs: String) -> String {
+    if values.iter().any(|v| v.is_nan()) {
+        "unresolved: a line lies closer than 2 analysis bins to another cursor at this \
+         window's resolution (a longer window resolves it)"
+            .into()
+    } else {
+        verdict(ok, differs)
+    }
+}
+
 /// Width (pitches) of zero total stiffness of the broken sun mesh of planet 1.
 fn zero_width(r: &Results, p: f64) -> f64 {
     let m = MeshModel::new(
@@ -104,8 +116,9 @@ fn median(v: &[f64]) -> f64 {
     s.get(s.len() / 2).copied().unwrap_or(0.0)
 }
 
-fn env_level(a: &Analysis, hz: f64) -> f64 {
-    crate::sweep::amplitude_at(&a.envelope, hz)
+/// The envelope line `label` at `hz`, NaN when it is not resolved from its neighbours.
+fn env_level(a: &Analysis, hz: f64, label: &str) -> f64 {
+    crate::signal::line_value(&a.envelope, hz, label, &a.cursors).or_nan()
 }
 
 fn peak_rank(peaks: &[Peak], label: &str) -> Option<usize> {
@@ -423,32 +436,59 @@ pub fn evaluate(r: &Results) -> Vec<Claim> {
         .unwrap_or(f64::NAN);
     let level = |a: &Analysis| median(&a.envelope.amplitude[1..]);
     let (lm, lp) = (
-        env_level(&b.paper_band, k - fc) / level(&b.paper_band),
-        env_level(&b.paper_band, k + fc) / level(&b.paper_band),
+        env_level(&b.paper_band, k - fc, "f_p-f_c") / level(&b.paper_band),
+        env_level(&b.paper_band, k + fc, "f_p+f_c") / level(&b.paper_band),
     );
     add(
         "4, Fig. 9",
         "the envelope spectrum (1700-2500 Hz) of the faulty gear shows f_p - f_c and f_p + f_c",
         "both present".into(),
         format!("p = 1: f_p - f_c at {lm:.1}x and f_p + f_c at {lp:.1}x the median envelope level"),
-        verdict(
+        line_verdict(
+            &[lm, lp],
             lm > 5.0 && lp > 5.0,
             format!("{lm:.1}x and {lp:.1}x the median"),
         ),
     );
-    let hf = env_level(&h.paper_band, k) / level(&h.paper_band);
-    let bf = env_level(&b.paper_band, k) / level(&b.paper_band);
+    let hf = env_level(&h.paper_band, k, "f_p") / level(&h.paper_band);
+    let bf = env_level(&b.paper_band, k, "f_p") / level(&b.paper_band);
     add(
         "4, Fig. 9",
         "the fault frequency f_p is absent from the healthy envelope spectrum and appears with the fault",
         "absent / present".into(),
         format!("f_p at {hf:.1}x (healthy) and {bf:.1}x (p = 1) the median level"),
-        verdict(
+        line_verdict(
+            &[hf, bf],
             hf < 5.0 && bf > 5.0,
             format!("{hf:.1}x healthy, {bf:.1}x faulty"),
         ),
     );
     c
+}
+
+/// How many sweep runs are valid, warnings or invalid, their largest contact loss, and
+/// the warnings (unresolved lines, verdict reasons).
+fn validity_section(s: &mut String, r: &Results) {
+    use crate::dynamics::Verdict;
+    let rows = &r.sweep.rows;
+    let count = |v: Verdict| rows.iter().filter(|x| x.verdict == v).count();
+    let loss = rows.iter().map(|x| x.contact_loss_max).fold(0.0, f64::max);
+    let _ = writeln!(
+        s,
+        "**Validity of the {} sweep runs** (linear contact, the paper's): {} valid, {} warning, {} invalid; largest contact-loss fraction {:.3} % of the analysed steps (the share in which a linear mesh spring pulls).\n",
+        rows.len(),
+        count(Verdict::Valid),
+        count(Verdict::Warning),
+        count(Verdict::Invalid),
+        100.0 * loss
+    );
+    if !r.sweep_warnings.is_empty() {
+        let _ = writeln!(s, "Warnings of the sweep:\n");
+        for w in &r.sweep_warnings {
+            let _ = writeln!(s, "- {w}");
+        }
+        let _ = writeln!(s);
+    }
 }
 
 /// The report as Markdown.
@@ -457,6 +497,10 @@ pub fn markdown(r: &Results, claims: &[Claim]) -> String {
     let reproduced = claims
         .iter()
         .filter(|c| c.verdict.starts_with("reproduced"))
+        .count();
+    let unresolved = claims
+        .iter()
+        .filter(|c| c.verdict.starts_with("unresolved"))
         .count();
     let _ = writeln!(s, "# Reproduction report: Yang, Jiang & Han (2017)\n");
     let _ = writeln!(
@@ -481,10 +525,16 @@ pub fn markdown(r: &Results, claims: &[Claim]) -> String {
     );
     let _ = writeln!(
         s,
-        "**Verdicts: {reproduced} reproduced, {} differ** (of {}). Differences are findings about the model as published, not bugs to tune away (model-notes section 16).\n",
-        claims.len() - reproduced,
+        "**Verdicts: {reproduced} reproduced, {} differ{}** (of {}). Differences are findings about the model as published, not bugs to tune away (model-notes section 16).\n",
+        claims.len() - reproduced - unresolved,
+        if unresolved > 0 {
+            format!(", {unresolved} unresolved")
+        } else {
+            String::new()
+        },
         claims.len()
     );
+    validity_section(&mut s, r);
     let _ = writeln!(
         s,
         "## Claims\n\n| # | section | claim | paper | gearscope | verdict |\n|---|---|---|---|---|---|"

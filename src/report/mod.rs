@@ -3,6 +3,7 @@
 mod claims;
 mod figures;
 mod plot;
+mod stability_map;
 
 use std::path::{Path, PathBuf};
 
@@ -13,6 +14,7 @@ use crate::signal::{Analysis, AnalysisOptions, Analyzer, BandChoice};
 use crate::sweep::{self, Grid, Shard, SweepFile, SweepRow, SweepSettings};
 
 pub use plot::{Panel, Series, decimate, draw};
+pub use stability_map::draw_stability_map;
 
 /// How much of the study to rerun.
 #[derive(Debug, Clone, PartialEq)]
@@ -80,6 +82,8 @@ pub struct Results {
     pub sweep: SweepFile,
     pub details: Vec<DetailRun>,
     pub sweep_seconds: f64,
+    /// The sweep's warnings: unresolved envelope lines and the verdicts' reasons.
+    pub sweep_warnings: Vec<String>,
 }
 
 /// Errors of `reproduce`.
@@ -97,6 +101,8 @@ pub struct Summary {
     pub files: Vec<PathBuf>,
     pub reproduced: usize,
     pub differs: usize,
+    /// Claims on lines the analysis window cannot resolve.
+    pub unresolved: usize,
     pub sweep_seconds: f64,
 }
 
@@ -160,7 +166,7 @@ pub fn reproduce(
     let modes = natural_frequencies(&gs, gs.mass_matrix, 0.0)
         .map_err(|e| ReportError::Run(e.to_string()))?;
     let start = std::time::Instant::now();
-    let (rows, failures) = sweep::run_sweep(
+    let outcome = sweep::run_sweep(
         &gs,
         &study.grid,
         &study.sweep,
@@ -170,7 +176,7 @@ pub fn reproduce(
     )
     .map_err(|e| ReportError::Run(e.to_string()))?;
     let sweep_seconds = start.elapsed().as_secs_f64();
-    if let Some(f) = failures.first() {
+    if let Some(f) = outcome.failures.first() {
         return Err(ReportError::Run(format!(
             "sweep point {} failed: {}",
             f.point.index, f.error
@@ -198,10 +204,11 @@ pub fn reproduce(
             study.grid.breakages, study.grid.speeds_rpm
         ),
         shard: "0/1".into(),
-        rows,
-        failures,
+        rows: outcome.rows,
+        failures: outcome.failures,
     };
     let results = Results {
+        sweep_warnings: outcome.warnings,
         gs,
         study,
         modes,
@@ -221,10 +228,15 @@ pub fn reproduce(
         .iter()
         .filter(|c| c.verdict.starts_with("reproduced"))
         .count();
+    let differs = claims
+        .iter()
+        .filter(|c| c.verdict.starts_with("differs"))
+        .count();
     Ok(Summary {
         files,
         reproduced,
-        differs: claims.len() - reproduced,
+        differs,
+        unresolved: claims.len() - reproduced - differs,
         sweep_seconds,
     })
 }

@@ -37,7 +37,8 @@ const COLORS: [RGBColor; 8] = [
 
 static FONT: Once = Once::new();
 
-fn register_font() {
+/// Registers the bundled font once (every figure's first step).
+pub(crate) fn register_font() {
     FONT.call_once(|| {
         // The bytes are a valid TrueType font shipped with the crate.
         let _ = plotters::style::register_font(

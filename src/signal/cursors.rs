@@ -2,6 +2,7 @@
 
 use serde::Serialize;
 
+use super::lines::RESOLVED_BINS;
 use super::spectrum::Spectrum;
 use crate::gearset::Kinematics;
 
@@ -79,7 +80,9 @@ pub fn label_tolerance_hz(hz: f64, resolution_hz: f64) -> f64 {
 }
 
 /// The `count` strongest local maxima of `s` in (min_hz, max_hz], at least 3 bins apart,
-/// strongest first, each labelled with the nearest cursor within [`label_tolerance_hz`].
+/// strongest first, each labelled with the nearest cursor within [`label_tolerance_hz`]
+/// when that cursor alone explains it (no other cursor within [`RESOLVED_BINS`] bins of
+/// the analysis resolution; otherwise the label is None).
 pub fn find_peaks(
     s: &Spectrum,
     min_hz: f64,
@@ -109,12 +112,22 @@ pub fn find_peaks(
         .map(|k| {
             let hz = s.frequency_hz(k);
             let tol = label_tolerance_hz(hz, s.resolution_hz);
-            let label = cursors
+            let nearest = cursors
                 .iter()
                 .map(|c| ((c.hz - hz).abs(), c))
                 .filter(|(d, _)| *d <= tol)
                 .min_by(|x, y| x.0.total_cmp(&y.0))
-                .map(|(_, c)| c.label.clone());
+                .map(|(_, c)| c);
+            // One cursor must explain the peak: none if another cursor is not resolved
+            // from the nearest (closer than RESOLVED_BINS analysis bins).
+            let label = nearest
+                .filter(|c| {
+                    !cursors.iter().any(|o| {
+                        o.label != c.label
+                            && (o.hz - c.hz).abs() < RESOLVED_BINS * s.window_resolution_hz
+                    })
+                })
+                .map(|c| c.label.clone());
             Peak {
                 hz,
                 amplitude: a[k],

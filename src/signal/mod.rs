@@ -5,6 +5,7 @@
 mod cursors;
 mod filter;
 mod kurtogram;
+mod lines;
 mod spectrum;
 mod stats;
 
@@ -13,6 +14,7 @@ use serde::Serialize;
 pub use cursors::{Cursor, Peak, cursors, find_peaks, label_tolerance_hz};
 pub use filter::BandPass;
 pub use kurtogram::{KurtogramPick, kurtogram};
+pub use lines::{LineValue, RESOLVED_BINS, amplitude_at, line_value};
 pub use spectrum::{FftCache, Spectrum, Window};
 pub use stats::Stats;
 

@@ -40,6 +40,9 @@ impl Window {
 pub struct Spectrum {
     /// Bin spacing, Hz (fs / FFT length, after zero-padding).
     pub resolution_hz: f64,
+    /// The analysis resolution, Hz: fs / the window's length before zero-padding (padding
+    /// interpolates between bins; it does not separate lines closer than this).
+    pub window_resolution_hz: f64,
     /// Amplitude of bin k (at k · resolution), signal units.
     pub amplitude: Vec<f64>,
 }
@@ -163,6 +166,7 @@ impl FftCache {
             .collect();
         Spectrum {
             resolution_hz: fs_hz / len as f64,
+            window_resolution_hz: fs_hz / n.max(1) as f64,
             amplitude,
         }
     }

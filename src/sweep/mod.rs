@@ -7,10 +7,10 @@ mod table;
 
 use serde::Serialize;
 
-use crate::dynamics::{RunConfig, Simulation};
+use crate::dynamics::{RunConfig, Simulation, Validity, Verdict};
 use crate::gearset::{GearSet, Kinematics};
 use crate::mesh::Breakage;
-use crate::signal::{Analyzer, BandChoice, Spectrum, Stats, Window};
+use crate::signal::{Analyzer, BandChoice, Stats, Window, cursors, line_value};
 
 pub use table::{
     COLUMNS, FORMAT_VERSION, SweepFile, TableError, merge, read_csv, write_csv, write_json,
@@ -217,6 +217,17 @@ pub struct SweepRow {
     pub env_fp_minus_fc: f64,
     /// … at f_p + f_c.
     pub env_fp_plus_fc: f64,
+    /// The run's validity verdict (see [`crate::dynamics::validity`]).
+    pub verdict: Verdict,
+    /// The largest per-mesh contact-loss fraction over the analysed window.
+    pub contact_loss_max: f64,
+}
+
+/// A row and what it could not report (unresolved lines, the verdict's reasons).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointResult {
+    pub row: SweepRow,
+    pub warnings: Vec<String>,
 }
 
 /// A point that failed, and why.
@@ -226,17 +237,26 @@ pub struct Failure {
     pub error: String,
 }
 
-/// The simulated signal of one run, from `from_s` on, and the mean carrier speed there.
+/// One simulated run's analysed signal (from `from_s` on), the mean carrier speed there
+/// and the run's validity.
+pub struct SimulatedSignal {
+    pub signal: Vec<f64>,
+    pub carrier_rpm_mean: f64,
+    pub validity: Validity,
+}
+
+/// Simulates one run and keeps the signal from `from_s` on.
 pub fn simulate_signal(
     gs: &GearSet,
     config: &RunConfig,
     duration_s: f64,
     from_s: f64,
     mut progress: impl FnMut(u64),
-) -> Result<(Vec<f64>, f64), String> {
+) -> Result<SimulatedSignal, String> {
     config.validate(gs).map_err(|e| e.to_string())?;
     let samples = (duration_s * config.sample_rate_hz).round() as u64;
     let mut sim = Simulation::new(gs, config);
+    sim.judge_from(from_s);
     let mut signal = Vec::new();
     let mut rpm_sum = 0.0;
     for i in 0..samples {
@@ -255,18 +275,12 @@ pub fn simulate_signal(
             "the analysed window starts at {from_s} s, after the run's end at {duration_s} s"
         ));
     }
-    let mean = rpm_sum / signal.len() as f64;
-    Ok((signal, mean))
-}
-
-/// Envelope amplitude near `hz`: the largest bin within ±1 bin (the line may fall between
-/// bins), 0 outside the spectrum.
-pub fn amplitude_at(s: &Spectrum, hz: f64) -> f64 {
-    let k = (hz / s.resolution_hz).round() as i64;
-    (k - 1..=k + 1)
-        .filter(|&i| i >= 0 && (i as usize) < s.amplitude.len())
-        .map(|i| s.amplitude[i as usize])
-        .fold(0.0, f64::max)
+    let carrier_rpm_mean = rpm_sum / signal.len() as f64;
+    Ok(SimulatedSignal {
+        signal,
+        carrier_rpm_mean,
+        validity: sim.validity(),
+    })
 }
 
 /// Simulates and analyses one grid point.
@@ -275,9 +289,13 @@ pub fn run_point(
     settings: &SweepSettings,
     point: &GridPoint,
     progress: impl FnMut(u64),
-) -> Result<SweepRow, String> {
+) -> Result<PointResult, String> {
     let config = settings.config(point);
-    let (x, carrier_rpm_mean) = simulate_signal(
+    let SimulatedSignal {
+        signal: x,
+        carrier_rpm_mean,
+        validity,
+    } = simulate_signal(
         gs,
         &config,
         settings.duration_s,
@@ -294,7 +312,23 @@ pub fn run_point(
         .map_err(|e| e.to_string())?;
     let k = Kinematics::new(gs, carrier_rpm_mean).at_model_mesh_rate(gs);
     let fp = k.planet_hz;
-    Ok(SweepRow {
+    // Every cursor that could lie near the three lines (up to 4× the highest of them).
+    let marks = cursors(&k, 4.0 * (fp + k.carrier_hz));
+    let mut warnings = Vec::new();
+    let mut line = |hz: f64, label: &str| {
+        let v = line_value(&env, hz, label, &marks);
+        if let Some(w) = v.warning(label) {
+            warnings.push(format!(
+                "point {} (p = {}, {} rpm): {w}",
+                point.index, point.breakage, point.speed_rpm
+            ));
+        }
+        v.or_nan()
+    };
+    let env_fp = line(fp, "f_p");
+    let env_fp_minus_fc = line(fp - k.carrier_hz, "f_p-f_c");
+    let env_fp_plus_fc = line(fp + k.carrier_hz, "f_p+f_c");
+    let row = SweepRow {
         index: point.index,
         breakage: point.breakage,
         speed_rpm: point.speed_rpm,
@@ -303,15 +337,35 @@ pub fn run_point(
         peak: stats.peak,
         crest_factor: stats.crest_factor,
         kurtosis: stats.kurtosis,
-        env_fp: amplitude_at(&env, fp),
-        env_fp_minus_fc: amplitude_at(&env, fp - k.carrier_hz),
-        env_fp_plus_fc: amplitude_at(&env, fp + k.carrier_hz),
-    })
+        env_fp,
+        env_fp_minus_fc,
+        env_fp_plus_fc,
+        verdict: validity.verdict,
+        contact_loss_max: validity.contact_loss_max,
+    };
+    warnings.extend(validity.reasons.iter().map(|r| {
+        format!(
+            "point {} (p = {}, {} rpm) is {}: {r}",
+            point.index,
+            point.breakage,
+            point.speed_rpm,
+            validity.verdict.name()
+        )
+    }));
+    Ok(PointResult { row, warnings })
+}
+
+/// What a sweep produced: rows in grid order, the failed points, and the warnings
+/// (unresolved lines, verdict reasons) to show the user.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOutcome {
+    pub rows: Vec<SweepRow>,
+    pub failures: Vec<Failure>,
+    pub warnings: Vec<String>,
 }
 
 /// Runs every point of `grid` in `shard` on `jobs` threads; `progress` receives sample
-/// counts as they are simulated (from several threads). Rows come back in grid order,
-/// with the failures beside them.
+/// counts as they are simulated (from several threads).
 pub fn run_sweep(
     gs: &GearSet,
     grid: &Grid,
@@ -319,7 +373,7 @@ pub fn run_sweep(
     shard: Shard,
     jobs: usize,
     progress: &(dyn Fn(u64) + Sync),
-) -> Result<(Vec<SweepRow>, Vec<Failure>), rayon::ThreadPoolBuildError> {
+) -> Result<SweepOutcome, rayon::ThreadPoolBuildError> {
     use rayon::prelude::*;
     let points: Vec<GridPoint> = grid
         .points()
@@ -330,7 +384,7 @@ pub fn run_sweep(
         .num_threads(jobs.max(1))
         .thread_name(|i| format!("gearscope-sweep-{i}"))
         .build()?;
-    let results: Vec<(GridPoint, Result<SweepRow, String>)> = pool.install(|| {
+    let results: Vec<(GridPoint, Result<PointResult, String>)> = pool.install(|| {
         points
             .par_iter()
             .map(|p| (*p, run_point(gs, settings, p, progress)))
@@ -338,11 +392,19 @@ pub fn run_sweep(
     });
     let mut rows = Vec::new();
     let mut failures = Vec::new();
+    let mut warnings = Vec::new();
     for (point, r) in results {
         match r {
-            Ok(row) => rows.push(row),
+            Ok(p) => {
+                rows.push(p.row);
+                warnings.extend(p.warnings);
+            }
             Err(error) => failures.push(Failure { point, error }),
         }
     }
-    Ok((rows, failures))
+    Ok(SweepOutcome {
+        rows,
+        failures,
+        warnings,
+    })
 }

@@ -2,11 +2,11 @@
 //! grid, shard), so that shards can be merged safely; and JSON (a list of row objects).
 //!
 //! ```text
-//! # gearscope-sweep v1
+//! # gearscope-sweep v2
 //! # settings: preset=yang2017 duration_s=5 analyze_from_s=1 band=1700:2500 ...
 //! # grid: breakages=0,0.1,... speeds_rpm=77,117,...
 //! # shard: 0/1
-//! index,breakage,speed_rpm,carrier_rpm_mean,rms,peak,crest_factor,kurtosis,env_fp,...
+//! index,breakage,speed_rpm,carrier_rpm_mean,rms,peak,crest_factor,kurtosis,env_fp,...,verdict,contact_loss_max
 //! # failed: index=3 breakage=0.1 speed_rpm=197 error=...
 //! ```
 
@@ -14,12 +14,17 @@ use std::io::Write;
 use std::path::Path;
 
 use super::{Failure, GridPoint, SweepRow};
+use crate::dynamics::Verdict;
 
-/// Version of the CSV layout; merge refuses files of another version.
-pub const FORMAT_VERSION: u32 = 1;
+/// Version of the CSV layout; merge refuses files of another version (v2 added
+/// `verdict` and `contact_loss_max`, and NaN for unresolved envelope lines).
+pub const FORMAT_VERSION: u32 = 2;
 
-/// The CSV columns, in the order of [`SweepRow::values`].
-pub const COLUMNS: [&str; 11] = [
+/// The column of the verdict (text); every other column is a number.
+const VERDICT_COLUMN: usize = 11;
+
+/// The CSV columns: [`SweepRow::values`] with `verdict` inserted at [`VERDICT_COLUMN`].
+pub const COLUMNS: [&str; 13] = [
     "index",
     "breakage",
     "speed_rpm",
@@ -31,6 +36,8 @@ pub const COLUMNS: [&str; 11] = [
     "env_fp",
     "env_fp_minus_fc",
     "env_fp_plus_fc",
+    "verdict",
+    "contact_loss_max",
 ];
 
 /// A sweep's results with what identifies the sweep.
@@ -73,8 +80,8 @@ pub enum TableError {
 }
 
 impl SweepRow {
-    /// The row's values in the CSV's column order.
-    pub fn values(&self) -> [f64; 11] {
+    /// The row's numbers in the CSV's column order (the verdict left out).
+    pub fn values(&self) -> [f64; 12] {
         [
             self.index as f64,
             self.breakage,
@@ -87,11 +94,12 @@ impl SweepRow {
             self.env_fp,
             self.env_fp_minus_fc,
             self.env_fp_plus_fc,
+            self.contact_loss_max,
         ]
     }
 
-    /// The inverse of [`Self::values`].
-    pub fn from_values(v: [f64; 11]) -> Self {
+    /// The inverse of [`Self::values`], with the verdict.
+    pub fn from_values(v: [f64; 12], verdict: Verdict) -> Self {
         Self {
             index: v[0] as usize,
             breakage: v[1],
@@ -104,6 +112,8 @@ impl SweepRow {
             env_fp: v[8],
             env_fp_minus_fc: v[9],
             env_fp_plus_fc: v[10],
+            verdict,
+            contact_loss_max: v[11],
         }
     }
 }
@@ -127,11 +137,12 @@ pub fn write_csv(path: &Path, file: &SweepFile) -> Result<(), TableError> {
     for r in &file.rows {
         let v = r.values();
         // Grid coordinates as typed (shortest exact form), measured values in full precision.
-        let cells: Vec<String> = v[..4]
+        let mut cells: Vec<String> = v[..4]
             .iter()
             .map(f64::to_string)
             .chain(v[4..].iter().map(|x| format!("{x:e}")))
             .collect();
+        cells.insert(VERDICT_COLUMN, r.verdict.name().to_string());
         out.push_str(&cells.join(","));
         out.push('\n');
     }
@@ -206,16 +217,31 @@ pub fn read_csv(path: &Path) -> Result<SweepFile, TableError> {
                 format!("{} cells, expected {}", cells.len(), COLUMNS.len()),
             ));
         }
-        let mut v = [0.0; 11];
-        for (j, c) in cells.iter().enumerate() {
-            v[j] = c.trim().parse().map_err(|_| {
+        let verdict = match cells[VERDICT_COLUMN].trim() {
+            "valid" => Verdict::Valid,
+            "warning" => Verdict::Warning,
+            "invalid" => Verdict::Invalid,
+            c => {
+                return Err(fmt(
+                    i + 1,
+                    format!("column `verdict`: `{c}` is not valid, warning or invalid"),
+                ));
+            }
+        };
+        let mut v = [0.0; 12];
+        let numbers = cells
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| *j != VERDICT_COLUMN);
+        for (slot, (j, c)) in v.iter_mut().zip(numbers) {
+            *slot = c.trim().parse().map_err(|_| {
                 fmt(
                     i + 1,
                     format!("column `{}`: `{c}` is not a number", COLUMNS[j]),
                 )
             })?;
         }
-        rows.push(SweepRow::from_values(v));
+        rows.push(SweepRow::from_values(v, verdict));
     }
     Ok(SweepFile {
         version,

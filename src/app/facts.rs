@@ -1,0 +1,81 @@
+//! What the panel says about the run: the characteristic frequencies, the stage's
+//! parametric stability at the set speed, and the validity banner.
+
+use crate::dynamics::{Validity, Verdict};
+use crate::gearset::Kinematics;
+
+/// A banner while the running simulation is judged and not `valid`.
+pub fn validity_banner(ui: &mut egui::Ui, validity: Option<&Validity>) {
+    let Some(v) = validity.filter(|v| v.judged && v.verdict != Verdict::Valid) else {
+        return;
+    };
+    let (fill, text) = match v.verdict {
+        Verdict::Invalid => (
+            egui::Color32::from_rgb(120, 20, 20),
+            "INVALID: this run is outside the model's validity; its numbers mislead",
+        ),
+        _ => (
+            egui::Color32::from_rgb(110, 80, 0),
+            "Warning: read this run's numbers with care",
+        ),
+    };
+    egui::Panel::top("validity banner").show(ui, |ui| {
+        egui::Frame::new()
+            .fill(fill)
+            .inner_margin(6.0)
+            .show(ui, |ui| {
+                ui.set_width(ui.available_width());
+                ui.colored_label(egui::Color32::WHITE, egui::RichText::new(text).strong());
+                for r in &v.reasons {
+                    ui.colored_label(egui::Color32::WHITE, format!("• {r}"));
+                }
+            });
+    });
+}
+
+/// The largest Floquet multiplier of the stage at the applied speed, explained.
+pub fn stability_row(ui: &mut egui::Ui, m: Option<&Result<f64, String>>) {
+    let help = "Parametric stability: the largest |Floquet multiplier| of the healthy, linearised stage over one mesh period at this constant speed (gearscope stability). Below 1 every vibration dies out; above 1 the time-varying mesh stiffness pumps one up faster than damping removes it, and the run grows until speed or contact stops it.";
+    let text = match m {
+        None => "computing…".to_string(),
+        Some(Ok(x)) if *x <= crate::dynamics::floquet::UNSTABLE_ABOVE => format!("{x:.4} (stable)"),
+        Some(Ok(x)) => format!("{x:.4} (UNSTABLE)"),
+        Some(Err(e)) => format!("n/a: {e}"),
+    };
+    ui.horizontal(|ui| {
+        ui.label("max |multiplier|").on_hover_text(help);
+        ui.monospace(text).on_hover_text(help);
+    });
+}
+
+/// The characteristic frequencies at the set speed, each with a tooltip for students.
+pub fn frequency_help(ui: &mut egui::Ui, k: &Kinematics) {
+    ui.heading("Characteristic frequencies");
+    let rows = [
+        (
+            "f_c",
+            k.carrier_hz,
+            "Carrier rotation frequency: the planets pass the fixed ring sensor N times per carrier turn, so the signal is modulated at f_c and N·f_c.",
+        ),
+        ("f_s", k.sun_hz, "Sun rotation frequency (absolute)."),
+        (
+            "f_p",
+            k.planet_hz,
+            "Planet spin frequency relative to the carrier: a broken planet tooth meets the sun and the ring once each per planet turn, so the fault repeats at f_p (with sidebands f_p ± f_c as the planet travels past the sensor).",
+        ),
+        (
+            "f_m",
+            k.model_mesh_hz,
+            "Mesh frequency (model rate): tooth pairs enter and leave contact at f_m; its harmonics dominate the spectrum, flanked by sidebands at multiples of f_c.",
+        ),
+    ];
+    egui::Grid::new("frequencies").striped(true).show(ui, |ui| {
+        for (name, hz, help) in rows {
+            ui.label(name).on_hover_text(help);
+            ui.monospace(format!("{hz:9.3} Hz")).on_hover_text(help);
+            ui.end_row();
+        }
+    });
+    ui.label("Sidebands: a line at f ± k·f_c is the line f modulated by the carrier's turn; hover a name for more.")
+        .on_hover_text("In the envelope spectrum the fault shows at f_p and f_p ∓ f_c; in the spectrum as sidebands of n·f_m.");
+}

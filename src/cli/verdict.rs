@@ -1,0 +1,94 @@
+//! The validity verdict at the binary's edge: the summary line, `--summary-json`, exit
+//! status 3 for an `invalid` run, and the default start of the analysed window.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use gearscope::dynamics::{Validity, Verdict};
+
+use super::args::{check_output_dir, usage};
+
+/// The run is `invalid` and `--allow-invalid` was not given: the binary exits with 3.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct InvalidRun(pub String);
+
+/// What `simulate` and `record` do with the verdict.
+#[derive(Debug, clap::Args)]
+pub struct VerdictArgs {
+    /// Write the validity verdict as JSON (verdict, reasons, carrier_rpm_mean,
+    /// speed_ratio, speed_deviation_max, reverses, growth, contact_loss_fraction,
+    /// contact_loss_max).
+    #[arg(long)]
+    pub summary_json: Option<PathBuf>,
+    /// Exit 0 even when the run is `invalid` (the output is still marked).
+    #[arg(long)]
+    pub allow_invalid: bool,
+}
+
+impl VerdictArgs {
+    /// Checks the JSON path's folder before a long run.
+    pub fn check(&self) -> anyhow::Result<()> {
+        self.summary_json
+            .as_deref()
+            .map_or(Ok(()), check_output_dir)
+    }
+
+    /// Prints the summary on stderr, writes the JSON, and fails an `invalid` run unless
+    /// allowed. `what` names the output (it is written and marked either way).
+    pub fn report(&self, v: &Validity, set_speed_rpm: f64, what: &Path) -> anyhow::Result<()> {
+        eprintln!("{}", v.summary());
+        if let Some(path) = &self.summary_json {
+            let mut j = serde_json::to_value(v)?;
+            j["set_speed_rpm"] = set_speed_rpm.into();
+            std::fs::write(path, serde_json::to_string_pretty(&j)? + "\n")
+                .with_context(|| format!("cannot write `{}`", path.display()))?;
+        }
+        if v.verdict == Verdict::Invalid && !self.allow_invalid {
+            return Err(InvalidRun(format!(
+                "the run is invalid (see the reasons above); {} was written and marked. \
+                 Give --allow-invalid to exit 0 anyway",
+                what.display()
+            ))
+            .into());
+        }
+        Ok(())
+    }
+}
+
+/// The start of the analysed window: `given`, or 1 s for a run of at least 2 s, else the
+/// first 20 % of the run skipped (printed, so the choice is visible). `given` must lie in
+/// [0, duration).
+pub fn analyze_from(given: Option<f64>, duration_s: f64) -> anyhow::Result<f64> {
+    match given {
+        Some(t) if t.is_finite() && (0.0..duration_s).contains(&t) => Ok(t),
+        Some(t) => Err(usage(format!(
+            "invalid value {t} for --analyze-from: allowed [0, {duration_s}) s (before the end \
+             of the run)"
+        ))),
+        None if duration_s >= 2.0 => Ok(1.0),
+        None => {
+            let t = 0.2 * duration_s;
+            eprintln!(
+                "analysing from {t} s: the run ({duration_s} s) is shorter than 2 s, so the \
+                 first 20 % is skipped (--analyze-from to choose)"
+            );
+            Ok(t)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_window_fits_the_run() {
+        assert_eq!(analyze_from(None, 5.0).unwrap(), 1.0);
+        assert_eq!(analyze_from(None, 2.0).unwrap(), 1.0);
+        assert!((analyze_from(None, 0.05).unwrap() - 0.01).abs() < 1e-12);
+        assert_eq!(analyze_from(Some(0.3), 1.0).unwrap(), 0.3);
+        let e = analyze_from(Some(1.0), 0.5).unwrap_err().to_string();
+        assert!(e.contains("--analyze-from") && e.contains("0.5"), "{e}");
+    }
+}

@@ -1,0 +1,137 @@
+//! The stability map of `gearscope stability --speeds … --out map.png`: the largest
+//! Floquet multiplier against speed, unstable ranges shaded, and the speeds where mesh
+//! harmonics meet natural frequencies marked.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use super::plot::register_font;
+use crate::dynamics::floquet::UNSTABLE_ABOVE;
+use crate::dynamics::{Crossing, Stability};
+
+/// Draws the map of `points` (ascending speeds) for preset `name`.
+pub fn draw_stability_map(
+    path: &Path,
+    name: &str,
+    points: &[Stability],
+    crossings: &[Crossing],
+) -> Result<(), String> {
+    register_font();
+    let err = |e: &dyn std::fmt::Display| format!("cannot draw `{}`: {e}", path.display());
+    let root = BitMapBackend::new(path, (1200, 600)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let (x0, x1) = match (points.first(), points.last()) {
+        (Some(a), Some(b)) if b.speed_rpm > a.speed_rpm => (a.speed_rpm, b.speed_rpm),
+        (Some(a), _) => (a.speed_rpm - 1.0, a.speed_rpm + 1.0),
+        _ => (0.0, 1.0),
+    };
+    let y_max = points
+        .iter()
+        .map(|p| p.max_multiplier)
+        .filter(|m| m.is_finite())
+        .fold(1.05_f64, f64::max)
+        * 1.02;
+    let y_min = points
+        .iter()
+        .map(|p| p.max_multiplier)
+        .filter(|m| m.is_finite())
+        .fold(0.95_f64, f64::min)
+        .min(0.95);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            format!("{name}: parametric stability (largest Floquet multiplier per mesh period)"),
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, y_min..y_max)
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc("carrier speed (rpm)")
+        .y_desc("max |multiplier|")
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(|e| err(&e))?;
+    // Shade each unstable point's half-spacing on both sides.
+    let shade = RGBColor(214, 39, 40).mix(0.18);
+    for (i, p) in points.iter().enumerate() {
+        if p.stable {
+            continue;
+        }
+        let left = if i > 0 {
+            0.5 * (points[i - 1].speed_rpm + p.speed_rpm)
+        } else {
+            p.speed_rpm
+        };
+        let right = points
+            .get(i + 1)
+            .map_or(p.speed_rpm, |n| 0.5 * (n.speed_rpm + p.speed_rpm));
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(left, y_min), (right.max(left + 1e-9), y_max)],
+                shade.filled(),
+            )))
+            .map_err(|e| err(&e))?;
+    }
+    for c in crossings {
+        let (color, style) = if c.multiple == 1 {
+            (RGBColor(120, 120, 120), 1)
+        } else {
+            (RGBColor(44, 160, 44), 1)
+        };
+        chart
+            .draw_series(LineSeries::new(
+                [(c.speed_rpm, y_min), (c.speed_rpm, y_max)],
+                color.stroke_width(style),
+            ))
+            .map_err(|e| err(&e))?;
+        let label = if c.multiple == 1 {
+            format!("{}f_m={:.0}", c.harmonic, c.natural_hz)
+        } else {
+            format!("{}f_m=2x{:.0}", c.harmonic, c.natural_hz)
+        };
+        chart
+            .draw_series(std::iter::once(Text::new(
+                label,
+                (c.speed_rpm, y_max - 0.03 * (y_max - y_min)),
+                ("sans-serif", 11).into_font().color(&color),
+            )))
+            .map_err(|e| err(&e))?;
+    }
+    chart
+        .draw_series(LineSeries::new(
+            [(x0, UNSTABLE_ABOVE), (x1, UNSTABLE_ABOVE)],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(|e| err(&e))?
+        .label("|multiplier| = 1 (stability limit)")
+        .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BLACK.stroke_width(1)));
+    let blue = RGBColor(31, 119, 180);
+    chart
+        .draw_series(LineSeries::new(
+            points.iter().map(|p| (p.speed_rpm, p.max_multiplier)),
+            blue.stroke_width(2),
+        ))
+        .map_err(|e| err(&e))?
+        .label("largest |multiplier| (rigid-body mode excluded); red: unstable")
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], blue.stroke_width(2)));
+    chart
+        .draw_series(
+            points
+                .iter()
+                .map(|p| Circle::new((p.speed_rpm, p.max_multiplier), 2, blue.filled())),
+        )
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 12))
+        .draw()
+        .map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))
+}

@@ -1,0 +1,135 @@
+//! Line amplitudes that do not mislead (issue 11): the value of a spectrum at a
+//! characteristic frequency is reported only when that line is resolved from its nearest
+//! neighbour cursor, i.e. the two lie at least [`RESOLVED_BINS`] analysis bins apart.
+//! Closer than that, a Hann window's main lobe (±2 bins) mixes them and the ±1-bin
+//! maximum below would copy one line's value into the other's.
+
+use serde::Serialize;
+
+use super::cursors::Cursor;
+use super::spectrum::Spectrum;
+
+/// Lines closer than this many analysis bins (fs / window length) are not resolved.
+pub const RESOLVED_BINS: f64 = 2.0;
+
+/// The amplitude near `hz`: the largest bin within ±1 bin (the line may fall between
+/// bins), 0 outside the spectrum.
+pub fn amplitude_at(s: &Spectrum, hz: f64) -> f64 {
+    let k = (hz / s.resolution_hz).round() as i64;
+    (k - 1..=k + 1)
+        .filter(|&i| i >= 0 && (i as usize) < s.amplitude.len())
+        .map(|i| s.amplitude[i as usize])
+        .fold(0.0, f64::max)
+}
+
+/// A characteristic line's amplitude, or why none is given.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "status", rename_all = "lowercase")]
+pub enum LineValue {
+    /// The ±1-bin amplitude of a resolved line.
+    Resolved { amplitude: f64 },
+    /// Closer to `neighbour` than [`RESOLVED_BINS`] bins.
+    Unresolved {
+        neighbour: String,
+        spacing_hz: f64,
+        resolution_hz: f64,
+        /// The resolution that would resolve it, Hz (spacing / 2).
+        needed_resolution_hz: f64,
+    },
+}
+
+impl LineValue {
+    /// The amplitude, NaN when unresolved (for CSV/JSON columns).
+    pub fn or_nan(&self) -> f64 {
+        match self {
+            Self::Resolved { amplitude } => *amplitude,
+            Self::Unresolved { .. } => f64::NAN,
+        }
+    }
+
+    /// Why the line has no value, naming the resolution needed (None when resolved).
+    pub fn warning(&self, label: &str) -> Option<String> {
+        match self {
+            Self::Resolved { .. } => None,
+            Self::Unresolved {
+                neighbour,
+                spacing_hz,
+                resolution_hz,
+                needed_resolution_hz,
+            } => Some(format!(
+                "{label} is not resolved from {neighbour} ({spacing_hz:.3} Hz apart at a \
+                 resolution of {resolution_hz:.3} Hz): it needs a resolution of \
+                 {needed_resolution_hz:.3} Hz or finer, an analysed window of at least \
+                 {:.2} s; reported as NaN",
+                1.0 / needed_resolution_hz
+            )),
+        }
+    }
+}
+
+/// The value of the line `label` at `hz` in `s`, judged against every other cursor in
+/// `cursors` (other labels; a cursor at the same frequency under another name counts).
+pub fn line_value(s: &Spectrum, hz: f64, label: &str, cursors: &[Cursor]) -> LineValue {
+    let res = s.window_resolution_hz;
+    let nearest = cursors
+        .iter()
+        .filter(|c| c.label != label)
+        .map(|c| ((c.hz - hz).abs(), c))
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    match nearest {
+        Some((d, c)) if d < RESOLVED_BINS * res => LineValue::Unresolved {
+            neighbour: c.label.clone(),
+            spacing_hz: d,
+            resolution_hz: res,
+            needed_resolution_hz: d / RESOLVED_BINS,
+        },
+        _ => LineValue::Resolved {
+            amplitude: amplitude_at(s, hz),
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cursor(hz: f64, label: &str) -> Cursor {
+        Cursor {
+            hz,
+            label: label.into(),
+        }
+    }
+
+    #[test]
+    fn close_lines_are_refused_and_far_ones_measured() {
+        // 1.25 Hz bins (a 0.8-s window at 40 kHz); lines 1.3 Hz apart as in the issue.
+        let s = Spectrum {
+            resolution_hz: 1.25,
+            window_resolution_hz: 1.25,
+            amplitude: (0..80).map(|k| if k == 8 { 2.0 } else { 0.1 }).collect(),
+        };
+        let cs = [
+            cursor(8.7, "f_p-f_c"),
+            cursor(10.0, "f_p"),
+            cursor(11.3, "f_p+f_c"),
+            cursor(40.0, "f_s"),
+        ];
+        let v = line_value(&s, 10.0, "f_p", &cs);
+        assert!(v.or_nan().is_nan());
+        let w = v.warning("f_p").unwrap();
+        // 1.3 Hz apart needs 0.65 Hz bins: a window of 1/0.65 = 1.54 s.
+        assert!(
+            w.contains("f_p-f_c") && w.contains("0.650") && w.contains("1.54 s"),
+            "{w}"
+        );
+        // 40 Hz is 28.7 Hz from its neighbour: resolved, the ±1-bin maximum (bin 32).
+        assert_eq!(line_value(&s, 40.0, "f_s", &cs).or_nan(), 0.1);
+        assert_eq!(amplitude_at(&s, 9.0), 2.0);
+        // Zero-padding does not help: 4× finer bins, same window resolution.
+        let padded = Spectrum {
+            resolution_hz: 0.3125,
+            ..s
+        };
+        assert!(line_value(&padded, 10.0, "f_p", &cs).or_nan().is_nan());
+    }
+}
