@@ -10,19 +10,30 @@ use gearscope::mesh::Breakage;
 
 fn steps(c: &mut Criterion) {
     let mut config = RunConfig::paper(237.0);
-    config.breakage = Some(Breakage {
-        planet: 0,
-        tooth: 1,
-        size: 1.0,
-    });
     const STEPS: u64 = 100_000;
     let mut group = c.benchmark_group("newmark");
     group.throughput(Throughput::Elements(STEPS));
-    for (name, contact) in [
-        ("yang2017_18dof_steps", ContactModel::Linear),
-        ("yang2017_18dof_steps_separation", ContactModel::Separation),
-        ("yang2017_18dof_steps_backlash", ContactModel::Backlash),
+    // The p = 1 runs of `separation` and `backlash` rattle (contact flips in many steps,
+    // each a second solve): their worst case; `separation_healthy` keeps contact.
+    for (name, contact, p) in [
+        ("yang2017_18dof_steps", ContactModel::Linear, 1.0),
+        (
+            "yang2017_18dof_steps_separation",
+            ContactModel::Separation,
+            1.0,
+        ),
+        ("yang2017_18dof_steps_backlash", ContactModel::Backlash, 1.0),
+        (
+            "yang2017_18dof_steps_separation_healthy",
+            ContactModel::Separation,
+            0.0,
+        ),
     ] {
+        config.breakage = Some(Breakage {
+            planet: 0,
+            tooth: 1,
+            size: p,
+        });
         let mut gs = GearSet::load("yang2017").unwrap();
         gs.mesh.contact.model = contact;
         gs.mesh.contact.sun_backlash_m = 50e-6;

@@ -169,3 +169,33 @@ fn hovering_or_clicking_a_time_plot_moves_the_gear_view() {
     h.run_steps(2);
     h.get_by_label_contains("shown t = 0.07");
 }
+
+/// The rig with yang2017's light damping flutters: once the run is judged (past 1 s) the
+/// banner names the speed swing, and the frequency table calls the stage unstable.
+#[test]
+fn validity_banner_and_multiplier_name_an_invalid_run() {
+    let settings = Settings {
+        preset: "rig2017".into(),
+        alpha_per_s: Some(0.1256),
+        beta_s: Some(2.12e-7),
+        // Healthy: with the default p = 1 the fluttering rig diverges (NaN) at 1.24 s.
+        breakage_size: 0.0,
+        duration_s: 1.5,
+        ..Settings::default()
+    };
+    let mut e = Explorer::new(settings, true, || {}).unwrap();
+    let halt = loop {
+        match e.wait_for_halt(Duration::from_secs(120)) {
+            Some(Halt::Paused) | None => continue,
+            h => break h,
+        }
+    };
+    assert_eq!(halt, Some(Halt::Finished));
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_ui(move |ui| e.ui(ui));
+    h.run_steps(2);
+    h.get_by_label_contains("INVALID");
+    h.get_by_label_contains("carrier speed swings");
+    h.get_by_label_contains("(UNSTABLE)");
+}

@@ -13,9 +13,9 @@
 //! (carrier frame, at the predictor; the model's mesh vectors are oriented so that the
 //! loaded teeth have w·q < 0, i.e. c > 0 in operation): `separation` and `backlash` set
 //! k_j to 0 for the step where the teeth are apart (c < 0), and `backlash` shifts the
-//! back flank's force by k_j b_j, so the rank-one structure, and with it the step's cost,
-//! is unchanged. Every law counts the steps with c_j < 0 per mesh (the validity
-//! verdict's contact loss).
+//! back flank's force by k_j b_j, so the rank-one structure is unchanged. The `linear`
+//! law takes the paper's path, operation for operation. Contact loss (the validity
+//! verdict's) is counted at the sensor samples, not in the step.
 
 // The step walks several fixed-size arrays in lockstep; index loops say that more plainly
 // than nested zips and compile to the same unrolled code.
@@ -54,15 +54,26 @@ pub trait Kernel: std::fmt::Debug + Send {
     fn acceleration(&self) -> &[f64];
     /// Mesh stiffness used in the last step, N/m (0 where the contact law opened a mesh).
     fn mesh_stiffness(&self) -> &[f64];
-    /// Each mesh's compression along its line of action at the last step's predictor, m
+    /// Each mesh's compression along its line of action at the last counted state, m
     /// (positive: the teeth press on each other; negative: they are apart).
     fn mesh_compression(&self) -> &[f64];
-    /// Steps so far with the teeth apart, per mesh.
-    fn contact_loss_steps(&self) -> &[u64];
+    /// Evaluates the compression at the current state and counts, per mesh, whether
+    /// teeth that the stiffness function puts in contact are apart (the simulation calls
+    /// it once per sensor sample, so the step itself pays nothing for the verdict).
+    fn count_contact(&mut self);
+    /// (states counted, per mesh the counted states with contact lost).
+    fn contact_loss(&self) -> (u64, &[u64]);
     fn step_count(&self) -> u64;
     /// t₀ once the load is on, s.
     fn load_on_since(&self) -> Option<f64>;
     fn set_state(&mut self, mesh: &MeshModel, q: &[f64], v: &[f64], a: &[f64]);
+}
+
+/// A step's solution y (carrier frame) with Wᵀy₀ and s∘t of its Woodbury solve.
+struct Solved<const D: usize, const M: usize> {
+    y: [f64; D],
+    wy0: [f64; M],
+    st: [f64; M],
 }
 
 /// The side of its contact law a mesh is on during a step.
@@ -129,11 +140,14 @@ pub struct Core<const D: usize, const M: usize> {
     v: [f64; D],
     a: [f64; D],
     mesh_k: [f64; M],
+    /// k_j from the stiffness function alone, before the contact law.
+    geometric_k: [f64; M],
     contact: ContactModel,
     /// Backlash b_j per mesh, m.
     backlash: [f64; M],
     compression: [f64; M],
-    loss_steps: [u64; M],
+    loss_counts: [u64; M],
+    counted: u64,
     step: u64,
     t0: Option<f64>,
 }
@@ -205,6 +219,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             v: [0.0; D],
             a: [0.0; D],
             mesh_k: [0.0; M],
+            geometric_k: [0.0; M],
             contact: p.contact.model,
             backlash: std::array::from_fn(|j| {
                 if j < M / 2 {
@@ -214,7 +229,8 @@ impl<const D: usize, const M: usize> Core<D, M> {
                 }
             }),
             compression: [0.0; M],
-            loss_steps: [0; M],
+            loss_counts: [0; M],
+            counted: 0,
             t0: (p.reference_speed_rad_s > 0.0).then_some(0.0),
             p,
             step: 0,
@@ -227,7 +243,8 @@ impl<const D: usize, const M: usize> Core<D, M> {
         for (p, s) in spins[..n].iter_mut().enumerate() {
             *s = x[model::planet(p) + 2];
         }
-        mesh.all_stiffness(&spins[..n], &mut self.mesh_k);
+        mesh.all_stiffness(&spins[..n], &mut self.geometric_k);
+        self.mesh_k = self.geometric_k;
     }
 
     /// Which side of the contact law a mesh of compression `c` (m) is on.
@@ -242,9 +259,78 @@ impl<const D: usize, const M: usize> Core<D, M> {
         }
     }
 
+    /// The step's solve under `separation`/`backlash`: the contact state of each mesh
+    /// from the predictor's compression c_j = −w_j·q̃ (`qr`, carrier frame), then re-solved
+    /// while the corrector's compression puts a mesh on another side of its law (an
+    /// active-set iteration: switching on the predictor alone lets chattering contacts
+    /// gain energy). Each mesh changes state at most once per step, so the loop ends; a
+    /// mesh caught between two states keeps its second one. `base` is the right-hand side
+    /// without the meshes; the force of mesh j is −k_j w_j (w_j·u + offset_j), the back
+    /// flank's offset_j = −b_j.
+    fn solve_with_contact(
+        &mut self,
+        base: &[f64; D],
+        qr: &[f64; D],
+        u: &[f64; D],
+        dt: f64,
+    ) -> Result<[f64; D], SimError> {
+        let h4 = dt * dt / 4.0;
+        let mut state = [Engaged::Front; M];
+        let mut wq = [0.0; M];
+        for j in 0..M {
+            wq[j] = self.w[j].dot(qr);
+            state[j] = self.engaged(j, -wq[j]);
+        }
+        let mut changed = [false; M];
+        loop {
+            let mut offset = [0.0; M];
+            for j in 0..M {
+                self.mesh_k[j] = match state[j] {
+                    Engaged::Front => self.geometric_k[j],
+                    Engaged::Open => 0.0,
+                    Engaged::Back => {
+                        offset[j] = -self.backlash[j];
+                        self.geometric_k[j]
+                    }
+                };
+            }
+            let mut rhs = *base;
+            for j in 0..M {
+                let w = &self.w[j];
+                w.axpy(-self.mesh_k[j] * (w.dot(u) + offset[j]), &mut rhs);
+            }
+            let Solved { y, wy0, st } = self.solve_projected(&rhs, dt)?;
+            let mut again = false;
+            for j in 0..M {
+                // w_j·y = w_j·y₀ − (G (s∘t))_j.
+                let mut wy = wy0[j];
+                for k in 0..M {
+                    wy -= self.g[j][k] * st[k];
+                }
+                let c = -(wq[j] + h4 * wy);
+                let now = self.engaged(j, c);
+                if now != state[j] && !changed[j] {
+                    state[j] = now;
+                    changed[j] = true;
+                    again = true;
+                }
+            }
+            if !again {
+                return Ok(y);
+            }
+        }
+    }
+
     /// y = (A0 + Σ c_k k_j w_j w_jᵀ)⁻¹ b with the current mesh stiffness (carrier frame).
     #[inline(always)]
     fn solve(&self, rhs: &[f64; D], dt: f64) -> Result<[f64; D], SimError> {
+        self.solve_projected(rhs, dt).map(|r| r.y)
+    }
+
+    /// [`Self::solve`], with Wᵀy₀ (y₀ = A0⁻¹b) and s∘t, from which the caller gets Wᵀy =
+    /// Wᵀy₀ − G (s∘t) in M² contiguous multiply-adds instead of M gathers.
+    #[inline(always)]
+    fn solve_projected(&self, rhs: &[f64; D], dt: f64) -> Result<Solved<D, M>, SimError> {
         // y = A0⁻¹ b, column by column (vectorisable).
         let mut y = [0.0; D];
         for (col, &bj) in self.a0_inv_cols.iter().zip(rhs) {
@@ -255,9 +341,11 @@ impl<const D: usize, const M: usize> Core<D, M> {
         // (I + S G S) t = S Wᵀ y, S = √(c_k k): LDLᵀ, no square roots on the chain.
         let mut s = [0.0; M];
         let mut t = [0.0; M];
+        let mut wy = [0.0; M];
         for j in 0..M {
             s[j] = (self.c_k * self.mesh_k[j]).sqrt();
-            t[j] = s[j] * self.w[j].dot(&y);
+            wy[j] = self.w[j].dot(&y);
+            t[j] = s[j] * wy[j];
         }
         if !ldlt_solve(&self.g, &s, &mut t) {
             return Err(SimError::Singular {
@@ -265,13 +353,16 @@ impl<const D: usize, const M: usize> Core<D, M> {
                 step: self.step + 1,
             });
         }
-        for (col, (tj, sj)) in self.z_cols.iter().zip(t.iter().zip(&s)) {
-            let f = tj * sj;
+        let mut st = [0.0; M];
+        for j in 0..M {
+            st[j] = t[j] * s[j];
+        }
+        for (col, f) in self.z_cols.iter().zip(&st) {
             for i in 0..D {
                 y[i] -= col[i] * f;
             }
         }
-        Ok(y)
+        Ok(Solved { y, wy0: wy, st })
     }
 
     #[inline(always)]
@@ -307,85 +398,43 @@ impl<const D: usize, const M: usize> Core<D, M> {
         // u = T(q̃ + β ṽ).
         let (sn, cs) = qt[th_c].sin_cos();
         let mut u = [0.0; D];
+        let mut vr = vt;
         for i in 0..D {
             u[i] = qt[i] + p.beta * vt[i];
         }
-        let mut qr = qt;
-        let mut vr = vt;
         for b in CENTRAL_TRANSLATIONS {
             rotate(&mut u, b, cs, sn);
             rotate(&mut vr, b, cs, sn);
-            rotate(&mut qr, b, cs, sn);
         }
-        // Contact state of each mesh from the predictor's compression c_j = −w_j·q̃.
-        let k_geom = self.mesh_k;
-        let mut state = [Engaged::Front; M];
-        for j in 0..M {
-            let d = -self.w[j].dot(&qr);
-            self.compression[j] = d;
-            // Contact lost: teeth that the stiffness function puts in contact are apart.
-            self.loss_steps[j] += u64::from(d < 0.0 && k_geom[j] > 0.0);
-            state[j] = self.engaged(j, d);
-        }
-        // b = F − αM ṽ − K(q̃ + β ṽ), K applied element by element; the meshes below.
-        let mut base = [0.0; D];
+        // b = F − αM ṽ − K(q̃ + β ṽ), K applied element by element.
+        let mut rhs = [0.0; D];
         for i in 0..D {
-            base[i] = -self.diag_k[i] * u[i] - p.alpha * self.mass_diag[i] * vr[i];
+            rhs[i] = -self.diag_k[i] * u[i] - p.alpha * self.mass_diag[i] * vr[i];
         }
-        base[th_c] += p.drive_torque_n_m;
-        base[model::SUN + 2] += sun_torque;
+        rhs[th_c] += p.drive_torque_n_m;
+        rhs[model::SUN + 2] += sun_torque;
         for &(i, j, m) in &self.mass_off {
-            base[i] -= p.alpha * m * vr[j];
+            rhs[i] -= p.alpha * m * vr[j];
         }
         for s in &self.springs {
             let f =
                 s.k * (s.val[0] * u[s.idx[0]] + s.val[1] * u[s.idx[1]] + s.val[2] * u[s.idx[2]]);
             for k in 0..3 {
-                base[s.idx[k]] -= f * s.val[k];
+                rhs[s.idx[k]] -= f * s.val[k];
             }
         }
-        // Solve with the contact state; for `separation`/`backlash`, re-solve while the
-        // corrector's compression puts a mesh in another state (an active-set iteration:
-        // switching on the predictor alone lets chattering contacts gain energy). Each mesh
-        // changes state at most once per step, so the loop ends; a mesh caught between
-        // two states keeps its second one.
-        let mut changed = [false; M];
-        let mut y;
-        loop {
-            let mut offset = [0.0; M];
-            for j in 0..M {
-                self.mesh_k[j] = match state[j] {
-                    Engaged::Front => k_geom[j],
-                    Engaged::Open => 0.0,
-                    Engaged::Back => {
-                        offset[j] = -self.backlash[j];
-                        k_geom[j]
-                    }
-                };
+        let mut y = if self.contact == ContactModel::Linear {
+            for (w, &k) in self.w.iter().zip(&self.mesh_k) {
+                w.axpy(-k * w.dot(&u), &mut rhs);
             }
-            let mut rhs = base;
-            for j in 0..M {
-                let w = &self.w[j];
-                w.axpy(-self.mesh_k[j] * (w.dot(&u) + offset[j]), &mut rhs);
+            self.solve(&rhs, dt)?
+        } else {
+            let mut qr = qt;
+            for b in CENTRAL_TRANSLATIONS {
+                rotate(&mut qr, b, cs, sn);
             }
-            y = self.solve(&rhs, dt)?;
-            if self.contact == ContactModel::Linear {
-                break;
-            }
-            let mut again = false;
-            for j in 0..M {
-                let c = -(self.w[j].dot(&qr) + h4 * self.w[j].dot(&y));
-                let now = self.engaged(j, c);
-                if now != state[j] && !changed[j] {
-                    state[j] = now;
-                    changed[j] = true;
-                    again = true;
-                }
-            }
-            if !again {
-                break;
-            }
-        }
+            self.solve_with_contact(&rhs, &qr, &u, dt)?
+        };
         for b in CENTRAL_TRANSLATIONS {
             rotate(&mut y, b, cs, -sn);
         }
@@ -428,8 +477,22 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
         &self.compression
     }
 
-    fn contact_loss_steps(&self) -> &[u64] {
-        &self.loss_steps
+    fn count_contact(&mut self) {
+        let (sn, cs) = self.q[model::CARRIER + 2].sin_cos();
+        let mut qr = self.q;
+        for b in CENTRAL_TRANSLATIONS {
+            rotate(&mut qr, b, cs, sn);
+        }
+        for j in 0..M {
+            let c = -self.w[j].dot(&qr);
+            self.compression[j] = c;
+            self.loss_counts[j] += u64::from(c < 0.0 && self.geometric_k[j] > 0.0);
+        }
+        self.counted += 1;
+    }
+
+    fn contact_loss(&self) -> (u64, &[u64]) {
+        (self.counted, &self.loss_counts)
     }
 
     fn step_count(&self) -> u64 {

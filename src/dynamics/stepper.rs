@@ -134,15 +134,13 @@ impl Simulation {
 
     /// The run's validity verdict so far (see [`super::validity`]).
     pub fn validity(&self) -> Validity {
-        self.monitor.validity(
-            self.kernel.contact_loss_steps(),
-            self.kernel.step_count(),
-            self.kernel.load_on_since(),
-        )
+        let (counted, lost) = self.kernel.contact_loss();
+        self.monitor
+            .validity(lost, counted, self.kernel.load_on_since())
     }
 
-    /// Each mesh's compression along its line of action at the last step's predictor, m
-    /// (positive while the teeth press on each other; negative: apart).
+    /// Each mesh's compression along its line of action at the last sample, m (positive
+    /// while the teeth press on each other; negative: apart).
     pub fn mesh_compression_m(&self) -> &[f64] {
         self.kernel.mesh_compression()
     }
@@ -201,6 +199,7 @@ impl Simulation {
     pub fn next_sample(&mut self) -> Result<Sample, SimError> {
         self.kernel
             .advance(&self.mesh_model, self.steps_per_sample)?;
+        self.kernel.count_contact();
         let (q, v, a) = (
             self.kernel.displacement(),
             self.kernel.velocity(),
@@ -224,10 +223,11 @@ impl Simulation {
             mesh,
             meshes: k.len(),
         };
+        let (counted, lost) = self.kernel.contact_loss();
         self.monitor.observe(
             &sample,
-            self.kernel.contact_loss_steps(),
-            self.kernel.step_count(),
+            lost,
+            counted,
             self.kernel.load_on_since().is_some(),
         );
         Ok(sample)

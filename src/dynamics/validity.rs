@@ -4,9 +4,10 @@
 //!
 //! What is judged, over the analysed window (from `analyze_from_s`, and never before the
 //! load came on at t₀):
-//! - **contact loss** per mesh: the share of the window's steps in which a mesh that the
-//!   stiffness function puts in contact (k > 0) has a negative compression along its line
-//!   of action. With the `linear` contact law those are steps where the teeth *pull*:
+//! - **contact loss** per mesh: the share of the window's sensor samples (one state every
+//!   25 steps at 40 kHz and 1 µs: an unbiased sample of the steps, at no cost to the step)
+//!   in which a mesh that the stiffness function puts in contact (k > 0) has a negative
+//!   compression along its line of action. With the `linear` contact law those are steps where the teeth *pull*:
 //!   more than [`CONTACT_LOSS_WARNING`] is a warning. With `separation`/`backlash` the
 //!   model handles it and the fraction is reported only.
 //! - **carrier speed**: its mean against the set speed C (`speed_ratio`), its largest
@@ -25,7 +26,7 @@ use serde::Serialize;
 use super::stepper::Sample;
 use crate::gearset::ContactModel;
 
-/// Contact loss above which a `linear` run is a warning (share of the analysed steps).
+/// Contact loss above which a `linear` run is a warning (share of the analysed samples).
 pub const CONTACT_LOSS_WARNING: f64 = 0.01;
 /// Speed deviation (fraction of the set speed) above which a run is a warning.
 pub const SPEED_DEVIATION_WARNING: f64 = 0.05;
@@ -216,16 +217,16 @@ impl ValidityMonitor {
         self.contact
     }
 
-    /// Takes one sample; `loss_steps` and `step` are the kernel's counters after it and
-    /// `load_on` whether t₀ has passed.
-    pub fn observe(&mut self, s: &Sample, loss_steps: &[u64], step: u64, load_on: bool) {
+    /// Takes one sample; `lost` (per mesh) and `counted` are the kernel's contact-loss
+    /// counters after it and `load_on` whether t₀ has passed.
+    pub fn observe(&mut self, s: &Sample, lost: &[u64], counted: u64, load_on: bool) {
         self.energy.push(s.signal_m_per_s2);
         self.last_time_s = s.time_s;
         if !(load_on && s.time_s > self.analyze_from_s + 1e-12) {
             return;
         }
         if self.window_start.is_none() {
-            self.window_start = Some((loss_steps.to_vec(), step, s.time_s));
+            self.window_start = Some((lost.to_vec(), counted, s.time_s));
         }
         let rpm = s.carrier_speed_rpm;
         self.n += 1;
@@ -234,22 +235,22 @@ impl ValidityMonitor {
         self.rpm_max = self.rpm_max.max(rpm);
     }
 
-    /// The verdict so far; `loss_steps`, `step` and `t0` are the kernel's now.
-    pub fn validity(&self, loss_steps: &[u64], step: u64, t0: Option<f64>) -> Validity {
+    /// The verdict so far; `lost`, `counted` and `t0` are the kernel's now.
+    pub fn validity(&self, lost: &[u64], counted: u64, t0: Option<f64>) -> Validity {
         let mut invalid = Vec::new();
         let mut warnings = Vec::new();
         let set = self.set_rpm;
         let (fractions, from_s) = match &self.window_start {
-            Some((start, step0, t)) => {
-                let steps = step.saturating_sub(*step0).max(1) as f64;
-                let f = loss_steps
+            Some((start, counted0, t)) => {
+                let n = counted.saturating_sub(*counted0).max(1) as f64;
+                let f = lost
                     .iter()
                     .zip(start)
-                    .map(|(now, then)| now.saturating_sub(*then) as f64 / steps)
+                    .map(|(now, then)| now.saturating_sub(*then) as f64 / n)
                     .collect();
                 (f, *t)
             }
-            None => (vec![0.0; loss_steps.len()], f64::NAN),
+            None => (vec![0.0; lost.len()], f64::NAN),
         };
         let loss_max = fractions.iter().copied().fold(0.0, f64::max);
         let (mean, dev) = if self.n > 0 {
@@ -323,7 +324,7 @@ impl ValidityMonitor {
                     .unwrap_or_default();
                 warnings.push(format!(
                     "teeth pull: a linear mesh spring is in tension in {:.2} % of the \
-                     analysed steps (mesh {}), more than {:.0} %; try --contact separation",
+                     analysed samples (mesh {}), more than {:.0} %; try --contact separation",
                     100.0 * loss_max,
                     mesh_name(worst, fractions.len()),
                     100.0 * CONTACT_LOSS_WARNING
@@ -418,7 +419,7 @@ mod tests {
             "{:?}",
             v.reasons
         );
-        // Half of the steps after the window opened (at step 101) are counted.
+        // Half of the states counted after the window opened (at the 101st) lost contact.
         assert!(
             (v.contact_loss_max - 0.5).abs() < 0.02,
             "{}",

@@ -475,7 +475,7 @@ fn validity_section(s: &mut String, r: &Results) {
     let loss = rows.iter().map(|x| x.contact_loss_max).fold(0.0, f64::max);
     let _ = writeln!(
         s,
-        "**Validity of the {} sweep runs** (linear contact, the paper's): {} valid, {} warning, {} invalid; largest contact-loss fraction {:.3} % of the analysed steps (the share in which a linear mesh spring pulls).\n",
+        "**Validity of the {} sweep runs** (linear contact, the paper's): {} valid, {} warning, {} invalid; largest contact-loss fraction {:.3} % of the analysed samples (the share in which a linear mesh spring pulls).\n",
         rows.len(),
         count(Verdict::Valid),
         count(Verdict::Warning),

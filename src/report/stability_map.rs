@@ -1,6 +1,8 @@
 //! The stability map of `gearscope stability --speeds … --out map.png`: the largest
 //! Floquet multiplier against speed, unstable ranges shaded, and the speeds where mesh
-//! harmonics meet natural frequencies marked.
+//! harmonics meet natural frequencies marked; below it the growth rate ln|μ|/T_m of the
+//! least damped motion (a flat line there is no parametric effect: the mesh period only
+//! rescales the multiplier).
 
 use std::path::Path;
 
@@ -19,8 +21,9 @@ pub fn draw_stability_map(
 ) -> Result<(), String> {
     register_font();
     let err = |e: &dyn std::fmt::Display| format!("cannot draw `{}`: {e}", path.display());
-    let root = BitMapBackend::new(path, (1200, 600)).into_drawing_area();
+    let root = BitMapBackend::new(path, (1200, 900)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
+    let (top, bottom) = root.split_vertically(600);
     let (x0, x1) = match (points.first(), points.last()) {
         (Some(a), Some(b)) if b.speed_rpm > a.speed_rpm => (a.speed_rpm, b.speed_rpm),
         (Some(a), _) => (a.speed_rpm - 1.0, a.speed_rpm + 1.0),
@@ -38,7 +41,7 @@ pub fn draw_stability_map(
         .filter(|m| m.is_finite())
         .fold(0.95_f64, f64::min)
         .min(0.95);
-    let mut chart = ChartBuilder::on(&root)
+    let mut chart = ChartBuilder::on(&top)
         .caption(
             format!("{name}: parametric stability (largest Floquet multiplier per mesh period)"),
             ("sans-serif", 18),
@@ -116,7 +119,7 @@ pub fn draw_stability_map(
             blue.stroke_width(2),
         ))
         .map_err(|e| err(&e))?
-        .label("largest |multiplier| (rigid-body mode excluded); red: unstable")
+        .label("largest |multiplier| (rigid angle excluded); red: unstable")
         .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], blue.stroke_width(2)));
     chart
         .draw_series(
@@ -133,5 +136,45 @@ pub fn draw_stability_map(
         .label_font(("sans-serif", 12))
         .draw()
         .map_err(|e| err(&e))?;
+    growth_panel(&bottom, points, (x0, x1)).map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))
+}
+
+/// ln(max |multiplier|) / T_m against speed, 1/s, with the zero line.
+fn growth_panel(
+    area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    points: &[Stability],
+    (x0, x1): (f64, f64),
+) -> Result<(), Box<dyn std::error::Error>> {
+    let rates: Vec<(f64, f64)> = points
+        .iter()
+        .map(|p| (p.speed_rpm, p.growth_rate_per_s))
+        .filter(|p| p.1.is_finite())
+        .collect();
+    let lo = rates.iter().map(|p| p.1).fold(0.0_f64, f64::min);
+    let hi = rates.iter().map(|p| p.1).fold(0.0_f64, f64::max);
+    let pad = 0.1 * (hi - lo).max(1.0);
+    let mut chart = ChartBuilder::on(area)
+        .caption(
+            "growth rate of the least damped motion, ln|multiplier| / T_m (> 0: grows)",
+            ("sans-serif", 16),
+        )
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, (lo - pad)..(hi + pad))?;
+    chart
+        .configure_mesh()
+        .x_desc("carrier speed (rpm)")
+        .y_desc("1/s")
+        .label_style(("sans-serif", 13))
+        .draw()?;
+    chart.draw_series(LineSeries::new(
+        [(x0, 0.0), (x1, 0.0)],
+        BLACK.stroke_width(1),
+    ))?;
+    let red = RGBColor(214, 39, 40);
+    chart.draw_series(LineSeries::new(rates.iter().copied(), red.stroke_width(2)))?;
+    chart.draw_series(rates.iter().map(|&p| Circle::new(p, 2, red.filled())))?;
+    Ok(())
 }
