@@ -41,6 +41,20 @@ fn snap_options(size: [f32; 2]) -> SnapshotOptions {
         .max_failed_pixels(pixels)
 }
 
+/// An explorer on `settings` that has run to its stop time (and finished there).
+fn run_to_its_end(settings: Settings) -> Explorer {
+    let mut e = Explorer::new(settings, true, || {}).unwrap();
+    // The first ui() frame would start it; `new(.., autorun = true)` already sent Run.
+    let halt = loop {
+        match e.wait_for_halt(Duration::from_secs(120)) {
+            Some(Halt::Paused) | None => continue,
+            h => break h,
+        }
+    };
+    assert_eq!(halt, Some(Halt::Finished));
+    e
+}
+
 /// An explorer that has simulated exactly 0.1 s (p = 1 on planet 1, tooth 1, 237 rpm),
 /// analysed it, and shows t = 0.08 s.
 fn explorer_at_fixed_instant() -> Explorer {
@@ -50,16 +64,7 @@ fn explorer_at_fixed_instant() -> Explorer {
         compare_healthy: true,
         ..Settings::default()
     };
-    let mut e = Explorer::new(settings, true, || {}).unwrap();
-    // The first ui() frame would start it; start it here instead.
-    let halt = loop {
-        // `new(.., autorun = true)` already sent Run.
-        match e.wait_for_halt(Duration::from_secs(60)) {
-            Some(Halt::Paused) | None => continue,
-            h => break h,
-        }
-    };
-    assert_eq!(halt, Some(Halt::Finished));
+    let mut e = run_to_its_end(settings);
     e.live_options_mut().debug_overlay = false;
     e.seek(0.08);
     e
@@ -183,14 +188,7 @@ fn validity_banner_and_multiplier_name_an_invalid_run() {
         duration_s: 1.5,
         ..Settings::default()
     };
-    let mut e = Explorer::new(settings, true, || {}).unwrap();
-    let halt = loop {
-        match e.wait_for_halt(Duration::from_secs(120)) {
-            Some(Halt::Paused) | None => continue,
-            h => break h,
-        }
-    };
-    assert_eq!(halt, Some(Halt::Finished));
+    let mut e = run_to_its_end(settings);
     let mut h = Harness::builder()
         .with_size([1280.0, 800.0])
         .build_ui(move |ui| e.ui(ui));
