@@ -21,7 +21,8 @@ pub struct VerdictArgs {
     /// contact_loss_max).
     #[arg(long)]
     pub summary_json: Option<PathBuf>,
-    /// Exit 0 even when the run is `invalid` (the output is still marked).
+    /// Exit 0 even when the run is `invalid` (otherwise the exit status is 3); the output
+    /// is written and marked either way.
     #[arg(long)]
     pub allow_invalid: bool,
 }
