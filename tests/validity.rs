@@ -7,9 +7,23 @@ use common::{gearscope, stderr};
 use gearscope::dynamics::{RunConfig, Simulation, Verdict, stability};
 use gearscope::gearset::{BUILTIN, ContactModel, GearSet};
 use gearscope::mesh::Breakage;
+use gearscope::signal::Stats;
+use gearscope::sweep::simulate_signal;
 
 fn json_file(path: &std::path::Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// A run at `rpm` with a broken tooth of size `p` on planet 1, tooth 1 (the paper's).
+fn config(rpm: f64, p: f64) -> RunConfig {
+    RunConfig {
+        breakage: Some(Breakage {
+            planet: 0,
+            tooth: 1,
+            size: p,
+        }),
+        ..RunConfig::paper(rpm)
+    }
 }
 
 /// Runs `gs` for `duration_s` from `from_s` on and returns the sensor RMS there and the
@@ -21,25 +35,8 @@ fn run(
     duration_s: f64,
     from_s: f64,
 ) -> (f64, gearscope::dynamics::Validity) {
-    let config = RunConfig {
-        breakage: Some(Breakage {
-            planet: 0,
-            tooth: 1,
-            size: p,
-        }),
-        ..RunConfig::paper(rpm)
-    };
-    let mut sim = Simulation::new(gs, &config);
-    sim.judge_from(from_s);
-    let (mut sq, mut n) = (0.0, 0usize);
-    for _ in 0..(duration_s * config.sample_rate_hz).round() as usize {
-        let s = sim.next_sample().unwrap();
-        if s.time_s > from_s {
-            sq += s.signal_m_per_s2 * s.signal_m_per_s2;
-            n += 1;
-        }
-    }
-    ((sq / n as f64).sqrt(), sim.validity())
+    let run = simulate_signal(gs, &config(rpm, p), duration_s, from_s, |_| {}).unwrap();
+    (Stats::of(&run.signal).rms, run.validity)
 }
 
 #[test]
@@ -300,14 +297,7 @@ fn contact_laws_only_switch_the_stiffness_off_and_backlash_needs_a_width() {
         gs.mesh.contact.model = model;
         gs.mesh.contact.sun_backlash_m = 20e-6;
         gs.mesh.contact.ring_backlash_m = 20e-6;
-        let config = RunConfig {
-            breakage: Some(Breakage {
-                planet: 0,
-                tooth: 1,
-                size: 1.0,
-            }),
-            ..RunConfig::paper(237.0)
-        };
+        let config = config(237.0, 1.0);
         let mut sim = Simulation::new(&gs, &config);
         let (mut opened, mut other, mut checks) = (0, 0, 0);
         while sim.time_s() < 0.5 {

@@ -221,12 +221,14 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             size as f64 / 1e6
         );
     }
-    match (&validity, &a.out) {
-        (Some(v), Some(out)) => a.verdict.report(v, config.set_speed_rpm, out),
-        (Some(v), None) => {
-            a.verdict
-                .report(v, config.set_speed_rpm, std::path::Path::new("the stream"))
+    match &validity {
+        Some(v) => {
+            let what = a
+                .out
+                .as_deref()
+                .unwrap_or(std::path::Path::new("the stream"));
+            a.verdict.report(v, config.set_speed_rpm, what)
         }
-        (None, _) => Ok(()),
+        None => Ok(()),
     }
 }

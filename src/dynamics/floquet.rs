@@ -34,7 +34,7 @@
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
-use super::config::SimError;
+use super::config::{ConfigError, RunConfig, SimError};
 use super::kernel::{self, StepParams};
 use super::model::{self, Model};
 use crate::gearset::{Contact, GearSet};
@@ -66,12 +66,8 @@ pub struct Stability {
 /// Why the multipliers could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StabilityError {
-    #[error("invalid value {value} for --{option}: allowed {allowed}")]
-    Range {
-        option: &'static str,
-        value: f64,
-        allowed: &'static str,
-    },
+    #[error(transparent)]
+    Config(#[from] ConfigError),
     #[error("the Newmark step failed while computing the monodromy matrix: {0}")]
     Step(#[from] SimError),
     #[error("the rigid angle is not invariant under the period map (residual {0:.3e})")]
@@ -91,36 +87,30 @@ const DV: f64 = 1e-20;
 type Monodromy = (DMatrix<f64>, DVector<f64>, f64, u64);
 
 fn monodromy(gs: &GearSet, speed_rpm: f64, dt_s: f64) -> Result<Monodromy, StabilityError> {
-    if !(speed_rpm.is_finite() && speed_rpm > 0.0 && speed_rpm <= 100_000.0) {
-        return Err(StabilityError::Range {
-            option: "speed",
-            value: speed_rpm,
-            allowed: "(0, 100000] rpm",
-        });
-    }
-    if !(dt_s.is_finite() && dt_s > 0.0 && dt_s <= 1e-3) {
-        return Err(StabilityError::Range {
-            option: "dt",
-            value: dt_s,
-            allowed: "(0, 1e-3] s",
-        });
-    }
+    // A run's checks of speed and step (one step per "sample": the rate always fits).
+    let config = RunConfig {
+        set_speed_rpm: speed_rpm,
+        dt_s,
+        sample_rate_hz: 1.0 / dt_s,
+        breakage: None,
+    };
+    config.validate(gs)?;
     let model = Model::new(gs, gs.mass_matrix);
     let d = model.dof;
-    let omega = speed_rpm * std::f64::consts::TAU / 60.0;
+    let run_params = StepParams::for_run(gs, &config);
+    let omega = run_params.omega_set;
     let mesh_hz =
         f64::from(gs.teeth.planet) * gs.model_planet_ratio().abs() * omega / std::f64::consts::TAU;
     let period = 1.0 / mesh_hz;
     let steps = (period / dt_s).ceil().max(1.0) as u64;
+    // The run's constants less the drive's constant torque, with linear contact and the
+    // load linearised about Ω.
     let params = StepParams {
         dt: period / steps as f64,
-        alpha: gs.damping.alpha_per_s,
-        beta: gs.damping.beta_s,
         drive_torque_n_m: 0.0,
-        sun_load_n_m: gs.drive_torque_n_m_per_rpm * speed_rpm / gs.load_ratio,
-        omega_set: omega,
         contact: Contact::default(),
         reference_speed_rad_s: omega,
+        ..run_params
     };
     let base = MeshModel::new(gs, None);
     let rigid = DVector::from_vec(model.rigid_mode(gs));
@@ -173,12 +163,12 @@ fn monodromy(gs: &GearSet, speed_rpm: f64, dt_s: f64) -> Result<Monodromy, Stabi
     let mut phi = DMatrix::zeros(2 * d, 2 * d);
     for i in 0..2 * d {
         let (mut q, mut v) = (DVector::zeros(d), DVector::zeros(d));
-        if i < d {
-            q[i] = DQ;
-        } else {
-            v[i - d] = DV;
-        }
         let h = if i < d { DQ } else { DV };
+        if i < d {
+            q[i] = h;
+        } else {
+            v[i - d] = h;
+        }
         let col = run(&q, &v, &mut mesh)? / h;
         phi.set_column(i, &col);
     }

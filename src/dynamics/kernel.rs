@@ -23,9 +23,9 @@
 
 use nalgebra::DMatrix;
 
-use super::config::SimError;
+use super::config::{RunConfig, SimError};
 use super::model::{self, CENTRAL_TRANSLATIONS, Model};
-use crate::gearset::{Contact, ContactModel};
+use crate::gearset::{Contact, ContactModel, GearSet};
 use crate::mesh::MeshModel;
 
 /// Constants of the step that do not depend on the state.
@@ -45,6 +45,24 @@ pub struct StepParams {
     pub reference_speed_rad_s: f64,
 }
 
+impl StepParams {
+    /// The step constants of a run of `gs` with `config`: Eq. 15's drive torque, Eq. 16's
+    /// sun load, the preset's damping and contact law.
+    pub fn for_run(gs: &GearSet, config: &RunConfig) -> Self {
+        let drive = gs.drive_torque_n_m_per_rpm * config.set_speed_rpm;
+        Self {
+            dt: config.dt_s,
+            alpha: gs.damping.alpha_per_s,
+            beta: gs.damping.beta_s,
+            drive_torque_n_m: drive,
+            sun_load_n_m: drive / gs.load_ratio,
+            omega_set: config.set_speed_rpm * std::f64::consts::TAU / 60.0,
+            contact: gs.mesh.contact,
+            reference_speed_rad_s: 0.0,
+        }
+    }
+}
+
 /// What the simulation needs from a kernel, whatever its sizes.
 pub trait Kernel: std::fmt::Debug + Send {
     /// Advances `steps` time steps.
@@ -54,9 +72,6 @@ pub trait Kernel: std::fmt::Debug + Send {
     fn acceleration(&self) -> &[f64];
     /// Mesh stiffness used in the last step, N/m (0 where the contact law opened a mesh).
     fn mesh_stiffness(&self) -> &[f64];
-    /// Each mesh's compression along its line of action at the last counted state, m
-    /// (positive: the teeth press on each other; negative: they are apart).
-    fn mesh_compression(&self) -> &[f64];
     /// Evaluates the compression at the current state and counts, per mesh, whether
     /// teeth that the stiffness function puts in contact are apart (the simulation calls
     /// it once per sensor sample, so the step itself pays nothing for the verdict).
@@ -145,7 +160,6 @@ pub struct Core<const D: usize, const M: usize> {
     contact: ContactModel,
     /// Backlash b_j per mesh, m.
     backlash: [f64; M],
-    compression: [f64; M],
     loss_counts: [u64; M],
     counted: u64,
     step: u64,
@@ -228,7 +242,6 @@ impl<const D: usize, const M: usize> Core<D, M> {
                     p.contact.ring_backlash_m
                 }
             }),
-            compression: [0.0; M],
             loss_counts: [0; M],
             counted: 0,
             t0: (p.reference_speed_rad_s > 0.0).then_some(0.0),
@@ -473,10 +486,6 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
         &self.mesh_k
     }
 
-    fn mesh_compression(&self) -> &[f64] {
-        &self.compression
-    }
-
     fn count_contact(&mut self) {
         let (sn, cs) = self.q[model::CARRIER + 2].sin_cos();
         let mut qr = self.q;
@@ -485,7 +494,6 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
         }
         for j in 0..M {
             let c = -self.w[j].dot(&qr);
-            self.compression[j] = c;
             self.loss_counts[j] += u64::from(c < 0.0 && self.geometric_k[j] > 0.0);
         }
         self.counted += 1;

@@ -87,17 +87,8 @@ impl Simulation {
     /// passed [`RunConfig::validate`].
     pub fn new(gs: &GearSet, config: &RunConfig) -> Self {
         let model = Model::new(gs, gs.mass_matrix);
-        let drive = gs.drive_torque_n_m_per_rpm * config.set_speed_rpm;
-        let params = StepParams {
-            dt: config.dt_s,
-            alpha: gs.damping.alpha_per_s,
-            beta: gs.damping.beta_s,
-            drive_torque_n_m: drive,
-            sun_load_n_m: drive / gs.load_ratio,
-            omega_set: config.set_speed_rpm * std::f64::consts::TAU / 60.0,
-            contact: gs.mesh.contact,
-            reference_speed_rad_s: 0.0,
-        };
+        let params = StepParams::for_run(gs, config);
+        let drive = params.drive_torque_n_m;
         let mut kernel = kernel::for_model(&model, params);
         let mesh_model = MeshModel::new(gs, config.breakage);
         // a₀ = M⁻¹ F(0): only the drive torque acts at rest.
@@ -125,11 +116,7 @@ impl Simulation {
     /// Judges the run's validity from `analyze_from_s` on (default 0: the whole run);
     /// call before the first sample.
     pub fn judge_from(&mut self, analyze_from_s: f64) {
-        self.monitor = ValidityMonitor::new(
-            self.monitor.set_rpm(),
-            analyze_from_s,
-            self.monitor.contact(),
-        );
+        self.monitor.restart_from(analyze_from_s);
     }
 
     /// The run's validity verdict so far (see [`super::validity`]).
@@ -137,12 +124,6 @@ impl Simulation {
         let (counted, lost) = self.kernel.contact_loss();
         self.monitor
             .validity(lost, counted, self.kernel.load_on_since())
-    }
-
-    /// Each mesh's compression along its line of action at the last sample, m (positive
-    /// while the teeth press on each other; negative: apart).
-    pub fn mesh_compression_m(&self) -> &[f64] {
-        self.kernel.mesh_compression()
     }
 
     /// Time steps per sensor sample.

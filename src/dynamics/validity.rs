@@ -207,14 +207,9 @@ impl ValidityMonitor {
         }
     }
 
-    /// The set speed judged against, rpm.
-    pub fn set_rpm(&self) -> f64 {
-        self.set_rpm
-    }
-
-    /// The contact law of the run.
-    pub fn contact(&self) -> ContactModel {
-        self.contact
+    /// Starts over, judging from `analyze_from_s` on (same set speed and contact law).
+    pub fn restart_from(&mut self, analyze_from_s: f64) {
+        *self = Self::new(self.set_rpm, analyze_from_s, self.contact);
     }
 
     /// Takes one sample; `lost` (per mesh) and `counted` are the kernel's contact-loss
@@ -290,33 +285,22 @@ impl ValidityMonitor {
                 self.rpm_min,
                 self.rpm_max
             );
-            if !dev.is_finite() || dev > SPEED_DEVIATION_INVALID {
-                invalid.push(format!(
-                    "{swing}; more than {:.0} %",
-                    100.0 * SPEED_DEVIATION_INVALID
-                ));
-            } else if dev > SPEED_DEVIATION_WARNING {
-                warnings.push(format!(
-                    "{swing}; more than {:.0} %",
-                    100.0 * SPEED_DEVIATION_WARNING
-                ));
-            }
-            let off = (ratio - 1.0).abs();
+            grade(
+                dev,
+                [SPEED_DEVIATION_WARNING, SPEED_DEVIATION_INVALID],
+                [&mut warnings, &mut invalid],
+                |t, _| format!("{swing}; more than {:.0} %", 100.0 * t),
+            );
             let slip = format!(
                 "the mean carrier speed {mean:.2} rpm is {:.4} x the set {set} rpm",
                 ratio
             );
-            if !off.is_finite() || off > SPEED_RATIO_INVALID {
-                invalid.push(format!(
-                    "{slip}; off by more than {:.0} %",
-                    100.0 * SPEED_RATIO_INVALID
-                ));
-            } else if off > SPEED_RATIO_WARNING {
-                warnings.push(format!(
-                    "{slip}; off by more than {:.0} %",
-                    100.0 * SPEED_RATIO_WARNING
-                ));
-            }
+            grade(
+                (ratio - 1.0).abs(),
+                [SPEED_RATIO_WARNING, SPEED_RATIO_INVALID],
+                [&mut warnings, &mut invalid],
+                |t, _| format!("{slip}; off by more than {:.0} %", 100.0 * t),
+            );
             if self.contact == ContactModel::Linear && loss_max > CONTACT_LOSS_WARNING {
                 let worst = fractions
                     .iter()
@@ -338,13 +322,18 @@ impl ValidityMonitor {
                 "the sensor RMS of the run's last quarter is {growth:.2} x that of its \
                  second quarter"
             );
-            if !growth.is_finite() || growth > GROWTH_INVALID {
-                invalid.push(format!(
-                    "{grow}: still growing (more than {GROWTH_INVALID}x), an instability"
-                ));
-            } else if growth > GROWTH_WARNING {
-                warnings.push(format!("{grow}: more than {GROWTH_WARNING}x"));
-            }
+            grade(
+                growth,
+                [GROWTH_WARNING, GROWTH_INVALID],
+                [&mut warnings, &mut invalid],
+                |t, is_invalid| {
+                    if is_invalid {
+                        format!("{grow}: still growing (more than {t}x), an instability")
+                    } else {
+                        format!("{grow}: more than {t}x")
+                    }
+                },
+            );
         }
         let verdict = if !invalid.is_empty() {
             Verdict::Invalid
@@ -371,8 +360,25 @@ impl ValidityMonitor {
     }
 }
 
+/// Files the reason `why(threshold, is_invalid)` under `lists[1]` (invalid) when `x`
+/// passes `limits[1]` or is not finite, else under `lists[0]` (warnings) when it passes
+/// `limits[0]`.
+fn grade(
+    x: f64,
+    limits: [f64; 2],
+    lists: [&mut Vec<String>; 2],
+    why: impl Fn(f64, bool) -> String,
+) {
+    let [warnings, invalid] = lists;
+    if !x.is_finite() || x > limits[1] {
+        invalid.push(why(limits[1], true));
+    } else if x > limits[0] {
+        warnings.push(why(limits[0], false));
+    }
+}
+
 /// `sun-planet 2`, `ring-planet 1`: mesh `j` of `meshes` (sun meshes first).
-pub fn mesh_name(j: usize, meshes: usize) -> String {
+fn mesh_name(j: usize, meshes: usize) -> String {
     let n = (meshes / 2).max(1);
     if j < n {
         format!("sun-planet {}", j + 1)

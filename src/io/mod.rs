@@ -4,4 +4,4 @@ mod reader;
 mod writer;
 
 pub use reader::{ReadError, Selection, Signal, read_signal};
-pub use writer::{Format, SampleWriter, WriteError, incomplete_marker, marker, mesh_column_names};
+pub use writer::{Format, SampleWriter, WriteError, incomplete_marker, mesh_column_names};

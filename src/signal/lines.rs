@@ -14,7 +14,7 @@ pub const RESOLVED_BINS: f64 = 2.0;
 
 /// The amplitude near `hz`: the largest bin within ±1 bin (the line may fall between
 /// bins), 0 outside the spectrum.
-pub fn amplitude_at(s: &Spectrum, hz: f64) -> f64 {
+fn amplitude_at(s: &Spectrum, hz: f64) -> f64 {
     let k = (hz / s.resolution_hz).round() as i64;
     (k - 1..=k + 1)
         .filter(|&i| i >= 0 && (i as usize) < s.amplitude.len())

@@ -14,7 +14,7 @@ use serde::Serialize;
 pub use cursors::{Cursor, Peak, cursors, find_peaks, label_tolerance_hz};
 pub use filter::BandPass;
 pub use kurtogram::{KurtogramPick, kurtogram};
-pub use lines::{LineValue, RESOLVED_BINS, amplitude_at, line_value};
+pub use lines::{LineValue, RESOLVED_BINS, line_value};
 pub use spectrum::{FftCache, Spectrum, Window};
 pub use stats::Stats;
 
