@@ -1,12 +1,13 @@
 //! Newmark steps per second of the 18-DOF yang2017 model with time-varying mesh stiffness,
 //! a broken tooth and Rayleigh damping (`cargo bench --bench stepper`): the paper's linear
 //! contact, and the `separation` and `backlash` contact laws (issue 11; the validity
-//! monitor runs in every case, as in every run).
+//! monitor runs in every case, as in every run); the energy-method stiffness of
+//! `energy-demo` with two faults (issue 10); and how long a preset's stiffness tables take.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use gearscope::dynamics::{RunConfig, Simulation};
 use gearscope::gearset::{ContactModel, GearSet};
-use gearscope::mesh::Breakage;
+use gearscope::mesh::{Fault, MeshModel};
 
 fn steps(c: &mut Criterion) {
     let mut config = RunConfig::paper(237.0);
@@ -29,11 +30,7 @@ fn steps(c: &mut Criterion) {
             0.0,
         ),
     ] {
-        config.breakage = Some(Breakage {
-            planet: 0,
-            tooth: 1,
-            size: p,
-        });
+        config.faults = vec![Fault::planet_break(0, 1, p)];
         let mut gs = GearSet::load("yang2017").unwrap();
         gs.mesh.contact.model = contact;
         gs.mesh.contact.sun_backlash_m = 50e-6;
@@ -62,7 +59,33 @@ fn steps(c: &mut Criterion) {
             });
         }
     }
+    // The energy model with a crack and a spall: table lookups instead of the parabola.
+    let gs = GearSet::load("energy-demo").unwrap();
+    let two = [
+        Fault::parse("crack@planet1#1,depth=0.5").unwrap(),
+        Fault::parse("spall@sun#3,start=0.3,length=0.3,width=0.5").unwrap(),
+    ];
+    config.faults = two.to_vec();
+    let mut sim = Simulation::new(&gs, &config);
+    sim.judge_from(0.2);
+    for _ in 0..8_000 {
+        sim.next_sample().unwrap();
+    }
+    group.bench_function("energy_demo_18dof_steps_two_faults", |b| {
+        b.iter(|| {
+            for _ in 0..STEPS {
+                sim.step().unwrap();
+            }
+        })
+    });
     group.finish();
+    // Building the energy tables of a preset: healthy pairs of both meshes and one table
+    // per faulted tooth and mesh.
+    let mut tables = c.benchmark_group("mesh_tables");
+    tables.bench_function("energy_demo_two_faults", |b| {
+        b.iter(|| MeshModel::new(&gs, &two).unwrap())
+    });
+    tables.finish();
 }
 
 criterion_group!(benches, steps);

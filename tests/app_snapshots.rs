@@ -11,12 +11,12 @@ use egui_kittest::kittest::Queryable;
 use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
 use egui_kittest::{Harness, SnapshotOptions};
 use gearscope::app::Explorer;
-use gearscope::app::gear_view::{self, BrokenTooth, GearViewInput, GearViewOptions};
+use gearscope::app::gear_view::{self, FaultLabel, GearViewInput, GearViewOptions};
 use gearscope::app::settings::Settings;
 use gearscope::app::worker::Halt;
 use gearscope::dynamics::{Pose, RunConfig, Simulation};
 use gearscope::gearset::GearSet;
-use gearscope::mesh::{Breakage, MeshModel};
+use gearscope::mesh::{Fault, MeshModel};
 use gearscope::render::{GearPipeline, Scene, View};
 
 /// A renderer whose device has the gear pipeline registered (single-sampled, as
@@ -94,37 +94,70 @@ fn plots_at_a_fixed_instant() {
 
 #[test]
 fn gear_view_with_a_broken_tooth() {
-    let gs = GearSet::load("yang2017").unwrap();
-    // p = 0.6 on planet 1's tooth 3, 2 ms into the run.
-    let broken = Breakage {
-        planet: 0,
-        tooth: 3,
-        size: 0.6,
-    };
-    let mut sim = Simulation::new(
-        &gs,
-        &RunConfig {
-            breakage: Some(broken),
-            ..RunConfig::paper(237.0)
-        },
+    // p = 0.6 on planet 1's tooth 3, 2 ms into the run, zoomed on planet 1.
+    gear_view_snapshot(
+        "yang2017",
+        &[Fault::planet_break(0, 3, 0.6)],
+        |f| [f.bodies[3][0], f.bodies[3][1]],
+        2.5,
+        "planet 1, tooth 3 broken (p = 0.6)",
+        "gear_view_broken_tooth",
     );
+}
+
+#[test]
+fn gear_view_draws_cracks_spalls_and_central_faults() {
+    // energy-demo: a deep crack on planet 1's tooth 1 (it faces the sun at t = 0), a
+    // spall and a break on the sun; zoomed between the sun and planet 1.
+    let faults = [
+        "crack@planet1#1,depth=0.75",
+        "spall@sun#1,start=0.2,length=0.5,width=0.5,depth_mm=0.3",
+        "break@sun#3,size=0.5",
+    ]
+    .map(|s| Fault::parse(s).unwrap());
+    gear_view_snapshot(
+        "energy-demo",
+        &faults,
+        |f| [0.55 * f.bodies[3][0], 0.55 * f.bodies[3][1]],
+        3.0,
+        "crack on planet 1, spall and break on the sun",
+        "gear_view_faults",
+    );
+}
+
+/// A 480 × 480 gear view of `preset` with `faults`, 2 ms into the run, centred by `centre`
+/// on the frame and zoomed `zoom` × the fit scale.
+fn gear_view_snapshot(
+    preset: &str,
+    faults: &[Fault],
+    centre: impl Fn(&gearscope::render::Frame) -> [f64; 2],
+    zoom: f64,
+    caption: &str,
+    name: &str,
+) {
+    let gs = GearSet::load(preset).unwrap();
+    let config = RunConfig {
+        faults: faults.to_vec(),
+        ..RunConfig::paper(237.0)
+    };
+    let mut sim = Simulation::new(&gs, &config);
     for _ in 0..80 {
         sim.next_sample().unwrap();
     }
     let pose = Pose::of(&sim, &gs);
-    let scene = Arc::new(Scene::build(&gs, Some(broken)));
-    let mesh = MeshModel::new(&gs, Some(broken));
+    let scene = Arc::new(Scene::build(&gs, faults));
+    let mesh = MeshModel::new(&gs, faults).unwrap();
     let frame = scene.frame(&gs, &mesh, &pose, 1.0);
-    // Zoomed on planet 1 (3× the fit scale).
-    let centre = [frame.bodies[3][0], frame.bodies[3][1]];
     let fit = View::fit(scene.extent_m, [480.0, 480.0]);
     let mut options = GearViewOptions {
         view: Some(View {
-            centre_m: centre,
-            points_per_m: fit.points_per_m * 2.5,
+            centre_m: centre(&frame),
+            points_per_m: fit.points_per_m * zoom,
         }),
         ..GearViewOptions::default()
     };
+    let labels: Vec<FaultLabel> = faults.iter().map(|f| FaultLabel::of(&gs, f)).collect();
+    let caption = caption.to_string();
     let mut h = Harness::builder()
         .with_size([480.0, 480.0])
         .renderer(renderer())
@@ -132,13 +165,13 @@ fn gear_view_with_a_broken_tooth() {
             let input = GearViewInput {
                 scene: &scene,
                 frame: &frame,
-                broken: Some(BrokenTooth::of(&gs, &broken)),
-                caption: "planet 1, tooth 3 broken (p = 0.6)".into(),
+                faults: labels.clone(),
+                caption: caption.clone(),
             };
             gear_view::show(ui, &mut options, &input, egui::vec2(480.0, 480.0));
         });
     h.run_steps(2);
-    h.snapshot_options("gear_view_broken_tooth", &snap_options([480.0, 480.0]));
+    h.snapshot_options(name, &snap_options([480.0, 480.0]));
 }
 
 #[test]

@@ -9,21 +9,13 @@ use std::time::{Duration, Instant};
 use gearscope::app::worker::{Batch, Command, Halt, RunSetup, Worker};
 use gearscope::dynamics::RunConfig;
 use gearscope::gearset::GearSet;
-use gearscope::mesh::Breakage;
 
 const FS: f64 = 40_000.0;
 
 fn setup(rpm: f64, duration_s: Option<f64>) -> RunSetup {
     RunSetup {
         gear_set: GearSet::load("yang2017").unwrap(),
-        config: RunConfig {
-            breakage: Some(Breakage {
-                planet: 0,
-                tooth: 1,
-                size: 1.0,
-            }),
-            ..RunConfig::paper(rpm)
-        },
+        config: RunConfig::paper(rpm).with_breakage(0, 1, 1.0),
         with_healthy: true,
         duration_s,
         pose_every: 4,

@@ -1,19 +1,14 @@
 //! Paper validation: time-varying mesh stiffness (Eqs. 2–14, Figs. 3–5; model-notes §6, §14).
 
 use gearscope::gearset::GearSet;
-use gearscope::mesh::{Breakage, MeshKind, MeshModel};
+use gearscope::mesh::{Fault, MeshKind, MeshModel};
 use proptest::prelude::*;
 
 const TAU: f64 = std::f64::consts::TAU;
 
 fn model(p: f64) -> MeshModel {
     let gs = GearSet::load("yang2017").unwrap();
-    let b = Breakage {
-        planet: 0,
-        tooth: 1,
-        size: p,
-    };
-    MeshModel::new(&gs, Some(b))
+    MeshModel::new(&gs, &[Fault::planet_break(0, 1, p)]).unwrap()
 }
 
 /// Planet spin (rad) that puts the contact position γ at `gamma` pitches.

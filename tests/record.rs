@@ -128,7 +128,7 @@ fn recording_reads_back_and_matches_simulate() {
         "/gearbox/sun",
         "/gearbox/carrier",
         "/gearbox/planet_1",
-        "/gearbox/planet_1/broken_tooth",
+        "/gearbox/planet_1/fault_1",
         "/gearbox/contacts",
         "/analysis/spectrum",
         "/analysis/envelope_spectrum",
@@ -171,6 +171,45 @@ fn recording_reads_back_and_matches_simulate() {
 }
 
 /// A run stopped by Ctrl-C leaves a complete, readable file whose status says so.
+#[test]
+fn faults_on_every_gear_are_drawn_and_listed() {
+    // energy-demo, stiffness only (rigid kinematics): a crack on planet 2, a spall on the
+    // sun and a break on the ring each get an entity on their gear, and run/parameters
+    // lists them with the stiffness model.
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("faults.rrd");
+    let o = gearscope(&[
+        "record",
+        "--preset",
+        "energy-demo",
+        "--speed",
+        "237",
+        "--duration",
+        "0.05",
+        "--stiffness-only",
+        "--fault",
+        "crack@planet2#3,depth=0.5",
+        "--fault",
+        "spall@sun#2,start=0.2,length=0.3,width=0.5",
+        "--fault",
+        "break@ring#7,size=1",
+        "--out",
+        rrd.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let names = entities(&engine(&rrd));
+    for want in [
+        "/gearbox/planet_2/fault_1",
+        "/gearbox/sun/fault_2",
+        "/gearbox/ring/fault_3",
+    ] {
+        assert!(
+            names.iter().any(|n| n == want),
+            "{want} missing from {names:?}"
+        );
+    }
+}
+
 #[test]
 fn interrupted_recording_is_valid() {
     let dir = tempfile::tempdir().unwrap();

@@ -3,7 +3,7 @@
 
 use gearscope::dynamics::{RunConfig, Simulation};
 use gearscope::gearset::GearSet;
-use gearscope::mesh::Breakage;
+use gearscope::mesh::Fault;
 
 /// Runs `samples` samples and returns (time, signal, carrier rpm) triples.
 fn run(gs: &GearSet, config: &RunConfig, samples: usize) -> (Simulation, Vec<(f64, f64, f64)>) {
@@ -54,11 +54,7 @@ fn rms(x: &[f64]) -> f64 {
 fn dt_halving_changes_rms_by_less_than_one_percent() {
     let gs = GearSet::load("yang2017").unwrap();
     let mut c = RunConfig::paper(237.0);
-    c.breakage = Some(Breakage {
-        planet: 0,
-        tooth: 1,
-        size: 1.0,
-    });
+    c.faults = vec![Fault::planet_break(0, 1, 1.0)];
     let sig = |config: &RunConfig| -> Vec<f64> {
         let (_, out) = run(&gs, config, 16_000);
         out.iter().filter(|s| s.0 > 0.2).map(|s| s.1).collect()

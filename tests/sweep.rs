@@ -210,16 +210,16 @@ fn bad_lists_shards_and_merges_exit_2() {
         &["sweep", "merge", &a, &a, "--out", &p("m.csv")],
         "appears in",
     );
-    let v3 = p("v3.csv");
+    let v4 = p("v4.csv");
     std::fs::write(
-        &v3,
+        &v4,
         std::fs::read_to_string(&a)
             .unwrap()
-            .replace("# gearscope-sweep v2", "# gearscope-sweep v3"),
+            .replace("# gearscope-sweep v3", "# gearscope-sweep v4"),
     )
     .unwrap();
     assert_usage(
-        &["sweep", "merge", &a, &v3, "--out", &p("m.csv")],
+        &["sweep", "merge", &a, &v4, "--out", &p("m.csv")],
         "format versions differ",
     );
     let junk = p("junk.csv");

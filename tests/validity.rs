@@ -6,7 +6,6 @@ mod common;
 use common::{gearscope, stderr};
 use gearscope::dynamics::{RunConfig, Simulation, Verdict, stability};
 use gearscope::gearset::{BUILTIN, ContactModel, GearSet};
-use gearscope::mesh::Breakage;
 use gearscope::signal::Stats;
 use gearscope::sweep::simulate_signal;
 
@@ -16,14 +15,7 @@ fn json_file(path: &std::path::Path) -> serde_json::Value {
 
 /// A run at `rpm` with a broken tooth of size `p` on planet 1, tooth 1 (the paper's).
 fn config(rpm: f64, p: f64) -> RunConfig {
-    RunConfig {
-        breakage: Some(Breakage {
-            planet: 0,
-            tooth: 1,
-            size: p,
-        }),
-        ..RunConfig::paper(rpm)
-    }
+    RunConfig::paper(rpm).with_breakage(0, 1, p)
 }
 
 /// Runs `gs` for `duration_s` from `from_s` on and returns the sensor RMS there and the

@@ -6,7 +6,7 @@ use egui::{DragValue, RichText, Slider};
 
 use super::gear_view::GearViewOptions;
 use super::settings::{PAPER_SPEEDS_RPM, Settings};
-use crate::gearset::{BUILTIN, MassMatrixVariant};
+use crate::gearset::{BUILTIN, MassMatrixVariant, StiffnessModel};
 
 /// What the panel asks of the app.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -47,6 +47,39 @@ pub struct GearSetFacts {
     pub damping: (f64, f64),
 }
 
+/// The list of further faults: each spec editable and removable, and a field to add one.
+fn fault_list(ui: &mut egui::Ui, faults: &mut Vec<String>) {
+    ui.label("More faults (any gear):")
+        .on_hover_text(crate::mesh::faults::SPEC_HELP);
+    let mut remove = None;
+    for (i, spec) in faults.iter_mut().enumerate() {
+        ui.horizontal(|ui| {
+            ui.text_edit_singleline(spec);
+            if ui
+                .small_button("✖")
+                .on_hover_text("Remove this fault")
+                .clicked()
+            {
+                remove = Some(i);
+            }
+        });
+    }
+    if let Some(i) = remove {
+        faults.remove(i);
+    }
+    let id = ui.scope_id().with("new fault");
+    let mut draft: String = ui.data_mut(|d| d.get_temp(id)).unwrap_or_default();
+    ui.horizontal(|ui| {
+        ui.add(egui::TextEdit::singleline(&mut draft).hint_text("crack@planet1#3,depth=0.5"))
+            .on_hover_text(crate::mesh::faults::SPEC_HELP);
+        if ui.button("Add").clicked() && !draft.trim().is_empty() {
+            faults.push(draft.trim().to_string());
+            draft.clear();
+        }
+    });
+    ui.data_mut(|d| d.insert_temp(id, draft));
+}
+
 /// Draws the panel; `dirty` marks run settings not yet applied.
 pub fn show(
     ui: &mut egui::Ui,
@@ -78,12 +111,23 @@ pub fn show(
             .on_hover_text("A path to a preset file (see assets/presets/ for the schema).");
     });
 
+    egui::ComboBox::from_label("stiffness model")
+        .selected_text(s.stiffness_model.map_or("preset's", StiffnessModel::name))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut s.stiffness_model, None, "preset's");
+            ui.selectable_value(&mut s.stiffness_model, Some(StiffnessModel::Paper), "paper");
+            ui.selectable_value(&mut s.stiffness_model, Some(StiffnessModel::Energy), "energy");
+        })
+        .response
+        .on_hover_text("Mesh stiffness: paper (Eqs. 2–4, a parabola per pair) or energy (potential-energy method from the preset's [tooth] geometry, e.g. energy-demo).");
+
     ui.separator();
     ui.heading("Tooth breakage");
     ui.add(Slider::new(&mut s.breakage_size, 0.0..=1.0).text("size p"))
         .on_hover_text("p: the fraction of the tooth's contact arc that is lost (Eq. 13). 0 is healthy, 1 the whole tooth.");
     ui.add(Slider::new(&mut s.faulty_planet, 1..=planets.max(1)).text("planet"));
     ui.add(Slider::new(&mut s.faulty_tooth, 1..=planet_teeth.max(1)).text("tooth"));
+    fault_list(ui, &mut s.faults);
 
     ui.separator();
     ui.heading("Speed and model");

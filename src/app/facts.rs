@@ -68,6 +68,16 @@ pub fn frequency_help(ui: &mut egui::Ui, k: &Kinematics) {
             k.model_mesh_hz,
             "Mesh frequency (model rate): tooth pairs enter and leave contact at f_m; its harmonics dominate the spectrum, flanked by sidebands at multiples of f_c.",
         ),
+        (
+            "f_sf",
+            k.sun_fault_hz,
+            "Sun fault frequency N(f_s − f_c): a faulted sun tooth meets the N planets in turn, once each per turn of the sun relative to the carrier.",
+        ),
+        (
+            "f_rf",
+            k.ring_fault_hz,
+            "Ring fault frequency N·f_c: each planet passes a faulted ring tooth once per carrier turn.",
+        ),
     ];
     egui::Grid::new("frequencies").striped(true).show(ui, |ui| {
         for (name, hz, help) in rows {

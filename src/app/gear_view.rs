@@ -29,24 +29,61 @@ impl Default for GearViewOptions {
     }
 }
 
-/// Where the broken tooth is, for its label.
+/// Where a faulted tooth is, for its label.
 #[derive(Debug, Clone, PartialEq)]
-pub struct BrokenTooth {
-    /// Planet index, 0-based.
-    pub planet: usize,
-    /// Tooth centre angle in the planet's own frame, rad
-    /// ([`crate::gearset::geometry::planet_tooth_angle_rad`]).
+pub struct FaultLabel {
+    /// Scene body: 1 ring, 2 sun, 3 + n planet n.
+    pub body: usize,
+    /// Tooth centre angle in the body's own frame, rad.
     pub angle_rad: f64,
+    /// Distance of the label from the body's centre, m.
+    pub radius_m: f64,
     pub label: String,
 }
 
-impl BrokenTooth {
-    /// The breakage `b` of gear set `gs`.
-    pub fn of(gs: &crate::gearset::GearSet, b: &crate::mesh::Breakage) -> Self {
+impl FaultLabel {
+    /// The label of fault `f` of gear set `gs`: beside a planet's tooth, inside the sun,
+    /// outside the ring.
+    pub fn of(gs: &crate::gearset::GearSet, f: &crate::mesh::Fault) -> Self {
+        use crate::gearset::geometry::{
+            GearShapes, central_tooth_angle_rad, planet_tooth_angle_rad,
+        };
+        use crate::mesh::Gear;
+        let shapes = GearShapes::of(gs);
+        let (body, angle_rad, radius_m) = match f.at.gear {
+            Gear::Planet(p) => (
+                3 + p,
+                planet_tooth_angle_rad(gs, p, f.at.tooth),
+                1.7 * shapes.planet.root_tip_radii_m().1,
+            ),
+            Gear::Sun => (
+                2,
+                central_tooth_angle_rad(gs.teeth.sun, f.at.tooth),
+                0.6 * shapes.sun.root_tip_radii_m().0,
+            ),
+            Gear::Ring => (
+                1,
+                central_tooth_angle_rad(gs.teeth.ring, f.at.tooth),
+                1.05 * shapes.ring.root_tip_radii_m().0,
+            ),
+        };
         Self {
-            planet: b.planet,
-            angle_rad: crate::gearset::geometry::planet_tooth_angle_rad(gs, b.planet, b.tooth),
-            label: format!("tooth {}, p = {:.2}", b.tooth, b.size),
+            body,
+            angle_rad,
+            radius_m,
+            label: {
+                use crate::mesh::FaultKind;
+                let what = match f.kind {
+                    FaultKind::Break(b) => format!("p = {:.2}", b.size),
+                    FaultKind::Crack(c) => format!("crack {:.2} q_ref", c.depth),
+                    FaultKind::Spall(s) => format!("spall, {:.0} % wide", 100.0 * s.width),
+                };
+                let gear = match f.at.gear {
+                    Gear::Planet(_) => String::new(),
+                    g => format!("{} ", g.name()),
+                };
+                format!("{gear}tooth {}, {what}", f.at.tooth)
+            },
         }
     }
 }
@@ -55,8 +92,8 @@ impl BrokenTooth {
 pub struct GearViewInput<'a> {
     pub scene: &'a Arc<Scene>,
     pub frame: &'a Frame,
-    /// The broken tooth, labelled beside it.
-    pub broken: Option<BrokenTooth>,
+    /// The faulted teeth, labelled beside them.
+    pub faults: Vec<FaultLabel>,
     pub caption: String,
 }
 
@@ -136,15 +173,15 @@ pub fn show(
             FontId::proportional(12.0),
             text,
         );
-        if let Some(broken) = &input.broken {
-            let b = input.frame.bodies[3 + broken.planet];
-            let a = b[2] + broken.angle_rad;
-            let r = 1.7 * input.scene.planet_tip_m;
+        for f in &input.faults {
+            let b = input.frame.bodies[f.body];
+            let a = b[2] + f.angle_rad;
+            let r = f.radius_m;
             let at = to_screen(b[0] + r * a.cos(), b[1] + r * a.sin());
             painter.text(
                 at,
                 Align2::CENTER_CENTER,
-                &broken.label,
+                &f.label,
                 FontId::proportional(12.0),
                 Color32::from_rgb(255, 120, 120),
             );

@@ -30,7 +30,7 @@ use worker::{Command, Halt, RunSetup, Worker};
 
 use crate::dynamics::Validity;
 use crate::gearset::{GearSet, Kinematics};
-use crate::mesh::MeshModel;
+use crate::mesh::{MeshKind, MeshModel};
 use crate::render::{Frame, Scene};
 
 pub use window::{AppError, AppOptions, run};
@@ -45,22 +45,24 @@ struct Loaded {
     setup: RunSetup,
     mesh: MeshModel,
     scene: Arc<Scene>,
-    broken: Option<gear_view::BrokenTooth>,
+    faults: Vec<gear_view::FaultLabel>,
 }
 
 impl Loaded {
     fn new(setup: RunSetup) -> Self {
-        let mesh = MeshModel::new(&setup.gear_set, setup.config.breakage);
-        let scene = Arc::new(Scene::build(&setup.gear_set, setup.config.breakage));
-        let broken = setup
-            .config
-            .breakage
-            .map(|b| gear_view::BrokenTooth::of(&setup.gear_set, &b));
+        let mesh = MeshModel::new(&setup.gear_set, &setup.config.faults)
+            .expect("faults checked by RunConfig::validate");
+        let scene = Arc::new(Scene::build(&setup.gear_set, &mesh.faults));
+        let faults = mesh
+            .faults
+            .iter()
+            .map(|f| gear_view::FaultLabel::of(&setup.gear_set, f))
+            .collect();
         Self {
             setup,
             mesh,
             scene,
-            broken,
+            faults,
         }
     }
 
@@ -70,7 +72,9 @@ impl Loaded {
 
     /// Kinematics at `rpm` with the model's mesh rate (as the CLI labels simulated runs).
     fn kinematics(&self, rpm: f64) -> Kinematics {
-        Kinematics::new(self.gs(), rpm).at_model_mesh_rate(self.gs())
+        Kinematics::new(self.gs(), rpm)
+            .at_model_mesh_rate(self.gs())
+            .with_faulty_central(crate::mesh::faults::faulty_central(&self.mesh.faults))
     }
 }
 
@@ -508,7 +512,7 @@ impl Explorer {
                 let input = gear_view::GearViewInput {
                     scene: &self.loaded.scene,
                     frame: &frame,
-                    broken: self.loaded.broken.clone(),
+                    faults: self.loaded.faults.clone(),
                     caption: format!("t = {t:.6} s"),
                 };
                 gear_view::show(ui, &mut self.view, &input, egui::vec2(side, side));
@@ -529,7 +533,7 @@ impl Explorer {
         }
         r.on_hover_text("Scrub through the recorded history.");
         ui.label(
-            "Teeth in contact are lit: bright amber carries the whole mesh, dark slate carries none (the lost arc of a broken tooth). Red: the broken tooth.",
+            "Teeth in contact are lit: bright amber carries the whole mesh, dark slate carries none (the lost arc of a broken tooth). Red: faulted teeth (a break truncated, a crack as a line from the root, a spall as a notch).",
         );
     }
 
@@ -544,16 +548,29 @@ impl Explorer {
         } else {
             (centre - span / 2.0, centre + span / 2.0)
         };
-        let compare = self.applied.compare_healthy && self.loaded.setup.config.breakage.is_some();
-        let faulty = self.loaded.setup.config.breakage.map(|b| b.planet);
+        let compare = self.applied.compare_healthy && !self.loaded.mesh.faults.is_empty();
+        // The healthy twin is drawn over the first planet whose meshes a fault changes.
+        let faulty = (0..self.loaded.gs().planet_count()).find(|&p| {
+            self.loaded.mesh.is_faulted(MeshKind::Sun, p)
+                || self.loaded.mesh.is_faulted(MeshKind::Ring, p)
+        });
         let shown = self.shown_time_s();
-        ui.label("Mesh stiffness (Fig. 3): sun–planet solid, ring–planet dashed");
+        ui.label(
+            "Mesh stiffness (Fig. 3): sun–planet solid, ring–planet dashed, faulted meshes thick",
+        );
+        let n = self.loaded.gs().planet_count();
+        let affected: Vec<bool> = [MeshKind::Sun, MeshKind::Ring]
+            .into_iter()
+            .flat_map(|k| (0..n).map(move |p| (k, p)))
+            .map(|(k, p)| self.loaded.mesh.is_faulted(k, p))
+            .collect();
         let a = plots::stiffness(
             ui,
             &self.history,
             window,
             shown,
             faulty.filter(|_| compare),
+            &affected,
             h,
         );
         ui.label("Ring sensor (Fig. 7)");

@@ -77,10 +77,26 @@ pub fn stiffness(
     window: (f64, f64),
     playhead_s: f64,
     healthy_planet: Option<usize>,
+    affected: &[bool],
     height: f32,
 ) -> TimePointer {
     let range = h.range(window.0, window.1);
     let n = h.stiffness_n_per_m.len() / 2;
+    // Meshes a fault changes are drawn thick and named so.
+    let width = |mesh: usize| {
+        if affected.get(mesh) == Some(&true) {
+            2.5
+        } else {
+            1.0
+        }
+    };
+    let tag = |mesh: usize| {
+        if affected.get(mesh) == Some(&true) {
+            " (faulted)"
+        } else {
+            ""
+        }
+    };
     let b = buckets(ui);
     let scale = 1e-8;
     let series = |values: &std::collections::VecDeque<f32>| {
@@ -111,17 +127,19 @@ pub fn stiffness(
                 let c = PLANET_COLORS[p % PLANET_COLORS.len()];
                 plot.line(
                     Line::new(
-                        format!("sun–planet {}", p + 1),
+                        format!("sun–planet {}{}", p + 1, tag(p)),
                         PlotPoints::new(series(&h.stiffness_n_per_m[p])),
                     )
-                    .color(c),
+                    .color(c)
+                    .width(width(p)),
                 );
                 plot.line(
                     Line::new(
-                        format!("ring–planet {}", p + 1),
+                        format!("ring–planet {}{}", p + 1, tag(n + p)),
                         PlotPoints::new(series(&h.stiffness_n_per_m[n + p])),
                     )
                     .color(c)
+                    .width(width(n + p))
                     .style(LineStyle::dashed_loose()),
                 );
             }

@@ -3,8 +3,8 @@
 
 use crate::app::worker::RunSetup;
 use crate::dynamics::RunConfig;
-use crate::gearset::{GearSet, MassMatrixVariant};
-use crate::mesh::Breakage;
+use crate::gearset::{GearSet, MassMatrixVariant, StiffnessModel};
+use crate::mesh::{Fault, faults};
 use crate::signal::BandChoice;
 
 /// The paper's seven set speeds, rpm (quick picks).
@@ -21,6 +21,10 @@ pub struct Settings {
     pub faulty_planet: usize,
     /// Broken tooth, 1-based.
     pub faulty_tooth: u32,
+    /// Further faults as specs (`crack@planet1#3,depth=0.5`), added to the breakage.
+    pub faults: Vec<String>,
+    /// Mesh-stiffness model; None keeps the preset's.
+    pub stiffness_model: Option<StiffnessModel>,
     pub set_speed_rpm: f64,
     /// Rayleigh damping C = αM + βK; None keeps the preset's.
     pub alpha_per_s: Option<f64>,
@@ -49,6 +53,8 @@ impl Default for Settings {
             breakage_size: 1.0,
             faulty_planet: 1,
             faulty_tooth: 1,
+            faults: Vec::new(),
+            stiffness_model: None,
             set_speed_rpm: 237.0,
             alpha_per_s: None,
             beta_s: None,
@@ -113,6 +119,15 @@ impl Settings {
         if let Some(m) = self.mass_matrix {
             gs.mass_matrix = m;
         }
+        if let Some(m) = self.stiffness_model {
+            if m == StiffnessModel::Energy && gs.tooth.is_none() {
+                return Err(SettingsError::GearSet(format!(
+                    "stiffness model energy needs a preset with [tooth] geometry (e.g. energy-demo); `{}` has none",
+                    gs.name
+                )));
+            }
+            gs.mesh.stiffness_model = m;
+        }
         Ok(gs)
     }
 
@@ -146,15 +161,23 @@ impl Settings {
             self.pose_rate_hz,
             "100 Hz ..= the sample rate",
         )?;
+        let mut all = Vec::new();
+        for spec in gs.fault_specs.iter().chain(&self.faults) {
+            all.push(Fault::parse(spec).map_err(|e| SettingsError::Config(e.to_string()))?);
+        }
+        if p > 0.0 {
+            all.push(Fault::planet_break(
+                self.faulty_planet - 1,
+                self.faulty_tooth,
+                p,
+            ));
+        }
+        faults::check_all(&all, &gs).map_err(|e| SettingsError::Config(e.to_string()))?;
         let config = RunConfig {
             set_speed_rpm: self.set_speed_rpm,
             dt_s: self.dt_us * 1e-6,
             sample_rate_hz: self.sample_rate_hz,
-            breakage: (p > 0.0).then_some(Breakage {
-                planet: self.faulty_planet - 1,
-                tooth: self.faulty_tooth,
-                size: p,
-            }),
+            faults: all,
         };
         config
             .validate(&gs)
@@ -185,7 +208,7 @@ mod tests {
     fn defaults_make_the_papers_run() {
         let s = Settings::default().setup().unwrap();
         assert_eq!(s.config.set_speed_rpm, 237.0);
-        assert_eq!(s.config.breakage.unwrap().size, 1.0);
+        assert_eq!(s.config.faults, vec![Fault::planet_break(0, 1, 1.0)]);
         // 40 kHz / 10 kHz poses.
         assert_eq!(s.pose_every, 4);
     }
@@ -206,6 +229,21 @@ mod tests {
             ..Settings::default()
         };
         assert!(s.setup().unwrap_err().to_string().contains("99"));
+        let s = Settings {
+            faults: vec!["crack@planet1#2,depth=0.5".into()],
+            ..Settings::default()
+        };
+        let e = s.setup().unwrap_err().to_string();
+        assert!(e.contains("crack@planet1#2") && e.contains("energy"), "{e}");
+        let s = Settings {
+            preset: "energy-demo".into(),
+            faults: vec![
+                "crack@planet1#2,depth=0.5".into(),
+                "spall@sun#3,start=0.2,length=0.3,width=0.5".into(),
+            ],
+            ..Settings::default()
+        };
+        assert_eq!(s.setup().unwrap().config.faults.len(), 3);
         let s = Settings {
             preset: "no-such".into(),
             ..Settings::default()

@@ -142,10 +142,10 @@ impl Run {
     fn new(setup: RunSetup) -> Self {
         let mut sim = Simulation::new(&setup.gear_set, &setup.config);
         sim.judge_from(JUDGE_FROM_S);
-        let healthy = (setup.with_healthy && setup.config.breakage.is_some()).then(|| {
+        let healthy = (setup.with_healthy && !setup.config.faults.is_empty()).then(|| {
             let config = RunConfig {
-                breakage: None,
-                ..setup.config
+                faults: Vec::new(),
+                ..setup.config.clone()
             };
             Simulation::new(&setup.gear_set, &config)
         });

@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 use gearscope::gearset::Kinematics;
 use gearscope::io::{Selection, read_signal};
+use gearscope::mesh::Fault;
+use gearscope::mesh::faults::faulty_central;
 use gearscope::signal::{Analysis, AnalysisOptions, Analyzer, Window};
 use serde::Serialize;
 
@@ -55,6 +57,11 @@ pub struct Args {
     /// a CSV written by `gearscope simulate`, `teeth` otherwise.
     #[arg(long, value_enum)]
     mesh_rate: Option<MeshRate>,
+    /// A fault of the measured or simulated gearbox (a spec as for `simulate --fault`),
+    /// repeatable: a fault on the sun adds the f_sf = N(f_s - f_c) cursors, on the ring
+    /// the f_rf = N f_c cursors (and their f_c sidebands).
+    #[arg(long = "fault", value_name = "SPEC")]
+    faults: Vec<String>,
     /// Number of peaks reported per spectrum.
     #[arg(long, default_value_t = 10)]
     peaks: usize,
@@ -160,7 +167,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let kinematics = match carrier_rpm {
         Some(rpm) if rpm > 0.0 => {
             let gs = args.preset.load()?;
-            let k = Kinematics::new(&gs, rpm);
+            let faults = args
+                .faults
+                .iter()
+                .map(|s| Fault::parse(s).map_err(|e| usage(format!("--fault: {e}"))))
+                .collect::<anyhow::Result<Vec<_>>>()?;
+            let k = Kinematics::new(&gs, rpm).with_faulty_central(faulty_central(&faults));
             Some(match mesh_rate {
                 MeshRate::Model => k.at_model_mesh_rate(&gs),
                 MeshRate::Teeth => k,

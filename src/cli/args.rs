@@ -4,8 +4,9 @@ use std::path::Path;
 
 use anyhow::Context;
 use gearscope::dynamics::RunConfig;
+use gearscope::gearset::StiffnessModel;
 use gearscope::gearset::{ContactModel, GearSet, MassMatrixVariant};
-use gearscope::mesh::Breakage;
+use gearscope::mesh::{Fault, faults};
 
 /// A bad command-line value or input file: the binary exits with status 2.
 #[derive(Debug, thiserror::Error)]
@@ -92,6 +93,11 @@ pub struct PresetArgs {
     /// Backlash along the line of action, µm: one value for both mesh types, or SUN,RING.
     #[arg(long, value_name = "UM[,UM]")]
     pub backlash_um: Option<String>,
+    /// Mesh-stiffness model (overrides the preset's `[mesh] stiffness_model`): paper
+    /// (Eqs. 2-4, a parabola per pair scaled to the preset's mean) or energy (potential-
+    /// energy method from the preset's [tooth] geometry, e.g. --preset energy-demo).
+    #[arg(long, value_enum)]
+    pub stiffness_model: Option<StiffnessModel>,
 }
 
 impl PresetArgs {
@@ -106,6 +112,15 @@ impl PresetArgs {
         }
         if let Some(b) = self.beta {
             gs.damping.beta_s = b;
+        }
+        if let Some(m) = self.stiffness_model {
+            if m == StiffnessModel::Energy && gs.tooth.is_none() {
+                return Err(usage(format!(
+                    "invalid value energy for --stiffness-model: preset `{}` has no [tooth] table (module, face width, material, bores); allowed paper, or a preset with [tooth] such as energy-demo",
+                    gs.name
+                )));
+            }
+            gs.mesh.stiffness_model = m;
         }
         let contact = &mut gs.mesh.contact;
         if let Some(c) = self.contact {
@@ -141,10 +156,11 @@ impl PresetArgs {
     }
 }
 
-/// The broken tooth.
+/// Tooth faults: the paper's broken planet tooth (shorthand) and any `--fault SPEC`.
 #[derive(Debug, clap::Args)]
-pub struct BreakageArgs {
-    /// Breakage size p in [0, 1]: the lost fraction of the tooth's contact arc (0 = healthy).
+pub struct FaultArgs {
+    /// Breakage size p in [0, 1]: the lost fraction of the tooth's contact arc (0 = healthy);
+    /// shorthand for --fault break@planetP#T,size=p.
     #[arg(long, default_value_t = 0.0, value_parser = unit_interval, allow_negative_numbers = true)]
     pub breakage: f64,
     /// Planet carrying the broken tooth, 1..=N.
@@ -153,11 +169,18 @@ pub struct BreakageArgs {
     /// Broken tooth number on that planet, 1..=z_p.
     #[arg(long, default_value_t = 1)]
     pub tooth: u32,
+    /// A tooth fault, repeatable: KIND@GEAR#TOOTH[,key=value...] with KIND break (size in
+    /// [0,1]), crack (depth in [0,1] of q_ref, angle_deg; energy model only) or spall
+    /// (start, length, width in [0,1], depth_mm, flank=sun|ring for a planet), GEAR sun,
+    /// ring or planet1..planetN, e.g. crack@planet1#1,depth=0.5. Added to the preset's
+    /// [[faults]]; one fault per tooth.
+    #[arg(long = "fault", value_name = "SPEC")]
+    pub faults: Vec<String>,
 }
 
-impl BreakageArgs {
-    /// The breakage, validated against `gs` (planet and tooth ranges).
-    pub fn breakage(&self, gs: &GearSet) -> anyhow::Result<Option<Breakage>> {
+impl FaultArgs {
+    /// The preset's faults, the breakage shorthand and every --fault, checked against `gs`.
+    pub fn faults(&self, gs: &GearSet) -> anyhow::Result<Vec<Fault>> {
         let n = gs.planet_count();
         if self.planet == 0 || self.planet > n {
             return Err(usage(format!(
@@ -171,12 +194,30 @@ impl BreakageArgs {
                 self.tooth, gs.teeth.planet, gs.teeth.planet
             )));
         }
-        Ok(Some(Breakage {
-            planet: self.planet - 1,
-            tooth: self.tooth,
-            size: self.breakage,
-        }))
+        let mut out = preset_faults(gs)?;
+        if self.breakage > 0.0 {
+            out.push(Fault::planet_break(
+                self.planet - 1,
+                self.tooth,
+                self.breakage,
+            ));
+        }
+        for spec in &self.faults {
+            out.push(Fault::parse(spec).map_err(|e| usage(format!("--fault: {e}")))?);
+        }
+        faults::check_all(&out, gs).map_err(|e| usage(format!("--fault: {e}")))?;
+        Ok(out)
     }
+}
+
+/// The faults of the preset's `[[faults]]`, parsed.
+pub fn preset_faults(gs: &GearSet) -> anyhow::Result<Vec<Fault>> {
+    gs.fault_specs
+        .iter()
+        .map(|s| {
+            Fault::parse(s).map_err(|e| usage(format!("preset `{}` [[faults]]: {e}", gs.name)))
+        })
+        .collect()
 }
 
 /// A dynamic run: speed, breakage, duration, step and sample rate.
@@ -186,7 +227,7 @@ pub struct RunArgs {
     #[arg(long, value_parser = speed, allow_negative_numbers = true)]
     pub speed: f64,
     #[command(flatten)]
-    pub breakage: BreakageArgs,
+    pub faults: FaultArgs,
     /// Simulated time, s (the paper: 5).
     #[arg(long, default_value_t = 5.0, value_parser = positive, allow_negative_numbers = true)]
     pub duration: f64,
@@ -205,9 +246,12 @@ impl RunArgs {
             set_speed_rpm: self.speed,
             dt_s: self.dt,
             sample_rate_hz: self.sample_rate,
-            breakage: self.breakage.breakage(gs)?,
+            faults: self.faults.faults(gs)?,
         };
         config.validate(gs).map_err(usage)?;
+        for w in gearscope::mesh::MeshModel::healthy(gs).warnings {
+            eprintln!("warning: {w}");
+        }
         let samples = (self.duration * self.sample_rate).round();
         if !(1.0..=1e10).contains(&samples) {
             return Err(usage(format!(
@@ -247,4 +291,24 @@ pub fn progress(len: u64, what: &str) -> anyhow::Result<indicatif::ProgressBar> 
         .progress_chars("=> "),
     );
     Ok(bar)
+}
+
+/// `--jobs`, default one per core; 0 is refused.
+pub fn jobs(j: Option<usize>) -> anyhow::Result<usize> {
+    let jobs = j.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if jobs == 0 {
+        return Err(usage("invalid value 0 for --jobs: allowed 1 or more"));
+    }
+    Ok(jobs)
+}
+
+/// An output folder: created if missing, refused if a file is in the way.
+pub fn out_folder(dir: &Path) -> anyhow::Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(usage(format!(
+            "invalid value `{}` for --out: it exists and is not a folder",
+            dir.display()
+        )));
+    }
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create `{}`", dir.display()))
 }

@@ -11,7 +11,8 @@ pub struct Args {
     /// Carrier speed, rpm.
     #[arg(long, value_parser = speed, allow_negative_numbers = true)]
     speed: f64,
-    /// Print JSON (keys carrier_hz, sun_hz, planet_hz, mesh_hz, ratio, model_mesh_hz).
+    /// Print JSON (keys carrier_hz, sun_hz, planet_hz, mesh_hz, sun_fault_hz, ring_fault_hz, ratio,
+    /// model_mesh_hz).
     #[arg(long)]
     json: bool,
 }
@@ -33,6 +34,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             k.planet_hz
         );
         println!("  f_m  mesh (z_r f_c)            {:>10.4} Hz", k.mesh_hz);
+        println!(
+            "  f_sf sun fault N(f_s - f_c)    {:>10.4} Hz  (a sun tooth meets the N planets)",
+            k.sun_fault_hz
+        );
+        println!(
+            "  f_rf ring fault N f_c          {:>10.4} Hz  (a ring tooth meets the N planets)",
+            k.ring_fault_hz
+        );
         println!("  ratio 1 + z_r/z_s              {:>10.4}", k.ratio);
         println!(
             "  model mesh rate z_p r_br/r_bp f_c {:>7.4} Hz",

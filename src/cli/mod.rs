@@ -5,6 +5,7 @@ mod analyze;
 mod app;
 mod args;
 mod frequencies;
+mod gallery;
 mod interrupt;
 mod modes;
 mod parse;
@@ -59,6 +60,9 @@ enum Command {
     Stability(stability::Args),
     /// Rerun the paper's study: figures (PNG), Tables 2-3 and a claim-by-claim report.md.
     Reproduce(reproduce::Args),
+    /// A fault gallery for teaching: crack, spall and breakage on a planet, sun and ring
+    /// tooth (energy-demo, 237 rpm): one PNG per case and gallery.md.
+    Gallery(gallery::Args),
     /// List the built-in presets, or print one (with its errata).
     Presets(presets::Args),
 }
@@ -80,6 +84,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Sweep(a) => sweep::run(a),
         Command::Stability(a) => stability::run(a),
         Command::Reproduce(a) => reproduce::run(a),
+        Command::Gallery(a) => gallery::run(a),
         Command::Presets(a) => presets::run(a),
     }
 }

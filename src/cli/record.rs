@@ -45,13 +45,12 @@ pub struct Args {
 
 fn parameters(gs: &GearSet, a: &Args, config: &RunConfig) -> String {
     let mut md = format!(
-        "# gearscope run\n\n**{}** — {}\n\n| setting | value |\n|---|---|\n| set speed | {} rpm |\n| breakage p | {} (planet {}, tooth {}) |\n| duration | {} s |\n| dt | {} s |\n| sample rate | {} Hz |\n| mode | {} |\n| mass matrix | {:?} |\n| Rayleigh α, β | {} 1/s, {} s |\n| flank sign σ | {} |\n| gearscope | {} |\n",
+        "# gearscope run\n\n**{}** — {}\n\n| setting | value |\n|---|---|\n| set speed | {} rpm |\n| faults | {} |\n| stiffness model | {} |\n| duration | {} s |\n| dt | {} s |\n| sample rate | {} Hz |\n| mode | {} |\n| mass matrix | {:?} |\n| Rayleigh α, β | {} 1/s, {} s |\n| flank sign σ | {} |\n| gearscope | {} |\n",
         gs.name,
         gs.description,
         config.set_speed_rpm,
-        a.run.breakage.breakage,
-        a.run.breakage.planet,
-        a.run.breakage.tooth,
+        gearscope::mesh::faults::describe(&config.faults),
+        gs.mesh.stiffness_model.name(),
         a.run.duration,
         config.dt_s,
         config.sample_rate_hz,
@@ -156,9 +155,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         opts,
         !a.stiffness_only,
     )?;
-    if let Some(b) = config.breakage.filter(|b| b.size > 0.0) {
-        recorder.log_broken_tooth(b.planet, b.tooth, b.size)?;
-    }
+    let mesh = MeshModel::new(&gs, &config.faults).map_err(usage)?;
+    recorder.log_faults(&mesh.faults)?;
     interrupt::install();
     let bar = progress(samples, "record")?;
     let mut sim = (!a.stiffness_only).then(|| {
@@ -166,7 +164,6 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         sim.judge_from(from);
         sim
     });
-    let mesh = MeshModel::new(&gs, config.breakage);
     for i in 0..samples {
         let due = recorder.frame_due();
         let step = match &mut sim {

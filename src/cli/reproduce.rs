@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use gearscope::report::{Study, reproduce};
 
-use super::args::usage;
+use super::args::{jobs, out_folder};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -20,18 +20,8 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let jobs = args
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if jobs == 0 {
-        return Err(usage("invalid value 0 for --jobs: allowed 1 or more"));
-    }
-    if args.out.exists() && !args.out.is_dir() {
-        return Err(usage(format!(
-            "invalid value `{}` for --out: it exists and is not a folder",
-            args.out.display()
-        )));
-    }
+    let jobs = jobs(args.jobs)?;
+    out_folder(&args.out)?;
     let study = if args.quick {
         Study::quick(jobs)
     } else {

@@ -7,7 +7,7 @@ use anyhow::Context;
 use gearscope::io::mesh_column_names;
 use gearscope::mesh::{MeshKind, MeshModel};
 
-use super::args::{BreakageArgs, PresetArgs, check_output_dir, positive, speed, usage};
+use super::args::{FaultArgs, PresetArgs, check_output_dir, positive, speed, usage};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -17,7 +17,7 @@ pub struct Args {
     #[arg(long, value_parser = speed, allow_negative_numbers = true)]
     speed: f64,
     #[command(flatten)]
-    breakage: BreakageArgs,
+    faults: FaultArgs,
     /// Time span, s.
     #[arg(long, default_value_t = 1.0, value_parser = positive, allow_negative_numbers = true)]
     duration: f64,
@@ -31,7 +31,10 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let gs = args.preset.load()?;
-    let model = MeshModel::new(&gs, args.breakage.breakage(&gs)?);
+    let model = MeshModel::new(&gs, &args.faults.faults(&gs)?).map_err(usage)?;
+    for w in &model.warnings {
+        eprintln!("warning: {w}");
+    }
     let samples = (args.duration * args.sample_rate).round();
     if !(1.0..=1e9).contains(&samples) {
         return Err(usage(format!(

@@ -3,11 +3,11 @@
 use std::path::{Path, PathBuf};
 
 use gearscope::sweep::{
-    COLUMNS, FORMAT_VERSION, Grid, Shard, SweepFile, SweepSettings, merge, read_csv, run_sweep,
-    write_csv, write_json,
+    COLUMNS, FORMAT_VERSION, Grid, Shard, SweepFile, SweepSettings, breakage_template, merge,
+    read_csv, run_sweep, write_csv, write_json,
 };
 
-use super::args::{PresetArgs, check_output_dir, positive, usage};
+use super::args::{PresetArgs, check_output_dir, positive, preset_faults, usage};
 use super::parse::{band_choice, float_list};
 use super::verdict::analyze_from;
 
@@ -40,9 +40,19 @@ struct MergeArgs {
 pub struct RunSweep {
     #[command(flatten)]
     preset: PresetArgs,
-    /// Breakage sizes, comma-separated, each in [0, 1] (default: the paper's 8).
-    #[arg(long, default_value = "0,0.1,0.2,0.5,0.7,0.8,0.9,1")]
+    /// Sizes, comma-separated, each in [0, 1] (default: the paper's 8 breakage sizes): the
+    /// values that replace `{}` in --fault (the breakage p by default).
+    #[arg(
+        long,
+        visible_alias = "size",
+        default_value = "0,0.1,0.2,0.5,0.7,0.8,0.9,1"
+    )]
     breakage: String,
+    /// The fault of every point, a spec with `{}` where each size goes, e.g.
+    /// 'crack@planet1#1,depth={}' (default: break@planetP#T,size={} from --planet and
+    /// --tooth). The preset's [[faults]] are added to every point.
+    #[arg(long = "fault", value_name = "TEMPLATE")]
+    fault: Option<String>,
     /// Set speeds in rpm, comma-separated (default: the paper's 7).
     #[arg(long, default_value = "77,117,157,197,237,277,317")]
     speed: String,
@@ -134,10 +144,16 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
         duration_s: a.duration,
         analyze_from_s: from,
         band: band_choice(&a.band)?,
-        planet: a.planet - 1,
-        tooth: a.tooth,
+        fault_template: a
+            .fault
+            .clone()
+            .unwrap_or_else(|| breakage_template(a.planet - 1, a.tooth)),
+        extra_faults: preset_faults(&gs)?,
         ..SweepSettings::paper()
     };
+    settings
+        .check_faults(&gs, &grid)
+        .map_err(|e| usage(format!("--fault: {e}")))?;
     if let Some(out) = &a.out {
         out_format(out)?;
         check_output_dir(out)?;
@@ -170,7 +186,7 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
     let file = SweepFile {
         version: FORMAT_VERSION,
         settings: format!(
-            "preset={} mass_matrix={:?} alpha={} beta={} contact={} backlash_um={},{} duration_s={} analyze_from_s={} band={} dt_s={} sample_rate_hz={} planet={} tooth={}",
+            "preset={} mass_matrix={:?} alpha={} beta={} contact={} backlash_um={},{} duration_s={} analyze_from_s={} band={} dt_s={} sample_rate_hz={} stiffness_model={} fault={} extra_faults={}",
             gs.name,
             gs.mass_matrix,
             gs.damping.alpha_per_s,
@@ -183,8 +199,9 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
             a.band.trim(),
             settings.dt_s,
             settings.sample_rate_hz,
-            a.planet,
-            a.tooth
+            gs.mesh.stiffness_model.name(),
+            settings.fault_template,
+            gearscope::mesh::faults::describe(&settings.extra_faults).replace(' ', "")
         ),
         grid: format!(
             "breakages={} speeds_rpm={}",

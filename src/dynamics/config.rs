@@ -1,10 +1,10 @@
 //! Run parameters and their validation.
 
 use crate::gearset::GearSet;
-use crate::mesh::Breakage;
+use crate::mesh::{Fault, faults};
 
 /// What one simulation run needs beyond the gear set (rapier-style plain data).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RunConfig {
     /// Set speed C of Eqs. 15–16, rpm.
     pub set_speed_rpm: f64,
@@ -12,18 +12,24 @@ pub struct RunConfig {
     pub dt_s: f64,
     /// Sensor sample rate, Hz (the paper: 40 kHz). 1/rate must be a whole number of steps.
     pub sample_rate_hz: f64,
-    /// Broken tooth, if any (size 0 is healthy).
-    pub breakage: Option<Breakage>,
+    /// Tooth faults, at most one per tooth (size 0 is healthy).
+    pub faults: Vec<Fault>,
 }
 
 impl RunConfig {
+    /// The paper's broken planet tooth (planet 0-based, tooth 1-based, size p), if p > 0.
+    pub fn with_breakage(mut self, planet: usize, tooth: u32, size: f64) -> Self {
+        self.faults = vec![Fault::planet_break(planet, tooth, size)];
+        self
+    }
+
     /// The paper's settings at `set_speed_rpm`, healthy.
     pub fn paper(set_speed_rpm: f64) -> Self {
         Self {
             set_speed_rpm,
             dt_s: 1e-6,
             sample_rate_hz: 40_000.0,
-            breakage: None,
+            faults: Vec::new(),
         }
     }
 
@@ -65,26 +71,13 @@ impl RunConfig {
                 ),
             )
         })?;
-        if let Some(b) = self.breakage {
-            if !(b.size.is_finite() && (0.0..=1.0).contains(&b.size)) {
-                return Err(bad("breakage", b.size.to_string(), "[0, 1]".into()));
-            }
-            let n = gs.planet_count();
-            if b.planet >= n {
-                return Err(bad(
-                    "planet",
-                    (b.planet + 1).to_string(),
-                    format!("1..={n}"),
-                ));
-            }
-            if b.tooth == 0 || b.tooth > gs.teeth.planet {
-                return Err(bad(
-                    "tooth",
-                    b.tooth.to_string(),
-                    format!("1..={}", gs.teeth.planet),
-                ));
-            }
-        }
+        faults::check_all(&self.faults, gs).map_err(|e| {
+            bad(
+                "fault",
+                e.spec,
+                format!("a fault that fits the gear set ({})", e.reason),
+            )
+        })?;
         Ok(())
     }
 

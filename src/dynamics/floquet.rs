@@ -38,7 +38,7 @@ use super::config::{ConfigError, RunConfig, SimError};
 use super::kernel::{self, StepParams};
 use super::model::{self, Model};
 use crate::gearset::{Contact, GearSet};
-use crate::mesh::MeshModel;
+use crate::mesh::{MeshModel, ToothMemo};
 
 /// |multiplier| above which the model is called unstable: 1 plus a margin for rounding
 /// (an undamped model has multipliers on the unit circle).
@@ -92,7 +92,7 @@ fn monodromy(gs: &GearSet, speed_rpm: f64, dt_s: f64) -> Result<Monodromy, Stabi
         set_speed_rpm: speed_rpm,
         dt_s,
         sample_rate_hz: 1.0 / dt_s,
-        breakage: None,
+        faults: Vec::new(),
     };
     config.validate(gs)?;
     let model = Model::new(gs, gs.mass_matrix);
@@ -112,7 +112,7 @@ fn monodromy(gs: &GearSet, speed_rpm: f64, dt_s: f64) -> Result<Monodromy, Stabi
         reference_speed_rad_s: omega,
         ..run_params
     };
-    let base = MeshModel::new(gs, None);
+    let base = MeshModel::healthy(gs);
     let rigid = DVector::from_vec(model.rigid_mode(gs));
     // The perturbation alone is stepped (no rigid rotation to subtract, so no rounding
     // of large angles): the mesh phase advances with the nominal rigid spin instead, one
@@ -133,7 +133,11 @@ fn monodromy(gs: &GearSet, speed_rpm: f64, dt_s: f64) -> Result<Monodromy, Stabi
     let mut mesh = base.clone();
     phase(0.0, &base, &mut mesh);
     let mut k0 = vec![0.0; model.mesh_vectors.len()];
-    mesh.all_stiffness(&vec![0.0; model.planets], &mut k0);
+    mesh.all_stiffness(
+        &vec![0.0; model.planets],
+        &mut k0,
+        &mut vec![ToothMemo::EMPTY; 2 * model.planets],
+    );
     // a = M⁻¹(−C v − K q) at the period's start.
     let k = model.stiffness_carrier_frame(&k0);
     let c = &model.mass * gs.damping.alpha_per_s + &k * gs.damping.beta_s;

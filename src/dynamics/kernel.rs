@@ -26,7 +26,7 @@ use nalgebra::DMatrix;
 use super::config::{RunConfig, SimError};
 use super::model::{self, CENTRAL_TRANSLATIONS, Model};
 use crate::gearset::{Contact, ContactModel, GearSet};
-use crate::mesh::MeshModel;
+use crate::mesh::{MeshModel, ToothMemo};
 
 /// Constants of the step that do not depend on the state.
 #[derive(Debug, Clone)]
@@ -157,6 +157,8 @@ pub struct Core<const D: usize, const M: usize> {
     mesh_k: [f64; M],
     /// k_j from the stiffness function alone, before the contact law.
     geometric_k: [f64; M],
+    /// Each mesh's tooth numbering between steps (see [`ToothMemo`]).
+    tooth_memo: [ToothMemo; M],
     contact: ContactModel,
     /// Backlash b_j per mesh, m.
     backlash: [f64; M],
@@ -234,6 +236,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             a: [0.0; D],
             mesh_k: [0.0; M],
             geometric_k: [0.0; M],
+            tooth_memo: [ToothMemo::EMPTY; M],
             contact: p.contact.model,
             backlash: std::array::from_fn(|j| {
                 if j < M / 2 {
@@ -256,7 +259,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
         for (p, s) in spins[..n].iter_mut().enumerate() {
             *s = x[model::planet(p) + 2];
         }
-        mesh.all_stiffness(&spins[..n], &mut self.geometric_k);
+        mesh.all_stiffness(&spins[..n], &mut self.geometric_k, &mut self.tooth_memo);
         self.mesh_k = self.geometric_k;
     }
 

@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use super::model::{self, Model};
 use crate::gearset::{GearSet, MassMatrixVariant};
+use crate::mesh::MeshKind;
 
 /// How a mode moves the central members.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -49,8 +50,13 @@ pub fn natural_frequencies(
 ) -> Result<ModalResult, ModalError> {
     let model = Model::new(gs, variant);
     let n = gs.planet_count();
-    let mut mesh_k = vec![gs.mesh.sun_mean_n_per_m; n];
-    mesh_k.extend(std::iter::repeat_n(gs.mesh.ring_mean_n_per_m, n));
+    // The paper model's mean is the preset's k_mean; the energy model's its table mean.
+    let mesh = crate::mesh::MeshModel::healthy(gs);
+    let mut mesh_k = vec![mesh.mean_stiffness_n_per_m(MeshKind::Sun); n];
+    mesh_k.extend(std::iter::repeat_n(
+        mesh.mean_stiffness_n_per_m(MeshKind::Ring),
+        n,
+    ));
     let k = model.stiffness_fixed_frame(&mesh_k, carrier_angle_rad);
     let (freqs, shapes) = generalized_eigen(&k, &model.mass)?;
 

@@ -90,7 +90,8 @@ impl Simulation {
         let params = StepParams::for_run(gs, config);
         let drive = params.drive_torque_n_m;
         let mut kernel = kernel::for_model(&model, params);
-        let mesh_model = MeshModel::new(gs, config.breakage);
+        let mesh_model =
+            MeshModel::new(gs, &config.faults).expect("faults checked by RunConfig::validate");
         // a₀ = M⁻¹ F(0): only the drive torque acts at rest.
         let mut f0 = nalgebra::DVector::zeros(model.dof);
         f0[model::CARRIER + 2] = drive;

@@ -51,6 +51,13 @@ pub fn planet_tooth_angle_rad(gs: &GearSet, planet: usize, tooth: u32) -> f64 {
     gs.planet_angles_rad[planet] + PI + (f64::from(tooth) - 1.0) * TAU / f64::from(gs.teeth.planet)
 }
 
+/// Centre angle of tooth `tooth` (1-based) of a central gear with `teeth` teeth in its own
+/// frame, rad: tooth 1 at angle 0 (facing planet 1 at t = 0), numbered counter-clockwise
+/// (the numbering of the mesh model's central teeth).
+pub fn central_tooth_angle_rad(teeth: u32, tooth: u32) -> f64 {
+    (f64::from(tooth) - 1.0) * TAU / f64::from(teeth)
+}
+
 /// The involute function inv(φ) = tan φ − φ.
 fn inv(phi: f64) -> f64 {
     phi.tan() - phi
@@ -157,6 +164,54 @@ impl GearShape {
             pts.push([rad * a.cos(), rad * a.sin()]);
         }
         pts
+    }
+
+    /// The point of the `+` flank (counter-clockwise side) of the tooth centred on
+    /// `centre` at radius `rad`, moved `inset_m` into the tooth.
+    fn flank_point(&self, centre: f64, rad: f64, inset_m: f64) -> [f64; 2] {
+        let a = centre + self.half_width(rad).max(0.0) - inset_m / rad;
+        [rad * a.cos(), rad * a.sin()]
+    }
+
+    /// Radius at fraction `f` of the tooth's height from its root (0) to its tip (1).
+    pub fn radius_at(&self, f: f64) -> f64 {
+        let (root, tip) = self.root_tip_radii_m();
+        root + (tip - root) * f.clamp(0.0, 1.0)
+    }
+
+    /// A root crack drawn as a line: from its mouth on the `+` flank at the base circle
+    /// (or just above the root) into the tooth, at `angle_rad` to the centreline and
+    /// toward the root, `depth` of the way to the centreline (fault-notes §6.1's q/q_ref).
+    pub fn crack_line(&self, centre: f64, depth: f64, angle_rad: f64) -> Vec<[f64; 2]> {
+        let (root, tip) = self.root_tip_radii_m();
+        let r_m = if self.internal {
+            root - 0.05 * (root - tip)
+        } else {
+            self.base_radius_m.max(root + 0.05 * (tip - root))
+        };
+        let x_m = r_m * self.half_width(r_m).max(0.0);
+        let q = depth * x_m / angle_rad.sin();
+        let a = self.flank_point(centre, r_m, 0.0);
+        // Local axes: u radial outward, t towards the `+` flank.
+        let (u, t) = ([centre.cos(), centre.sin()], [-centre.sin(), centre.cos()]);
+        let down = if self.internal { 1.0 } else { -1.0 };
+        let (dt, du) = (-angle_rad.sin() * q, down * angle_rad.cos() * q);
+        vec![
+            a,
+            [a[0] + dt * t[0] + du * u[0], a[1] + dt * t[1] + du * u[1]],
+        ]
+    }
+
+    /// A spall drawn as a notch of `depth_m` in the `+` flank between fractions `f0` and
+    /// `f1` of the tooth's height.
+    pub fn spall_notch(&self, centre: f64, f0: f64, f1: f64, depth_m: f64) -> Vec<[f64; 2]> {
+        let (r0, r1) = (self.radius_at(f0), self.radius_at(f1));
+        vec![
+            self.flank_point(centre, r0, 0.0),
+            self.flank_point(centre, r0, depth_m),
+            self.flank_point(centre, r1, depth_m),
+            self.flank_point(centre, r1, 0.0),
+        ]
     }
 
     /// The whole outline, tooth k (1-based) centred on `first_tooth_angle + (k−1)·2π/z`;

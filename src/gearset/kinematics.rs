@@ -18,12 +18,26 @@ pub struct Kinematics {
     pub planet_hz: f64,
     /// f_m = z_r f_c.
     pub mesh_hz: f64,
+    /// f_sf = N (f_s − f_c) = N f_m / z_s: a sun tooth meets the N planets in turn.
+    pub sun_fault_hz: f64,
+    /// f_rf = N f_c = N f_m / z_r: a ring tooth meets the N planets in turn.
+    pub ring_fault_hz: f64,
     /// 1 + z_r/z_s.
     pub ratio: f64,
     /// The mesh rate of the dynamic model, z_p (r_br/r_bp) f_c: the model drives the
     /// contact position by the planet's spin, which follows the base radii, and Table 1's
     /// base radii are not exactly proportional to the tooth counts (model-notes §14.6).
     pub model_mesh_hz: f64,
+    /// Which central gears have a fault: their f_sf / f_rf cursors are drawn.
+    #[serde(skip)]
+    pub faulty_central: FaultyCentral,
+}
+
+/// Central gears with a fault (cursors for f_sf, f_rf).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct FaultyCentral {
+    pub sun: bool,
+    pub ring: bool,
 }
 
 impl Kinematics {
@@ -33,23 +47,38 @@ impl Kinematics {
         let carrier_hz = carrier_rpm / 60.0;
         let ratio = 1.0 + f64::from(z.ring) / f64::from(z.sun);
         let mesh_hz = f64::from(z.ring) * carrier_hz;
+        let n = gs.planet_count() as f64;
         Self {
             carrier_rpm,
             carrier_hz,
             sun_hz: carrier_hz * ratio,
             planet_hz: mesh_hz / f64::from(z.planet),
             mesh_hz,
+            sun_fault_hz: n * mesh_hz / f64::from(z.sun),
+            ring_fault_hz: n * carrier_hz,
             ratio,
             model_mesh_hz: f64::from(z.planet) * (-gs.model_planet_ratio()) * carrier_hz,
+            faulty_central: FaultyCentral::default(),
         }
     }
 
     /// The same, with f_m and f_p at the dynamic model's own rates (f_m = `model_mesh_hz`,
     /// f_p = f_m / z_p): the cursors that match a simulated signal.
     pub fn at_model_mesh_rate(self, gs: &GearSet) -> Self {
+        let n = gs.planet_count() as f64;
         Self {
             mesh_hz: self.model_mesh_hz,
             planet_hz: self.model_mesh_hz / f64::from(gs.teeth.planet),
+            sun_fault_hz: n * self.model_mesh_hz / f64::from(gs.teeth.sun),
+            ring_fault_hz: n * self.model_mesh_hz / f64::from(gs.teeth.ring),
+            ..self
+        }
+    }
+
+    /// The same, with the fault cursors of the central gears in `faulty`.
+    pub fn with_faulty_central(self, faulty: FaultyCentral) -> Self {
+        Self {
+            faulty_central: faulty,
             ..self
         }
     }

@@ -8,14 +8,18 @@ mod contact;
 pub mod geometry;
 mod kinematics;
 mod preset;
+mod tooth;
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
 pub use contact::{Contact, ContactModel, MAX_BACKLASH_UM};
-pub use kinematics::Kinematics;
+pub use kinematics::{FaultyCentral, Kinematics};
 pub use preset::BUILTIN;
+#[cfg(test)]
+pub(crate) use tooth::notes_tooth;
+pub use tooth::{ActivePath, GearCircles, StiffnessModel, ToothParams, involute};
 
 /// Errors from loading or validating a gear set.
 #[derive(Debug, thiserror::Error)]
@@ -86,6 +90,8 @@ pub struct MeshParams {
     pub ring_tooth_offset: u32,
     /// The contact law when teeth separate (default `linear`, the paper's).
     pub contact: Contact,
+    /// How the pair stiffness is computed (default `paper`, Eqs. 2–4).
+    pub stiffness_model: StiffnessModel,
 }
 
 /// Rayleigh damping C = αM + βK(q).
@@ -134,7 +140,11 @@ pub struct GearSet {
     pub sun_base_radius_m: f64,
     pub planet_base_radius_m: f64,
     pub pressure_angle_rad: f64,
+    /// Contact ratio e of Eq. 3 (the paper model uses one for both meshes; with `[tooth]`
+    /// it is the sun–planet mesh's, from the geometry).
     pub contact_ratio: f64,
+    /// Tooth geometry and material (`[tooth]`), required by the energy model.
+    pub tooth: Option<ToothParams>,
     /// Flank sign σ of the line of action (A9): −1 is the flank loaded when the carrier
     /// drives counter-clockwise with the sun as output.
     pub flank_sign: f64,
@@ -150,6 +160,9 @@ pub struct GearSet {
     /// "ratio" of Eq. 16.
     pub load_ratio: f64,
     pub errata: Vec<Erratum>,
+    /// The preset's `[[faults]]` as fault specs (`KIND@GEAR#TOOTH,key=value…`), parsed
+    /// and checked by the mesh module when a run is configured.
+    pub fault_specs: Vec<String>,
 }
 
 impl GearSet {

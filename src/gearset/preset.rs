@@ -6,6 +6,7 @@
 
 use serde::Deserialize;
 
+use super::tooth::{StiffnessModel, ToothFile, check_stage};
 use super::{
     Bearings, Bodies, Contact, ContactModel, Damping, Erratum, GearSet, GearSetError,
     MassMatrixVariant, MeshParams, Teeth, Torsion,
@@ -22,6 +23,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../assets/presets/yang2017-printed.toml"),
     ),
     ("rig2017", include_str!("../../assets/presets/rig2017.toml")),
+    (
+        "energy-demo",
+        include_str!("../../assets/presets/energy-demo.toml"),
+    ),
 ];
 
 #[derive(Debug, Deserialize)]
@@ -45,6 +50,10 @@ pub(crate) struct PresetFile {
     loads: LoadsFile,
     #[serde(default)]
     errata: Vec<ErratumFile>,
+    #[serde(default)]
+    tooth: Option<ToothFile>,
+    #[serde(default)]
+    faults: Vec<toml::Table>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -79,12 +88,12 @@ struct BodiesFile {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct GeometryFile {
-    carrier_radius_mm: f64,
-    ring_base_radius_mm: f64,
-    sun_base_radius_mm: f64,
-    planet_base_radius_mm: f64,
+    carrier_radius_mm: Option<f64>,
+    ring_base_radius_mm: Option<f64>,
+    sun_base_radius_mm: Option<f64>,
+    planet_base_radius_mm: Option<f64>,
     pressure_angle_deg: f64,
-    contact_ratio: f64,
+    contact_ratio: Option<f64>,
     flank_sign: f64,
     sensor_radius_mm: f64,
 }
@@ -106,6 +115,8 @@ struct MeshFile {
     sun_backlash_um: f64,
     #[serde(default)]
     ring_backlash_um: f64,
+    #[serde(default)]
+    stiffness_model: StiffnessModel,
 }
 
 #[derive(Debug, Deserialize)]
@@ -306,6 +317,97 @@ impl PresetFile {
                 format!("must be +1 or -1, got {}", g.flank_sign),
             ));
         };
+        let alpha0 = c
+            .in_range(
+                "geometry.pressure_angle_deg",
+                g.pressure_angle_deg,
+                5.0,
+                45.0,
+                false,
+            )?
+            .to_radians();
+        let tooth = match self.tooth {
+            None => None,
+            Some(t) => {
+                let t = t.into_params().map_err(|(f, why)| c.fail(&f, why))?;
+                if self.teeth.profile_shift {
+                    return Err(c.fail(
+                        "teeth.profile_shift",
+                        "must be false with [tooth]: the tooth geometry is for standard gears (no profile shift, standard centre distance)".into(),
+                    ));
+                }
+                let z = (teeth.sun + teeth.ring) as usize;
+                if self.planets.angles_deg.is_none() && !z.is_multiple_of(n) {
+                    return Err(c.fail(
+                        "planets.count",
+                        format!(
+                            "{n} equally spaced planets cannot be assembled: (z_s + z_r)/N = {z}/{n} is not an integer"
+                        ),
+                    ));
+                }
+                check_stage(&t, (teeth.sun, teeth.planet, teeth.ring), alpha0)
+                    .map_err(|(f, why)| c.fail(&f, why))?;
+                Some(t)
+            }
+        };
+        // With [tooth] these follow from the geometry; a value given as well must agree.
+        let derived = tooth.map(|t| {
+            let sun = t.circles(teeth.sun, false, alpha0);
+            let planet = t.circles(teeth.planet, false, alpha0);
+            let ring = t.circles(teeth.ring, true, alpha0);
+            (
+                (sun.pitch_radius_m + planet.pitch_radius_m) / mm,
+                ring.base_radius_m / mm,
+                sun.base_radius_m / mm,
+                planet.base_radius_m / mm,
+                t.external_path(&sun, &planet, alpha0).contact_ratio(),
+            )
+        });
+        let pick = |field: &str, given: Option<f64>, derived: Option<f64>| match (given, derived) {
+            (Some(v), Some(d)) if (v - d).abs() > 1e-3 * d.abs() => Err(c.fail(
+                field,
+                format!(
+                    "= {v} disagrees with {d:.6} from the [tooth] geometry (by more than 0.1 %)"
+                ),
+            )),
+            (_, Some(d)) => Ok(d),
+            (Some(v), None) => Ok(v),
+            (None, None) => Err(c.fail(
+                field,
+                "is required unless [tooth] gives the geometry".into(),
+            )),
+        };
+        let carrier_radius_mm = pick(
+            "geometry.carrier_radius_mm",
+            g.carrier_radius_mm,
+            derived.map(|d| d.0),
+        )?;
+        let ring_base_radius_mm = pick(
+            "geometry.ring_base_radius_mm",
+            g.ring_base_radius_mm,
+            derived.map(|d| d.1),
+        )?;
+        let sun_base_radius_mm = pick(
+            "geometry.sun_base_radius_mm",
+            g.sun_base_radius_mm,
+            derived.map(|d| d.2),
+        )?;
+        let planet_base_radius_mm = pick(
+            "geometry.planet_base_radius_mm",
+            g.planet_base_radius_mm,
+            derived.map(|d| d.3),
+        )?;
+        let contact_ratio = pick(
+            "geometry.contact_ratio",
+            g.contact_ratio,
+            derived.map(|d| d.4),
+        )?;
+        if self.mesh.stiffness_model == StiffnessModel::Energy && tooth.is_none() {
+            return Err(c.fail(
+                "mesh.stiffness_model",
+                "= \"energy\" needs a [tooth] table (module, face width, material, bores)".into(),
+            ));
+        }
         let m = &self.mesh;
         let ring_tooth_offset = match m.ring_tooth_offset {
             None => teeth.planet / 2 + 1,
@@ -333,25 +435,16 @@ impl PresetFile {
             planet_angles_rad,
             mass_kg: c.bodies("mass_kg", &self.mass_kg, true)?,
             inertia_kg_m2: c.bodies("inertia_kg_m2", &self.inertia_kg_m2, true)?,
-            carrier_radius_m: c.positive("geometry.carrier_radius_mm", g.carrier_radius_mm)? * mm,
-            ring_base_radius_m: c
-                .positive("geometry.ring_base_radius_mm", g.ring_base_radius_mm)?
+            carrier_radius_m: c.positive("geometry.carrier_radius_mm", carrier_radius_mm)? * mm,
+            ring_base_radius_m: c.positive("geometry.ring_base_radius_mm", ring_base_radius_mm)?
                 * mm,
-            sun_base_radius_m: c.positive("geometry.sun_base_radius_mm", g.sun_base_radius_mm)?
-                * mm,
+            sun_base_radius_m: c.positive("geometry.sun_base_radius_mm", sun_base_radius_mm)? * mm,
             planet_base_radius_m: c
-                .positive("geometry.planet_base_radius_mm", g.planet_base_radius_mm)?
+                .positive("geometry.planet_base_radius_mm", planet_base_radius_mm)?
                 * mm,
-            pressure_angle_rad: c
-                .in_range(
-                    "geometry.pressure_angle_deg",
-                    g.pressure_angle_deg,
-                    5.0,
-                    45.0,
-                    false,
-                )?
-                .to_radians(),
-            contact_ratio: c.in_range("geometry.contact_ratio", g.contact_ratio, 1.0, 2.5, true)?,
+            pressure_angle_rad: alpha0,
+            contact_ratio: c.in_range("geometry.contact_ratio", contact_ratio, 1.0, 2.5, true)?,
+            tooth,
             flank_sign,
             sensor_radius_m: c.non_negative("geometry.sensor_radius_mm", g.sensor_radius_mm)? * mm,
             mesh: MeshParams {
@@ -374,6 +467,7 @@ impl PresetFile {
                 )?,
                 ring_tooth_offset,
                 contact,
+                stiffness_model: m.stiffness_model,
             },
             bearings_n_per_m: Bearings(c.bodies(
                 "bearings_n_per_m",
@@ -411,7 +505,41 @@ impl PresetFile {
                     reason: e.reason,
                 })
                 .collect(),
+            fault_specs: self
+                .faults
+                .iter()
+                .enumerate()
+                .map(|(i, t)| fault_spec(t).map_err(|why| c.fail(&format!("faults[{i}]"), why)))
+                .collect::<Result<_, _>>()?,
         };
         Ok(gs)
     }
+}
+
+/// A `[[faults]]` table as a fault spec: `kind`, `gear` and `tooth`, every other key a
+/// parameter (`kind = "crack"`, `gear = "planet1"`, `tooth = 1`, `depth = 0.5` is
+/// `crack@planet1#1,depth=0.5`). The mesh module checks the spec.
+fn fault_spec(t: &toml::Table) -> Result<String, String> {
+    let text = |k: &str| match t.get(k) {
+        Some(toml::Value::String(s)) => Ok(s.clone()),
+        Some(toml::Value::Integer(i)) => Ok(i.to_string()),
+        Some(v) => Err(format!("`{k}` = {v} must be a string or an integer")),
+        None => Err(format!(
+            "`{k}` is required (kind, gear, tooth and the kind's parameters)"
+        )),
+    };
+    let mut spec = format!("{}@{}#{}", text("kind")?, text("gear")?, text("tooth")?);
+    for (k, v) in t
+        .iter()
+        .filter(|(k, _)| !["kind", "gear", "tooth"].contains(&k.as_str()))
+    {
+        let v = match v {
+            toml::Value::String(s) => s.clone(),
+            toml::Value::Integer(i) => i.to_string(),
+            toml::Value::Float(f) => f.to_string(),
+            other => return Err(format!("`{k}` = {other} must be a number or a string")),
+        };
+        spec.push_str(&format!(",{k}={v}"));
+    }
+    Ok(spec)
 }

@@ -20,6 +20,11 @@ pub struct MeshPhasing {
     pub ring_offset_pitch: Vec<f64>,
     /// Δκ_p: ring-mesh planet tooth at the start minus the sun-mesh one.
     pub ring_tooth_offset: u32,
+    /// Δ_n: the sun tooth (0-based, counter-clockwise) at planet n at t = 0,
+    /// ⌈z_s ψ_n/2π⌉ (an integer-valued f64, Eq. 9's tooth shift).
+    pub sun_tooth0: Vec<f64>,
+    /// Δ_n of the ring, ⌊z_r ψ_n/2π + γ_rs⌋.
+    pub ring_tooth0: Vec<f64>,
 }
 
 /// Fractional part in [0, 1), with values within 1e-9 of an integer snapped to 0.
@@ -50,6 +55,16 @@ impl MeshPhasing {
                 .map(|&p| frac(zr * turns(p) + gs.mesh.sun_ring_phase_pitch))
                 .collect(),
             ring_tooth_offset: gs.mesh.ring_tooth_offset,
+            sun_tooth0: gs
+                .planet_angles_rad
+                .iter()
+                .map(|&p| (zs * turns(p) - 1e-9).ceil())
+                .collect(),
+            ring_tooth0: gs
+                .planet_angles_rad
+                .iter()
+                .map(|&p| (zr * turns(p) + gs.mesh.sun_ring_phase_pitch + 1e-9).floor())
+                .collect(),
         }
     }
 }

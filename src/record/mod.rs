@@ -7,7 +7,8 @@
 //!   `…/pairs_in_contact` (tooth pairs geometrically in mesh);
 //! - `speed/carrier_rpm`, `speed/sun_rpm`, `speed/planet_N_rpm` (absolute);
 //! - `gearbox/{ring,sun,carrier,planet_N}`: involute outlines (mm, static) under
-//!   transforms updated at the animation rate; `gearbox/planet_1/broken_tooth` in red;
+//!   transforms updated at the animation rate; each fault in red under
+//!   `gearbox/{sun,ring,planet_N}/fault_K` (a break truncated, a crack as a line, a spall as a notch);
 //!   `gearbox/contacts`: the pitch points of every mesh, labelled with its pairs in contact;
 //! - `analysis/spectrum`, `analysis/envelope_spectrum`: bar charts with a frequency
 //!   abscissa (Hz) of the analysed window; `analysis/envelope_cursors`: the fault cursors
@@ -25,8 +26,8 @@ use rerun::{RecordingStream, TimeColumn};
 
 use crate::dynamics::{Pose, Sample, Validity};
 use crate::gearset::geometry::{GearShapes, planet_tooth_angle_rad};
-use crate::gearset::{GearSet, Kinematics};
-use crate::mesh::MeshKind;
+use crate::gearset::{FaultyCentral, GearSet, Kinematics};
+use crate::mesh::{Fault, Gear, MeshKind};
 use crate::signal::{AnalysisOptions, Analyzer, BandChoice, line_value};
 
 /// Timeline of every time series.
@@ -161,6 +162,8 @@ pub struct Recorder {
     frame_every: u64,
     samples: u64,
     with_signal: bool,
+    /// Central gears with a fault (their cursors in the final analysis).
+    faulty_central: FaultyCentral,
 }
 
 /// `[x, y]` in the viewer's 2-D space (mm, y down), from model axes (m, y up).
@@ -255,23 +258,33 @@ impl Recorder {
             frame_every: (fs_hz / opts.animation_hz).round().max(1.0) as u64,
             samples: 0,
             with_signal,
+            faulty_central: FaultyCentral::default(),
         };
         Ok(me)
     }
 
-    /// Draws the broken tooth (truncated by `p`, red) on planet `planet` (0-based), tooth `tooth`.
-    pub fn log_broken_tooth(&self, planet: usize, tooth: u32, p: f64) -> Result<(), RecordError> {
-        let centre = planet_tooth_angle_rad(&self.gs, planet, tooth);
-        let pts = mm_outline(&GearShapes::of(&self.gs).planet.tooth(centre, p));
-        self.rec
-            .log_static(
-                format!("gearbox/planet_{}/broken_tooth", planet + 1),
-                &rerun::LineStrips2D::new([pts])
-                    .with_colors([rerun::Color::from_rgb(220, 30, 30)])
-                    .with_radii([0.35])
-                    .with_labels([format!("tooth {tooth}, p = {p}")]),
-            )
-            .map_err(rr)
+    /// Draws every fault on its tooth (red): a break truncated, a crack as a line from the
+    /// root, a spall as a notch, under `gearbox/{sun,ring,planet_N}/fault_K`.
+    pub fn log_faults(&mut self, faults: &[Fault]) -> Result<(), RecordError> {
+        self.faulty_central = crate::mesh::faults::faulty_central(faults);
+        for (k, f) in faults.iter().enumerate() {
+            let mark = f.mark(&self.gs);
+            let gear = match mark.gear {
+                Gear::Sun => "sun".to_string(),
+                Gear::Ring => "ring".to_string(),
+                Gear::Planet(p) => format!("planet_{}", p + 1),
+            };
+            self.rec
+                .log_static(
+                    format!("gearbox/{gear}/fault_{}", k + 1),
+                    &rerun::LineStrips2D::new([mm_outline(&mark.points_m)])
+                        .with_colors([rerun::Color::from_rgb(220, 30, 30)])
+                        .with_radii([0.35])
+                        .with_labels([mark.label]),
+                )
+                .map_err(rr)?;
+        }
+        Ok(())
     }
 
     /// Adds one sample: `stiffness` (2N, N/m), and the pose when an animation frame is due.
@@ -436,7 +449,9 @@ impl Recorder {
 
     fn log_analysis(&self) -> Result<(), RecordError> {
         let rpm = self.analysed_rpm / self.analysed.len() as f64;
-        let k = Kinematics::new(&self.gs, rpm).at_model_mesh_rate(&self.gs);
+        let k = Kinematics::new(&self.gs, rpm)
+            .at_model_mesh_rate(&self.gs)
+            .with_faulty_central(self.faulty_central);
         let opts = AnalysisOptions {
             band: self.opts.band,
             kinematics: Some(k),

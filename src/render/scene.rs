@@ -14,7 +14,7 @@ use bytemuck::{Pod, Zeroable};
 use crate::dynamics::Pose;
 use crate::gearset::GearSet;
 use crate::gearset::geometry::{GearShape, GearShapes, planet_tooth_angle_rad};
-use crate::mesh::{Breakage, MeshKind, MeshModel};
+use crate::mesh::{Fault, FaultKind, Gear, MeshKind, MeshModel};
 
 /// Bodies the pass can move: carrier, ring, sun and up to 13 planets.
 pub const MAX_BODIES: usize = 16;
@@ -131,7 +131,7 @@ impl Builder {
         &mut self,
         g: &GearShape,
         first_tooth_rad: f64,
-        broken: Option<(u32, f64)>,
+        faulted: &[(u32, f64)],
         inner_m: f64,
         body: u32,
     ) -> u32 {
@@ -143,12 +143,9 @@ impl Builder {
         let mut first: Option<[f64; 2]> = None;
         for k in 1..=g.teeth {
             let centre = first_tooth_rad + f64::from(k - 1) * TAU / f64::from(g.teeth);
-            let cut = broken.filter(|b| b.0 == k).map_or(0.0, |b| b.1);
-            let flags = if broken.is_some_and(|b| b.0 == k) {
-                FLAG_BROKEN
-            } else {
-                0
-            };
+            let fault = faulted.iter().find(|b| b.0 == k);
+            let cut = fault.map_or(0.0, |b| b.1);
+            let flags = if fault.is_some() { FLAG_BROKEN } else { 0 };
             let tooth = Part {
                 body,
                 slot: Scene::slot(first_slot, k) as u32,
@@ -186,8 +183,19 @@ impl Builder {
 }
 
 impl Scene {
-    /// Tessellates `gs` with an optional broken tooth (drawn truncated by p, in red).
-    pub fn build(gs: &GearSet, broken: Option<Breakage>) -> Self {
+    /// Tessellates `gs` with its faulted teeth in red: a broken tooth truncated by p, a
+    /// crack as a line from the root, a spall as a notch in the flank.
+    pub fn build(gs: &GearSet, faults: &[Fault]) -> Self {
+        let on = |g: Gear| -> Vec<(u32, f64)> {
+            faults
+                .iter()
+                .filter(|f| f.at.gear == g && !f.is_noop())
+                .map(|f| match f.kind {
+                    FaultKind::Break(b) => (f.at.tooth, b.size),
+                    _ => (f.at.tooth, 0.0),
+                })
+                .collect()
+        };
         let mut b = Builder {
             v: Vec::new(),
             next_slot: 1,
@@ -207,22 +215,43 @@ impl Scene {
                 Part::of(CARRIER),
             );
         }
-        let ring_slot = b.gear(&ring, 0.0, None, housing, RING);
+        let ring_slot = b.gear(&ring, 0.0, &on(Gear::Ring), housing, RING);
         let (sun_root, _) = sun.root_tip_radii_m();
-        let sun_slot = b.gear(&sun, 0.0, None, 0.3 * sun_root, SUN);
+        let sun_slot = b.gear(&sun, 0.0, &on(Gear::Sun), 0.3 * sun_root, SUN);
         let mut planet_slot = Vec::with_capacity(gs.planet_count());
         for p in 0..gs.planet_count() {
-            let cut = broken
-                .filter(|x| x.planet == p && x.size > 0.0)
-                .map(|x| (x.tooth, x.size));
             let body = SUN + 1 + p as u32;
             planet_slot.push(b.gear(
                 &planet,
                 planet_tooth_angle_rad(gs, p, 1),
-                cut,
+                &on(Gear::Planet(p)),
                 0.3 * planet_root,
                 body,
             ));
+        }
+        // Cracks and spalls as dark lines on their teeth, in the gear's frame.
+        for f in faults.iter().filter(|f| !f.is_noop()) {
+            if matches!(f.kind, FaultKind::Break(_)) {
+                continue;
+            }
+            let mark = f.mark(gs);
+            let body = match mark.gear {
+                Gear::Ring => RING,
+                Gear::Sun => SUN,
+                Gear::Planet(p) => SUN + 1 + p as u32,
+            };
+            let part = Part {
+                flags: FLAG_SHADE,
+                ..Part::of(body)
+            };
+            for w in mark.points_m.windows(2) {
+                b.bar(
+                    w[0],
+                    w[1],
+                    0.15 * planet_root / f64::from(gs.teeth.planet),
+                    part,
+                );
+            }
         }
         // Pins on top of the planets, then the lines of action (carrier frame).
         for &psi in &gs.planet_angles_rad {
@@ -373,12 +402,7 @@ mod tests {
     #[test]
     fn tessellation_covers_every_body_and_flags_only_the_broken_tooth() {
         let gs = yang();
-        let broken = Breakage {
-            planet: 1,
-            tooth: 7,
-            size: 0.5,
-        };
-        let s = Scene::build(&gs, Some(broken));
+        let s = Scene::build(&gs, &[Fault::planet_break(1, 7, 0.5)]);
         assert_eq!(s.vertices.len() % 3, 0);
         for body in 0..3 + gs.planet_count() as u32 {
             assert!(
@@ -412,20 +436,10 @@ mod tests {
     #[test]
     fn contact_lights_share_each_mesh_and_darken_the_lost_arc() {
         let gs = yang();
-        let broken = Breakage {
-            planet: 0,
-            tooth: 1,
-            size: 1.0,
-        };
-        let scene = Scene::build(&gs, Some(broken));
-        let mesh = MeshModel::new(&gs, Some(broken));
-        let mut sim = Simulation::new(
-            &gs,
-            &RunConfig {
-                breakage: Some(broken),
-                ..RunConfig::paper(237.0)
-            },
-        );
+        let broken = [Fault::planet_break(0, 1, 1.0)];
+        let scene = Scene::build(&gs, &broken);
+        let mesh = MeshModel::new(&gs, &broken).unwrap();
+        let mut sim = Simulation::new(&gs, &RunConfig::paper(237.0).with_breakage(0, 1, 1.0));
         // Run until planet 1's tooth 1 is inside the sun mesh's path of contact (not at its
         // very start, x = 0, where even a broken pair still touches).
         let tooth_one_inside = |sim: &Simulation| {

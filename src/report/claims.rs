@@ -4,7 +4,7 @@ use std::fmt::Write;
 
 use super::{DetailRun, Results, row};
 use crate::gearset::Kinematics;
-use crate::mesh::{Breakage, MeshKind, MeshModel};
+use crate::mesh::{Fault, MeshKind, MeshModel};
 use crate::signal::{Analysis, Peak};
 use crate::sweep::SweepRow;
 
@@ -53,14 +53,8 @@ fn line_verdict(values: &[f64], ok: bool, differs: String) -> String {
 
 /// Width (pitches) of zero total stiffness of the broken sun mesh of planet 1.
 fn zero_width(r: &Results, p: f64) -> f64 {
-    let m = MeshModel::new(
-        &r.gs,
-        Some(Breakage {
-            planet: 0,
-            tooth: 1,
-            size: p,
-        }),
-    );
+    let m =
+        MeshModel::new(&r.gs, &[Fault::planet_break(0, 1, p)]).expect("planet 1 tooth 1 exists");
     let step = 1e-4;
     let z = f64::from(r.gs.teeth.planet);
     (0..20_000)
@@ -79,14 +73,8 @@ fn zero_width(r: &Results, p: f64) -> f64 {
 
 /// Contact position (pitches) where the broken mesh first loses all stiffness.
 fn first_zero(r: &Results, kind: MeshKind) -> Option<f64> {
-    let m = MeshModel::new(
-        &r.gs,
-        Some(Breakage {
-            planet: 0,
-            tooth: 1,
-            size: 1.0,
-        }),
-    );
+    let m =
+        MeshModel::new(&r.gs, &[Fault::planet_break(0, 1, 1.0)]).expect("planet 1 tooth 1 exists");
     let z = f64::from(r.gs.teeth.planet);
     (0..400_000).map(|i| i as f64 * 1e-4).find(|&g| {
         m.mesh(kind, 0, -g * std::f64::consts::TAU / z)

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use super::plot::{Panel, Series, decimate, draw};
 use super::{DetailRun, Results};
 use crate::gearset::GearSet;
-use crate::mesh::{Breakage, MeshKind, MeshModel};
+use crate::mesh::{Fault, MeshKind, MeshModel};
 use crate::signal::{Analysis, Spectrum};
 
 const FS_HZ: f64 = 40_000.0;
@@ -20,14 +20,7 @@ fn stiffness_series(
     t: (f64, f64),
     rate_hz: f64,
 ) -> Vec<(f64, f64)> {
-    let m = MeshModel::new(
-        gs,
-        Some(Breakage {
-            planet: 0,
-            tooth: 1,
-            size: p,
-        }),
-    );
+    let m = MeshModel::new(gs, &[Fault::planet_break(0, 1, p)]).expect("planet 1 tooth 1 exists");
     let n = ((t.1 - t.0) * rate_hz) as usize;
     (0..=n)
         .map(|i| {

@@ -2,6 +2,7 @@
 
 mod claims;
 mod figures;
+pub mod gallery;
 mod plot;
 mod stability_map;
 
@@ -9,7 +10,6 @@ use std::path::{Path, PathBuf};
 
 use crate::dynamics::{ModalResult, RunConfig, natural_frequencies};
 use crate::gearset::{GearSet, Kinematics};
-use crate::mesh::Breakage;
 use crate::signal::{Analysis, AnalysisOptions, Analyzer, BandChoice};
 use crate::sweep::{self, Grid, Shard, SweepFile, SweepRow, SweepSettings};
 
@@ -110,14 +110,7 @@ const DETAIL_SPEED_RPM: f64 = 237.0;
 const DETAIL_BREAKAGES: [f64; 3] = [0.0, 0.2, 1.0];
 
 fn detail_run(gs: &GearSet, study: &Study, breakage: f64) -> Result<DetailRun, String> {
-    let config = RunConfig {
-        breakage: Some(Breakage {
-            planet: 0,
-            tooth: 1,
-            size: breakage,
-        }),
-        ..RunConfig::paper(DETAIL_SPEED_RPM)
-    };
+    let config = RunConfig::paper(DETAIL_SPEED_RPM).with_breakage(0, 1, breakage);
     let mut sim = crate::dynamics::Simulation::new(gs, &config);
     let samples = (study.detail_duration_s * config.sample_rate_hz).round() as usize;
     let (mut signal, mut rpm) = (Vec::new(), 0.0);

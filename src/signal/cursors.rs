@@ -31,7 +31,8 @@ fn term(k: u32, name: &str) -> String {
 }
 
 /// Cursors up to `max_hz`: harmonics 1–10 of f_c, f_s and f_p; every mesh harmonic k f_m;
-/// mesh sidebands k f_m ± n f_c and fault sidebands k f_p ± n f_c (k ≤ 3), n = 1..3.
+/// mesh sidebands k f_m ± n f_c and fault sidebands k f_p ± n f_c (k ≤ 3), n = 1..3; the
+/// same for f_sf (a sun fault) and f_rf (a ring fault) when `k.faulty_central` has them.
 pub fn cursors(k: &Kinematics, max_hz: f64) -> Vec<Cursor> {
     let mut out = Vec::new();
     let mut push = |hz: f64, label: String| {
@@ -66,8 +67,22 @@ pub fn cursors(k: &Kinematics, max_hz: f64) -> Vec<Cursor> {
         push(base, term(h, "f_m"));
         sidebands(&mut push, base, h, "f_m");
     }
-    for h in 1..=3 {
-        sidebands(&mut push, f64::from(h) * k.planet_hz, h, "f_p");
+    let mut faults = vec![(k.planet_hz, "f_p")];
+    if k.faulty_central.sun {
+        faults.push((k.sun_fault_hz, "f_sf"));
+    }
+    if k.faulty_central.ring {
+        faults.push((k.ring_fault_hz, "f_rf"));
+    }
+    for &(f, name) in &faults[1..] {
+        for h in 1..=10 {
+            push(f64::from(h) * f, term(h, name));
+        }
+    }
+    for (f, name) in faults {
+        for h in 1..=3 {
+            sidebands(&mut push, f64::from(h) * f, h, name);
+        }
     }
     out.sort_by(|a, b| a.hz.total_cmp(&b.hz));
     out

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::dynamics::{RunConfig, Simulation, Validity, Verdict};
 use crate::gearset::{GearSet, Kinematics};
-use crate::mesh::Breakage;
+use crate::mesh::{Fault, FaultError};
 use crate::signal::{Analyzer, BandChoice, Stats, Window, cursors, line_value};
 
 pub use table::{
@@ -165,9 +165,17 @@ pub struct SweepSettings {
     pub band: BandChoice,
     pub dt_s: f64,
     pub sample_rate_hz: f64,
-    /// Planet (0-based) and tooth of the breakage.
-    pub planet: usize,
-    pub tooth: u32,
+    /// The fault of every point, a spec whose `{}` takes the point's size (the grid's
+    /// first axis): `break@planet1#1,size={}` is the paper's sweep.
+    pub fault_template: String,
+    /// Faults every point has besides the template's (a preset's `[[faults]]`).
+    pub extra_faults: Vec<Fault>,
+}
+
+/// The default template: the paper's broken tooth on planet `planet` (0-based), tooth
+/// `tooth`.
+pub fn breakage_template(planet: usize, tooth: u32) -> String {
+    format!("break@planet{}#{tooth},size={{}}", planet + 1)
 }
 
 impl SweepSettings {
@@ -179,23 +187,45 @@ impl SweepSettings {
             band: BandChoice::Fixed(1700.0, 2500.0),
             dt_s: 1e-6,
             sample_rate_hz: 40_000.0,
-            planet: 0,
-            tooth: 1,
+            fault_template: breakage_template(0, 1),
+            extra_faults: Vec::new(),
         }
     }
 
+    /// The fault at grid size `size` (the template with `{}` replaced).
+    pub fn fault(&self, size: f64) -> Result<Fault, FaultError> {
+        Fault::parse(&self.fault_template.replace("{}", &size.to_string()))
+    }
+
+    /// Checks the template against `gs` at every size of `grid`, before anything runs.
+    pub fn check_faults(&self, gs: &GearSet, grid: &Grid) -> Result<(), FaultError> {
+        if !self.fault_template.contains("{}") {
+            return Err(FaultError {
+                spec: self.fault_template.clone(),
+                reason: "a sweep's fault template needs `{}` where each --size goes, e.g. crack@planet1#1,depth={}".into(),
+            });
+        }
+        for &p in &grid.breakages {
+            let mut all = self.extra_faults.clone();
+            all.push(self.fault(p)?);
+            crate::mesh::faults::check_all(&all, gs)?;
+        }
+        Ok(())
+    }
+
     /// The run configuration of `point`.
-    pub fn config(&self, point: &GridPoint) -> RunConfig {
-        RunConfig {
+    pub fn config(&self, point: &GridPoint) -> Result<RunConfig, FaultError> {
+        Ok(RunConfig {
             set_speed_rpm: point.speed_rpm,
             dt_s: self.dt_s,
             sample_rate_hz: self.sample_rate_hz,
-            breakage: Some(Breakage {
-                planet: self.planet,
-                tooth: self.tooth,
-                size: point.breakage,
-            }),
-        }
+            faults: self
+                .extra_faults
+                .iter()
+                .copied()
+                .chain([self.fault(point.breakage)?])
+                .collect(),
+        })
     }
 }
 
@@ -203,6 +233,8 @@ impl SweepSettings {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SweepRow {
     pub index: usize,
+    /// The grid's size value (the name of the paper's sweep, kept for scripts; equal to
+    /// `size`).
     pub breakage: f64,
     pub speed_rpm: f64,
     /// Mean carrier speed over the analysed window, rpm.
@@ -221,6 +253,10 @@ pub struct SweepRow {
     pub verdict: Verdict,
     /// The largest per-mesh contact-loss fraction over the analysed window.
     pub contact_loss_max: f64,
+    /// The size that replaced the template's `{}`.
+    pub size: f64,
+    /// The point's fault spec.
+    pub fault: String,
 }
 
 /// A row and what it could not report (unresolved lines, the verdict's reasons).
@@ -290,7 +326,7 @@ pub fn run_point(
     point: &GridPoint,
     progress: impl FnMut(u64),
 ) -> Result<PointResult, String> {
-    let config = settings.config(point);
+    let config = settings.config(point).map_err(|e| e.to_string())?;
     let SimulatedSignal {
         signal: x,
         carrier_rpm_mean,
@@ -310,7 +346,9 @@ pub fn run_point(
     let env = an
         .envelope_spectrum(&x, fs, band, 4, Window::Hann, 0)
         .map_err(|e| e.to_string())?;
-    let k = Kinematics::new(gs, carrier_rpm_mean).at_model_mesh_rate(gs);
+    let k = Kinematics::new(gs, carrier_rpm_mean)
+        .at_model_mesh_rate(gs)
+        .with_faulty_central(crate::mesh::faults::faulty_central(&config.faults));
     let fp = k.planet_hz;
     // Every cursor that could lie near the three lines (up to 4× the highest of them).
     let marks = cursors(&k, 4.0 * (fp + k.carrier_hz));
@@ -342,6 +380,13 @@ pub fn run_point(
         env_fp_plus_fc,
         verdict: validity.verdict,
         contact_loss_max: validity.contact_loss_max,
+        size: point.breakage,
+        fault: config
+            .faults
+            .iter()
+            .map(Fault::spec)
+            .collect::<Vec<_>>()
+            .join("; "),
     };
     warnings.extend(validity.reasons.iter().map(|r| {
         format!(

@@ -6,7 +6,7 @@
 //! # settings: preset=yang2017 duration_s=5 analyze_from_s=1 band=1700:2500 ...
 //! # grid: breakages=0,0.1,... speeds_rpm=77,117,...
 //! # shard: 0/1
-//! index,breakage,speed_rpm,carrier_rpm_mean,rms,peak,crest_factor,kurtosis,env_fp,...,verdict,contact_loss_max
+//! index,breakage,speed_rpm,carrier_rpm_mean,rms,peak,crest_factor,kurtosis,env_fp,...,verdict,contact_loss_max,size,fault
 //! # failed: index=3 breakage=0.1 speed_rpm=197 error=...
 //! ```
 
@@ -17,14 +17,16 @@ use super::{Failure, GridPoint, SweepRow};
 use crate::dynamics::Verdict;
 
 /// Version of the CSV layout; merge refuses files of another version (v2 added
-/// `verdict` and `contact_loss_max`, and NaN for unresolved envelope lines).
-pub const FORMAT_VERSION: u32 = 2;
+/// `verdict` and `contact_loss_max`, and NaN for unresolved envelope lines; v3 `size` and
+/// `fault`, the point's fault spec, quoted since it holds commas; it is the last column).
+pub const FORMAT_VERSION: u32 = 3;
 
 /// The column of the verdict (text); every other column is a number.
 const VERDICT_COLUMN: usize = 11;
 
-/// The CSV columns: [`SweepRow::values`] with `verdict` inserted at [`VERDICT_COLUMN`].
-pub const COLUMNS: [&str; 13] = [
+/// The CSV columns: [`SweepRow::values`] with `verdict` inserted at [`VERDICT_COLUMN`],
+/// then the fault spec.
+pub const COLUMNS: [&str; 15] = [
     "index",
     "breakage",
     "speed_rpm",
@@ -38,6 +40,8 @@ pub const COLUMNS: [&str; 13] = [
     "env_fp_plus_fc",
     "verdict",
     "contact_loss_max",
+    "size",
+    "fault",
 ];
 
 /// A sweep's results with what identifies the sweep.
@@ -81,7 +85,7 @@ pub enum TableError {
 
 impl SweepRow {
     /// The row's numbers in the CSV's column order (the verdict left out).
-    pub fn values(&self) -> [f64; 12] {
+    pub fn values(&self) -> [f64; 13] {
         [
             self.index as f64,
             self.breakage,
@@ -95,11 +99,12 @@ impl SweepRow {
             self.env_fp_minus_fc,
             self.env_fp_plus_fc,
             self.contact_loss_max,
+            self.size,
         ]
     }
 
-    /// The inverse of [`Self::values`], with the verdict.
-    pub fn from_values(v: [f64; 12], verdict: Verdict) -> Self {
+    /// The inverse of [`Self::values`], with the verdict and the fault spec.
+    pub fn from_values(v: [f64; 13], verdict: Verdict, fault: String) -> Self {
         Self {
             index: v[0] as usize,
             breakage: v[1],
@@ -114,6 +119,8 @@ impl SweepRow {
             env_fp_plus_fc: v[10],
             verdict,
             contact_loss_max: v[11],
+            size: v[12],
+            fault,
         }
     }
 }
@@ -143,6 +150,7 @@ pub fn write_csv(path: &Path, file: &SweepFile) -> Result<(), TableError> {
             .chain(v[4..].iter().map(|x| format!("{x:e}")))
             .collect();
         cells.insert(VERDICT_COLUMN, r.verdict.name().to_string());
+        cells.push(format!("\"{}\"", r.fault.replace('"', "")));
         out.push_str(&cells.join(","));
         out.push('\n');
     }
@@ -210,7 +218,8 @@ pub fn read_csv(path: &Path) -> Result<SweepFile, TableError> {
             );
             continue;
         }
-        let cells: Vec<&str> = l.split(',').collect();
+        // The fault spec is the last column and may hold commas.
+        let cells: Vec<&str> = l.splitn(COLUMNS.len(), ',').collect();
         if cells.len() != COLUMNS.len() {
             return Err(fmt(
                 i + 1,
@@ -228,8 +237,8 @@ pub fn read_csv(path: &Path) -> Result<SweepFile, TableError> {
                 ));
             }
         };
-        let mut v = [0.0; 12];
-        let numbers = cells
+        let mut v = [0.0; 13];
+        let numbers = cells[..COLUMNS.len() - 1]
             .iter()
             .enumerate()
             .filter(|(j, _)| *j != VERDICT_COLUMN);
@@ -241,7 +250,11 @@ pub fn read_csv(path: &Path) -> Result<SweepFile, TableError> {
                 )
             })?;
         }
-        rows.push(SweepRow::from_values(v, verdict));
+        let fault = cells[COLUMNS.len() - 1]
+            .trim()
+            .trim_matches('"')
+            .to_string();
+        rows.push(SweepRow::from_values(v, verdict, fault));
     }
     Ok(SweepFile {
         version,

@@ -1,0 +1,599 @@
+//! [`MeshModel`]: planet spins in, the 2N mesh stiffnesses out, with the faults'
+//! per-tooth curves precomputed so that the step only looks them up.
+
+use super::energy::{EnergyStage, PairMods};
+use super::fault_curves::{FaultCurve, Inside, MeshFaults};
+use super::faults::{self, Effect, Fault, FaultError, Gear, MeshContext, Rule};
+use super::pair::{PairCurve, PairStiffness};
+use super::phasing::MeshPhasing;
+use super::{MeshKind, MeshState, PairContact};
+use crate::gearset::{GearSet, StiffnessModel};
+
+/// ⌊x⌋ by a truncating cast where |x| < 2^52: the baseline x86-64 target has no rounding
+/// instruction, so `f64::floor` is a libm call (7 % of a faulted run's time when measured
+/// with perf). Exact, like `floor`; larger or NaN values go to `floor`.
+#[inline]
+fn floor(x: f64) -> f64 {
+    if x.abs() < 4_503_599_627_370_496.0 {
+        let t = x as i64 as f64;
+        if t > x { t - 1.0 } else { t }
+    } else {
+        x.floor()
+    }
+}
+
+/// `v` mod `z` for an integer-valued `v`, in 0..z: a multiply and a floor instead of
+/// f64's `rem_euclid` (a libm `fmod`, the step's dearest call where teeth are numbered),
+/// corrected by one period where the rounded quotient is off by one. In f64 so that a
+/// diverged (huge or NaN) spin cannot overflow an integer: such a `v` gives some tooth in
+/// range (0 for NaN), never a panic.
+#[inline]
+fn wrap(v: f64, z: u32) -> u32 {
+    let zf = f64::from(z);
+    let mut r = v - floor(v / zf) * zf;
+    if r >= zf {
+        r -= zf;
+    } else if r < 0.0 {
+        r += zf;
+    }
+    if (0.0..zf).contains(&r) { r as u32 } else { 0 }
+}
+
+/// The tooth numbering of one mesh at one ⌊γ⌋, remembered between steps: it changes once
+/// per mesh period (thousands of steps), so a faulted mesh skips its two modulo
+/// operations in all other steps. Plain data the caller owns (the stepper keeps one per
+/// mesh), so the model stays immutable and shareable; a memo belongs to one model
+/// (start from [`ToothMemo::EMPTY`] for another).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToothMemo {
+    base: f64,
+    /// Planet and central tooth of pairs 0, 1, 2 (newest first; ε < 2.5 allows 3).
+    planet: [u32; 3],
+    central: [u32; 3],
+    /// Which fault curve each of them uses (`MeshFaults::slot`).
+    slot: [u8; 3],
+}
+
+impl ToothMemo {
+    /// Remembers nothing yet.
+    pub const EMPTY: Self = Self {
+        base: f64::NAN,
+        planet: [0; 3],
+        central: [0; 3],
+        slot: [0; 3],
+    };
+}
+
+/// The mesh-stiffness function of one gear set: everything needed to turn planet spins
+/// into the 2N mesh stiffnesses. Order of meshes: sun–planet 1..N, then ring–planet 1..N.
+#[derive(Debug, Clone)]
+pub struct MeshModel {
+    /// Healthy pair curve of the sun–planet meshes.
+    pub sun_pair: PairCurve,
+    /// Healthy pair curve of the ring–planet meshes.
+    pub ring_pair: PairCurve,
+    pub planet_teeth: u32,
+    pub sun_teeth: u32,
+    pub ring_teeth: u32,
+    pub phasing: MeshPhasing,
+    pub stiffness_model: StiffnessModel,
+    /// The faults that change something (size > 0), checked against the gear set.
+    pub faults: Vec<Fault>,
+    /// Warnings of the stiffness model (Sainsot's fit extrapolated).
+    pub warnings: Vec<String>,
+    /// The energy model, when the gear set uses it.
+    pub energy: Option<Box<EnergyStage>>,
+    mean_n_per_m: [f64; 2],
+    faulted: Vec<MeshFaults>,
+}
+
+impl MeshModel {
+    /// The healthy model of `gs` (its preset's stiffness model).
+    pub fn healthy(gs: &GearSet) -> Self {
+        Self::new(gs, &[]).expect("a healthy mesh model has no fault to refuse")
+    }
+
+    /// The model of `gs` with `faults` (checked: gear, tooth, one per tooth, supported by
+    /// the stiffness model).
+    pub fn new(gs: &GearSet, faults: &[Fault]) -> Result<Self, FaultError> {
+        faults::check_all(faults, gs)?;
+        let faults: Vec<Fault> = faults.iter().copied().filter(|f| !f.is_noop()).collect();
+        let energy = match gs.mesh.stiffness_model {
+            StiffnessModel::Energy => EnergyStage::new(gs).map(Box::new),
+            StiffnessModel::Paper => None,
+        };
+        let e = gs.contact_ratio;
+        let (sun_pair, ring_pair, mean) = match &energy {
+            None => (
+                PairCurve::Parabola(PairStiffness::from_mean(
+                    gs.mesh.sun_mean_n_per_m,
+                    e,
+                    gs.mesh.m_external,
+                )),
+                PairCurve::Parabola(PairStiffness::from_mean(
+                    gs.mesh.ring_mean_n_per_m,
+                    e,
+                    gs.mesh.m_internal,
+                )),
+                [gs.mesh.sun_mean_n_per_m, gs.mesh.ring_mean_n_per_m],
+            ),
+            Some(st) => {
+                let (s, r) = (
+                    st.table(MeshKind::Sun, &PairMods::default()),
+                    st.table(MeshKind::Ring, &PairMods::default()),
+                );
+                let mean = [s.integral(), r.integral()];
+                (PairCurve::Table(s), PairCurve::Table(r), mean)
+            }
+        };
+        let n = gs.planet_count();
+        let mut model = Self {
+            sun_pair,
+            ring_pair,
+            planet_teeth: gs.teeth.planet,
+            sun_teeth: gs.teeth.sun,
+            ring_teeth: gs.teeth.ring,
+            phasing: MeshPhasing::new(gs),
+            stiffness_model: gs.mesh.stiffness_model,
+            warnings: energy.as_ref().map(|s| s.warnings()).unwrap_or_default(),
+            faults: faults.clone(),
+            energy,
+            mean_n_per_m: mean,
+            faulted: vec![MeshFaults::default(); 2 * n],
+        };
+        for f in &faults {
+            for kind in [MeshKind::Sun, MeshKind::Ring] {
+                let planet_side = matches!(f.at.gear, Gear::Planet(_));
+                let ctx = MeshContext {
+                    kind,
+                    contact_ratio: model.curve(kind).contact_ratio(),
+                    // The planet's root starts the sun mesh and ends the ring mesh (A6).
+                    root_at_start: planet_side == (kind == MeshKind::Sun),
+                };
+                let Some(effect) = f.effect(&ctx) else {
+                    continue;
+                };
+                let curve = model.fault_curve(kind, f, &effect);
+                let planets: Vec<usize> = match f.at.gear {
+                    Gear::Planet(p) => vec![p],
+                    _ => (0..n).collect(),
+                };
+                for p in planets {
+                    let i = p + if kind == MeshKind::Sun { 0 } else { n };
+                    let list = if planet_side {
+                        &mut model.faulted[i].planet
+                    } else {
+                        &mut model.faulted[i].central
+                    };
+                    list.push((f.at.tooth, curve.clone()));
+                }
+            }
+        }
+        Ok(model)
+    }
+
+    fn fault_curve(&self, kind: MeshKind, f: &Fault, effect: &Effect) -> FaultCurve {
+        let inside = match (effect.rule, &self.energy) {
+            (Rule::Lost, _) => Inside::Zero,
+            (Rule::FaceWidth(w), None) => Inside::Factor(w),
+            (Rule::FaceWidth(w), Some(st)) => Inside::Table(st.table(
+                kind,
+                &PairMods {
+                    width_factor: w,
+                    ..PairMods::default()
+                },
+            )),
+            (Rule::Crack(depth), Some(st)) => {
+                let sun = f.at.gear == Gear::Sun;
+                let (beam, _) = st.cracked(sun, depth);
+                let mods = if sun {
+                    PairMods {
+                        sun: Some(&beam),
+                        ..PairMods::default()
+                    }
+                } else {
+                    PairMods {
+                        planet: Some(&beam),
+                        ..PairMods::default()
+                    }
+                };
+                Inside::Table(st.table(kind, &mods))
+            }
+            // `check_all` refuses cracks under the paper model.
+            (Rule::Crack(_), None) => unreachable!("crack with the paper model passed check_all"),
+        };
+        FaultCurve {
+            from: effect.from,
+            to: effect.to,
+            inside,
+        }
+    }
+
+    /// The healthy pair curve of a mesh kind.
+    pub fn curve(&self, kind: MeshKind) -> &PairCurve {
+        match kind {
+            MeshKind::Sun => &self.sun_pair,
+            MeshKind::Ring => &self.ring_pair,
+        }
+    }
+
+    /// Mean stiffness of a healthy mesh, N/m: the preset's k_mean for the paper model,
+    /// ∫_0^ε k_pair dX for the energy model. The modal analysis uses it.
+    pub fn mean_stiffness_n_per_m(&self, kind: MeshKind) -> f64 {
+        self.mean_n_per_m[usize::from(kind == MeshKind::Ring)]
+    }
+
+    /// Number of planets N.
+    pub fn planet_count(&self) -> usize {
+        self.phasing.sun_offset_pitch.len()
+    }
+
+    /// Whether a fault acts on a mesh of planet `planet` (0-based).
+    pub fn is_faulted(&self, kind: MeshKind, planet: usize) -> bool {
+        let n = self.planet_count();
+        !self.faulted[planet + if kind == MeshKind::Sun { 0 } else { n }].is_empty()
+    }
+
+    /// State of one mesh of planet `planet` whose spin relative to the carrier is
+    /// `planet_spin_rad` (φ_n).
+    #[inline]
+    pub fn mesh(&self, kind: MeshKind, planet: usize, planet_spin_rad: f64) -> MeshState {
+        self.evaluate(kind, planet, planet_spin_rad, true)
+    }
+
+    /// k_m of one mesh, N/m: [`Self::mesh`] without the tooth numbering where no tooth of
+    /// this mesh is faulted (the step loop's fast path).
+    #[inline]
+    pub fn stiffness(&self, kind: MeshKind, planet: usize, planet_spin_rad: f64) -> f64 {
+        self.evaluate(kind, planet, planet_spin_rad, false)
+            .stiffness_n_per_m
+    }
+
+    /// [`Self::stiffness`] with the tooth numbering and each pair's fault curve
+    /// remembered in `memo` between calls (the step loop's path: the same sum in the same
+    /// order, so bit-identical, without the modulo operations and the fault searches).
+    #[inline]
+    pub fn stiffness_memo(
+        &self,
+        kind: MeshKind,
+        planet: usize,
+        planet_spin_rad: f64,
+        memo: &mut ToothMemo,
+    ) -> f64 {
+        let (pair, offset, faults) = self.select(kind, planet);
+        let gamma =
+            -planet_spin_rad * f64::from(self.planet_teeth) / std::f64::consts::TAU + offset;
+        let base = floor(gamma);
+        let x = gamma - base;
+        let e = pair.contact_ratio();
+        if faults.is_empty() {
+            let mut k = 0.0;
+            let mut xi = x;
+            while xi <= e {
+                k += pair.at(xi);
+                xi += 1.0;
+            }
+            return k;
+        }
+        if memo.base != base {
+            let (mut t, mut c) = self.numbering(kind, planet, base);
+            for j in 0..3 {
+                memo.planet[j] = t;
+                memo.central[j] = c;
+                memo.slot[j] = faults.slot(t, c);
+                (t, c) = self.older(kind, t, c);
+            }
+            memo.base = base;
+        }
+        let mut k = 0.0;
+        let mut xi = x;
+        for j in 0..3 {
+            if xi > e {
+                break;
+            }
+            k += faults.eval(
+                memo.slot[j],
+                xi,
+                pair.at(xi),
+                memo.planet[j],
+                memo.central[j],
+            );
+            xi += 1.0;
+        }
+        k
+    }
+
+    /// The healthy pair curve, the contact-position offset and the faults of a mesh.
+    #[inline]
+    fn select(&self, kind: MeshKind, planet: usize) -> (&PairCurve, f64, &MeshFaults) {
+        let n = self.planet_count();
+        match kind {
+            MeshKind::Sun => (
+                &self.sun_pair,
+                self.phasing.sun_offset_pitch[planet],
+                &self.faulted[planet],
+            ),
+            MeshKind::Ring => (
+                &self.ring_pair,
+                self.phasing.ring_offset_pitch[planet],
+                &self.faulted[n + planet],
+            ),
+        }
+    }
+
+    /// The planet and central teeth of the newest pair at ⌊γ⌋ = `base`.
+    ///
+    /// Tooth numbers (Eq. 7, as intended, and Eq. 9 for the central gears): the planet's
+    /// newest tooth is mod(⌊γ⌋ + κ0 − 1, z_p) + 1; the central gears' teeth are numbered
+    /// counter-clockwise from the tooth at planet 1 at t = 0, so the ring's newest tooth is
+    /// 1 + mod(⌊γ⌋ + Δ_n, z_r) and the sun's, which turns past the planets,
+    /// 1 + mod(Δ_n − ⌊γ⌋, z_s), Δ_n the central tooth at planet n at t = 0
+    /// ([`MeshPhasing`]).
+    #[inline]
+    fn numbering(&self, kind: MeshKind, planet: usize, base: f64) -> (u32, u32) {
+        let (kappa0, zc, c0, c_step) = match kind {
+            MeshKind::Sun => (1, self.sun_teeth, self.phasing.sun_tooth0[planet], -1.0),
+            MeshKind::Ring => (
+                1 + self.phasing.ring_tooth_offset,
+                self.ring_teeth,
+                self.phasing.ring_tooth0[planet],
+                1.0,
+            ),
+        };
+        (
+            wrap(base + f64::from(kappa0) - 1.0, self.planet_teeth) + 1,
+            wrap(c0 + c_step * base, zc) + 1,
+        )
+    }
+
+    /// The teeth of the next older pair: the planet's previous tooth, the sun's next one,
+    /// the ring's previous one.
+    #[inline]
+    fn older(&self, kind: MeshKind, tooth: u32, central: u32) -> (u32, u32) {
+        let prev = |t: u32, z: u32| if t <= 1 { z } else { t - 1 };
+        let next = |t: u32, z: u32| if t >= z { 1 } else { t + 1 };
+        (
+            prev(tooth, self.planet_teeth),
+            match kind {
+                MeshKind::Sun => next(central, self.sun_teeth),
+                MeshKind::Ring => prev(central, self.ring_teeth),
+            },
+        )
+    }
+
+    /// The tooth pairs of one mesh in contact (newest first), with each pair's stiffness:
+    /// what the explorer lights. Their stiffnesses sum to [`Self::mesh`]'s k_m.
+    pub fn contacts(
+        &self,
+        kind: MeshKind,
+        planet: usize,
+        planet_spin_rad: f64,
+    ) -> Vec<PairContact> {
+        let mut out = Vec::with_capacity(3);
+        self.for_each_pair(kind, planet, planet_spin_rad, true, |c| out.push(c));
+        out
+    }
+
+    #[inline]
+    fn evaluate(
+        &self,
+        kind: MeshKind,
+        planet: usize,
+        planet_spin_rad: f64,
+        number_teeth: bool,
+    ) -> MeshState {
+        let mut k = 0.0;
+        let mut pairs = 0u8;
+        let (x, newest) = self.for_each_pair(kind, planet, planet_spin_rad, number_teeth, |c| {
+            k += c.stiffness_n_per_m;
+            pairs += 1;
+        });
+        MeshState {
+            stiffness_n_per_m: k,
+            pairs_in_contact: pairs,
+            contact_position: x,
+            newest_tooth: newest,
+        }
+    }
+
+    /// Calls `f` for every pair in contact; returns (X of the newest pair, its planet tooth).
+    #[inline]
+    fn for_each_pair(
+        &self,
+        kind: MeshKind,
+        planet: usize,
+        planet_spin_rad: f64,
+        number_teeth: bool,
+        mut f: impl FnMut(PairContact),
+    ) -> (f64, u32) {
+        let (pair, offset, faults) = self.select(kind, planet);
+        let gamma =
+            -planet_spin_rad * f64::from(self.planet_teeth) / std::f64::consts::TAU + offset;
+        let base = floor(gamma);
+        let x = gamma - base;
+        let faulted = !faults.is_empty();
+        let number = number_teeth || faulted;
+        let (newest, mut central) = if number {
+            self.numbering(kind, planet, base)
+        } else {
+            (0, 0)
+        };
+        let e = pair.contact_ratio();
+        let mut xi = x;
+        let mut tooth = newest;
+        while xi <= e {
+            let healthy = pair.at(xi);
+            let k = if faulted {
+                faults.pair(xi, tooth, central, healthy)
+            } else {
+                healthy
+            };
+            f(PairContact {
+                planet_tooth: tooth,
+                central_tooth: central,
+                position: xi,
+                stiffness_n_per_m: k,
+            });
+            xi += 1.0;
+            if number {
+                (tooth, central) = self.older(kind, tooth, central);
+            }
+        }
+        (x, newest)
+    }
+
+    /// Fills `out` (length 2N) with the stiffness of every mesh, N/m, for planet spins
+    /// `planet_spin_rad` (length N), with each mesh's numbering remembered in `memo`
+    /// (length 2N, [`ToothMemo::EMPTY`] to start).
+    #[inline]
+    pub fn all_stiffness(&self, planet_spin_rad: &[f64], out: &mut [f64], memo: &mut [ToothMemo]) {
+        let n = planet_spin_rad.len();
+        let (sun, ring) = memo.split_at_mut(n);
+        for (p, &phi) in planet_spin_rad.iter().enumerate() {
+            out[p] = self.stiffness_memo(MeshKind::Sun, p, phi, &mut sun[p]);
+            out[n + p] = self.stiffness_memo(MeshKind::Ring, p, phi, &mut ring[p]);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn contacts_sum_to_the_mesh_stiffness_and_lose_the_broken_arc() {
+        let gs = GearSet::load("yang2017").unwrap();
+        let healthy = MeshModel::healthy(&gs);
+        let faulty = MeshModel::new(&gs, &[Fault::planet_break(0, 1, 1.0)]).unwrap();
+        let mut lost = 0;
+        // One planet revolution in 500 steps, both meshes of planet 1.
+        for i in 0..500 {
+            let phi = -std::f64::consts::TAU * f64::from(i) / 500.0;
+            for kind in [MeshKind::Sun, MeshKind::Ring] {
+                for m in [&healthy, &faulty] {
+                    let c = m.contacts(kind, 0, phi);
+                    let sum: f64 = c.iter().map(|p| p.stiffness_n_per_m).sum();
+                    // Same loop as the stepper's: equal to rounding.
+                    assert_relative_eq!(
+                        sum,
+                        m.mesh(kind, 0, phi).stiffness_n_per_m,
+                        max_relative = 1e-12
+                    );
+                    assert_eq!(c.len(), usize::from(m.mesh(kind, 0, phi).pairs_in_contact));
+                }
+                let c = faulty.contacts(kind, 0, phi);
+                lost += c
+                    .iter()
+                    .filter(|p| p.planet_tooth == 1 && p.stiffness_n_per_m == 0.0)
+                    .count();
+            }
+        }
+        // The memo path gives the same stiffness as the plain one, step after step.
+        let mut memo = [ToothMemo::EMPTY; 6];
+        let mut out = [0.0; 6];
+        for i in 0..2000 {
+            let phi = -0.003 * f64::from(i);
+            faulty.all_stiffness(&[phi; 3], &mut out, &mut memo);
+            assert_eq!(
+                out[0].to_bits(),
+                faulty.stiffness(MeshKind::Sun, 0, phi).to_bits()
+            );
+            assert_eq!(
+                out[3].to_bits(),
+                faulty.stiffness(MeshKind::Ring, 0, phi).to_bits()
+            );
+        }
+        // With p = 1 tooth 1 carries nothing in either mesh for ε pitches of 35 each:
+        // 2 meshes × 500 × 1.24 / 35 ≈ 35 samples, ±2 for where the grid falls.
+        assert!(
+            (33..=38).contains(&lost),
+            "{lost} samples with tooth 1 unloaded"
+        );
+    }
+
+    #[test]
+    fn the_memo_path_is_the_plain_path_bit_for_bit() {
+        // Faults on both sides of one pair (planet 1 tooth 1 meets sun tooth 1 at γ = 0),
+        // on the ring, and across planets; spins forwards over several sun turns.
+        let gs = GearSet::load("energy-demo").unwrap();
+        let faults = [
+            "crack@planet1#1,depth=0.5",
+            "break@sun#1,size=0.7",
+            "spall@sun#2,start=0.1,length=0.5,width=0.4",
+            "spall@ring#5,start=0.2,length=0.6,width=0.3",
+            "break@planet3#9,size=1",
+        ]
+        .map(|f| Fault::parse(f).unwrap());
+        let m = MeshModel::new(&gs, &faults).unwrap();
+        let mut memo = [ToothMemo::EMPTY; 6];
+        let mut out = [0.0; 6];
+        for i in 0..200_000 {
+            let phi = -0.000_37 * f64::from(i);
+            let spins = [phi, phi - 0.1, phi - 0.2];
+            m.all_stiffness(&spins, &mut out, &mut memo);
+            for p in 0..3 {
+                assert_eq!(
+                    out[p].to_bits(),
+                    m.stiffness(MeshKind::Sun, p, spins[p]).to_bits()
+                );
+                assert_eq!(
+                    out[3 + p].to_bits(),
+                    m.stiffness(MeshKind::Ring, p, spins[p]).to_bits()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn floor_is_floor() {
+        for x in [
+            -3.5,
+            -3.0,
+            -0.5,
+            -0.0,
+            0.0,
+            0.25,
+            1.0,
+            2.999_999_999,
+            1e15 + 0.5,
+            5e15,
+            -7e18,
+            1e300,
+        ] {
+            assert_eq!(floor(x), x.floor(), "{x}");
+        }
+        assert!(floor(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn wrap_is_rem_euclid_for_whole_numbers() {
+        for z in [20u32, 27, 35, 96, 98] {
+            for v in (-5000i64..5000).chain([1 << 40, -(1 << 40), (1 << 52) - 1]) {
+                let want = (v as f64).rem_euclid(f64::from(z)) as u32;
+                assert_eq!(wrap(v as f64, z), want, "{v} mod {z}");
+            }
+        }
+        assert_eq!(wrap(f64::NAN, 35), 0);
+        assert!(wrap(1e300, 35) < 35);
+    }
+
+    #[test]
+    fn central_teeth_pass_every_planet_in_turn() {
+        // yang2017: the sun tooth at planet n at t = 0 is 1 + 9(n − 1), the ring's
+        // 1 + 32(n − 1) (model-notes §7).
+        let gs = GearSet::load("yang2017").unwrap();
+        let m = MeshModel::healthy(&gs);
+        for p in 0..3 {
+            let s = m.contacts(MeshKind::Sun, p, 0.0);
+            let r = m.contacts(MeshKind::Ring, p, 0.0);
+            assert_eq!(s[0].central_tooth, 1 + 9 * p as u32);
+            assert_eq!(r[0].central_tooth, 1 + 32 * p as u32);
+        }
+        // One pitch later the sun's next tooth (clockwise: number − 1) and the ring's
+        // next (counter-clockwise: number + 1) are the newest.
+        let phi = -std::f64::consts::TAU / 35.0 * 1.5;
+        assert_eq!(m.contacts(MeshKind::Sun, 0, phi)[0].central_tooth, 27);
+        assert_eq!(m.contacts(MeshKind::Ring, 0, phi)[0].central_tooth, 2);
+    }
+}

@@ -1,0 +1,142 @@
+//! The stiffness of one tooth pair over its contact: the paper's parabola (Eqs. 3–4) or a
+//! table (the energy method, faults).
+
+/// The stiffness of one tooth pair over its contact, Eq. 3 with k_max, k_min from Eq. 4.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairStiffness {
+    /// k_max, N/m (at X = e/2).
+    pub k_max_n_per_m: f64,
+    /// k_min, N/m (at X = 0 and X = e).
+    pub k_min_n_per_m: f64,
+    /// Contact ratio e.
+    pub contact_ratio: f64,
+    a: f64,
+    b: f64,
+}
+
+impl PairStiffness {
+    /// Eq. 4: k_C = k_mean/(e(2/3 + m/3)) is k_max, k_min = m k_C. With this choice the
+    /// time average of the mesh stiffness equals `k_mean`.
+    pub fn from_mean(k_mean_n_per_m: f64, contact_ratio: f64, m: f64) -> Self {
+        let e = contact_ratio;
+        let k_max = k_mean_n_per_m / (e * (2.0 / 3.0 + m / 3.0));
+        let k_min = m * k_max;
+        let d = k_max - k_min;
+        Self {
+            k_max_n_per_m: k_max,
+            k_min_n_per_m: k_min,
+            contact_ratio: e,
+            a: -4.0 * d / (e * e),
+            b: 4.0 * d / e,
+        }
+    }
+
+    /// Stiffness of a healthy pair at contact position `x` (pitches), N/m; 0 outside [0, e].
+    #[inline]
+    pub fn at(&self, x: f64) -> f64 {
+        if (0.0..=self.contact_ratio).contains(&x) {
+            (self.a * x + self.b) * x + self.k_min_n_per_m
+        } else {
+            0.0
+        }
+    }
+}
+
+/// A pair stiffness sampled at equal steps over [0, e], linearly interpolated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairTable {
+    contact_ratio: f64,
+    inv_step: f64,
+    values_n_per_m: Vec<f64>,
+}
+
+impl PairTable {
+    /// A table of `values` (at least 2) at X = e i/(len − 1).
+    pub fn new(contact_ratio: f64, values: Vec<f64>) -> Self {
+        assert!(values.len() >= 2, "a pair table needs two samples");
+        Self {
+            contact_ratio,
+            inv_step: (values.len() - 1) as f64 / contact_ratio,
+            values_n_per_m: values,
+        }
+    }
+
+    /// Contact ratio e.
+    pub fn contact_ratio(&self) -> f64 {
+        self.contact_ratio
+    }
+
+    /// Stiffness at `x` (pitches), N/m; 0 outside [0, e].
+    #[inline]
+    pub fn at(&self, x: f64) -> f64 {
+        if !(0.0..=self.contact_ratio).contains(&x) {
+            return 0.0;
+        }
+        let v = &self.values_n_per_m;
+        let u = x * self.inv_step;
+        let i = (u as usize).min(v.len() - 2);
+        let f = u - i as f64;
+        v[i] + f * (v[i + 1] - v[i])
+    }
+
+    /// ∫_0^e k dx by the trapezoid rule (exact for the interpolant): the mean mesh stiffness
+    /// of an unfaulted mesh, N/m (each pitch holds the sum of all pairs in contact).
+    pub fn integral(&self) -> f64 {
+        let v = &self.values_n_per_m;
+        let h = 1.0 / self.inv_step;
+        h * (v.iter().sum::<f64>() - 0.5 * (v[0] + v[v.len() - 1]))
+    }
+}
+
+/// The healthy pair curve of a mesh.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PairCurve {
+    /// The paper's parabola.
+    Parabola(PairStiffness),
+    /// The energy method's table.
+    Table(PairTable),
+}
+
+impl PairCurve {
+    /// Stiffness at contact position `x`, N/m.
+    #[inline]
+    pub fn at(&self, x: f64) -> f64 {
+        match self {
+            Self::Parabola(p) => p.at(x),
+            Self::Table(t) => t.at(x),
+        }
+    }
+
+    /// Contact ratio e.
+    pub fn contact_ratio(&self) -> f64 {
+        match self {
+            Self::Parabola(p) => p.contact_ratio,
+            Self::Table(t) => t.contact_ratio(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn parabola_hits_its_ends_and_peak() {
+        let p = PairStiffness::from_mean(5e8, 1.24, 0.67);
+        assert_relative_eq!(p.at(0.0), p.k_min_n_per_m, max_relative = 1e-12);
+        assert_relative_eq!(p.at(1.24), p.k_min_n_per_m, max_relative = 1e-12);
+        assert_relative_eq!(p.at(0.62), p.k_max_n_per_m, max_relative = 1e-12);
+        assert_eq!(p.at(1.25), 0.0);
+    }
+
+    #[test]
+    fn table_interpolates_and_integrates() {
+        // k = 1 + x on [0, 2] with 3 samples: exact for a line, integral 4.
+        let t = PairTable::new(2.0, vec![1.0, 2.0, 3.0]);
+        assert_eq!(t.at(0.5), 1.5);
+        assert_eq!(t.at(2.0), 3.0);
+        assert_eq!(t.at(2.1), 0.0);
+        assert!((t.integral() - 4.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,303 @@
+//! `gearscope gallery`: one figure per tooth fault for teaching (issue 10). The stage is
+//! `energy-demo` (energy-method stiffness) at 237 rpm; each case shows the affected mesh
+//! stiffness over one planet revolution (rigid kinematics), the sensor waveform and the
+//! envelope spectrum with the fault's cursors, and `gallery.md` lists RMS, kurtosis and
+//! the strongest envelope line of every case.
+
+use std::path::{Path, PathBuf};
+
+use super::plot::{Panel, Series, decimate, draw};
+use crate::dynamics::{RunConfig, Verdict};
+use crate::gearset::{GearSet, Kinematics};
+use crate::mesh::faults::faulty_central;
+use crate::mesh::{Fault, Gear, MeshKind, MeshModel};
+use crate::signal::{Analyzer, BandChoice, Stats, Window, cursors, find_peaks};
+use crate::sweep::simulate_signal;
+
+/// The gallery's speed, rpm (the paper's middle speed).
+pub const GALLERY_RPM: f64 = 237.0;
+/// Its preset.
+pub const GALLERY_PRESET: &str = "energy-demo";
+/// Highest envelope frequency shown and searched, Hz.
+const ENVELOPE_MAX_HZ: f64 = 150.0;
+
+/// One case: output file stem, title and fault spec (None: healthy).
+pub const CASES: [(&str, &str, Option<&str>); 10] = [
+    ("healthy", "Healthy", None),
+    (
+        "crack25",
+        "Root crack 25 % of q_ref, planet 1 tooth 1",
+        Some("crack@planet1#1,depth=0.25"),
+    ),
+    (
+        "crack50",
+        "Root crack 50 % of q_ref, planet 1 tooth 1",
+        Some("crack@planet1#1,depth=0.5"),
+    ),
+    (
+        "crack75",
+        "Root crack 75 % of q_ref, planet 1 tooth 1",
+        Some("crack@planet1#1,depth=0.75"),
+    ),
+    (
+        "spall",
+        "Spall on the sun flank (30-60 % of the profile, half the face), planet 1 tooth 1",
+        Some("spall@planet1#1,start=0.3,length=0.3,width=0.5"),
+    ),
+    (
+        "break50",
+        "Broken tooth p = 0.5, planet 1 tooth 1",
+        Some("break@planet1#1,size=0.5"),
+    ),
+    (
+        "break100",
+        "Broken tooth p = 1, planet 1 tooth 1",
+        Some("break@planet1#1,size=1"),
+    ),
+    (
+        "sun_break100",
+        "Broken tooth p = 1, sun tooth 1",
+        Some("break@sun#1,size=1"),
+    ),
+    (
+        "ring_break100",
+        "Broken tooth p = 1, ring tooth 1",
+        Some("break@ring#1,size=1"),
+    ),
+    (
+        "planet_break_and_crack",
+        "Broken tooth p = 0.5 on planet 1 and a 50 % crack on planet 2",
+        Some("break@planet1#1,size=0.5;crack@planet2#1,depth=0.5"),
+    ),
+];
+
+/// What one case measured.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GalleryLine {
+    pub file: PathBuf,
+    pub title: String,
+    pub faults: String,
+    pub rms: f64,
+    pub kurtosis: f64,
+    /// The strongest envelope line below [`ENVELOPE_MAX_HZ`]: Hz, amplitude, label.
+    pub envelope_line: Option<(f64, f64, Option<String>)>,
+    pub verdict: Verdict,
+}
+
+/// Run lengths: (duration, analysed from), s.
+pub fn durations(quick: bool) -> (f64, f64) {
+    if quick { (1.2, 0.4) } else { (5.0, 1.0) }
+}
+
+fn faults_of(spec: Option<&str>) -> Result<Vec<Fault>, String> {
+    spec.map_or(Ok(Vec::new()), |s| {
+        s.split(';')
+            .map(|f| Fault::parse(f).map_err(|e| e.to_string()))
+            .collect()
+    })
+}
+
+/// The meshes a fault list changes, for the stiffness panel: a planet fault's meshes of
+/// that planet, a central-gear fault's meshes of planets 1 and 2 (planet 1's sun mesh
+/// when nothing is faulted).
+fn affected(m: &MeshModel, n: usize) -> Vec<(MeshKind, usize)> {
+    let mut out: Vec<(MeshKind, usize)> = Vec::new();
+    for f in &m.faults {
+        let meshes: Vec<(MeshKind, usize)> = match f.at.gear {
+            Gear::Planet(p) => [MeshKind::Sun, MeshKind::Ring]
+                .into_iter()
+                .filter(|&k| m.is_faulted(k, p))
+                .map(|k| (k, p))
+                .collect(),
+            Gear::Sun => (0..n.min(2)).map(|p| (MeshKind::Sun, p)).collect(),
+            Gear::Ring => (0..n.min(2)).map(|p| (MeshKind::Ring, p)).collect(),
+        };
+        for x in meshes {
+            if !out.contains(&x) {
+                out.push(x);
+            }
+        }
+    }
+    if out.is_empty() {
+        out.push((MeshKind::Sun, 0));
+    }
+    out.truncate(4);
+    out
+}
+
+/// Runs one case and writes its figure into `dir`.
+pub fn run_case(
+    dir: &Path,
+    case: (&str, &str, Option<&str>),
+    quick: bool,
+    progress: impl FnMut(u64),
+) -> Result<GalleryLine, String> {
+    let (file, title, spec) = case;
+    let gs = GearSet::load(GALLERY_PRESET).map_err(|e| e.to_string())?;
+    let faults = faults_of(spec)?;
+    let mesh = MeshModel::new(&gs, &faults).map_err(|e| e.to_string())?;
+    let config = RunConfig {
+        faults: faults.clone(),
+        ..RunConfig::paper(GALLERY_RPM)
+    };
+    let (duration, from) = durations(quick);
+    let run = simulate_signal(&gs, &config, duration, from, progress)?;
+    let fs = config.sample_rate_hz;
+    let x = &run.signal;
+    let stats = Stats::of(x);
+    let mut an = Analyzer::default();
+    let (band, _) = an
+        .band(x, fs, BandChoice::Auto)
+        .map_err(|e| e.to_string())?;
+    let env = an
+        .envelope_spectrum(x, fs, band, 4, Window::Hann, 0)
+        .map_err(|e| e.to_string())?;
+    let k = Kinematics::new(&gs, run.carrier_rpm_mean)
+        .at_model_mesh_rate(&gs)
+        .with_faulty_central(faulty_central(&faults));
+    let marks = cursors(&k, ENVELOPE_MAX_HZ);
+    let line = find_peaks(&env, 0.5, ENVELOPE_MAX_HZ, 1, &marks)
+        .first()
+        .map(|p| (p.hz, p.amplitude, p.label.clone()));
+    // Panel 1: the affected meshes over one planet revolution (z_p mesh periods) from
+    // 3 periods before planet 1's tooth 1 / the central gear's tooth 1 meets planet 1.
+    let zp = f64::from(gs.teeth.planet);
+    let fm = k.mesh_hz;
+    let mut stiffness = Vec::new();
+    for (kind, p) in affected(&mesh, gs.planet_count()) {
+        let pts = (0..=3500)
+            .map(|i| {
+                let gamma = -3.0 + zp * f64::from(i) / 3500.0;
+                let t_ms = gamma / fm * 1e3;
+                let phi = -gamma * std::f64::consts::TAU / zp;
+                (t_ms, mesh.mesh(kind, p, phi).stiffness_n_per_m * 1e-8)
+            })
+            .collect();
+        let name = match kind {
+            MeshKind::Sun => "sun",
+            MeshKind::Ring => "ring",
+        };
+        stiffness.push(Series {
+            label: format!("{name}-planet {}", p + 1),
+            points: pts,
+        });
+    }
+    let show_s = 0.3_f64.min(x.len() as f64 / fs);
+    let wave: Vec<(f64, f64)> = x
+        .iter()
+        .take((show_s * fs) as usize)
+        .enumerate()
+        .map(|(i, &v)| (from + i as f64 / fs, v))
+        .collect();
+    let env_pts: Vec<(f64, f64)> = (1..env.amplitude.len())
+        .map(|i| (env.frequency_hz(i), env.amplitude[i]))
+        .take_while(|p| p.0 <= ENVELOPE_MAX_HZ)
+        .collect();
+    let fault_marks: Vec<(f64, String)> = marks
+        .iter()
+        .filter(|c| {
+            let l = c.label.as_str();
+            // The fault's line, its 2nd and 3rd harmonics and its first f_c sidebands.
+            let gear_line = |n: &str| {
+                [
+                    n.to_string(),
+                    format!("2{n}"),
+                    format!("3{n}"),
+                    format!("{n}+f_c"),
+                    format!("{n}-f_c"),
+                ]
+                .iter()
+                .any(|x| x == l)
+            };
+            (faults.iter().any(|f| matches!(f.at.gear, Gear::Planet(_))) && gear_line("f_p"))
+                || gear_line("f_sf")
+                || gear_line("f_rf")
+                || (faults.is_empty() && gear_line("f_p"))
+        })
+        .map(|c| (c.hz, c.label.clone()))
+        .collect();
+    let path = dir.join(format!("{file}.png"));
+    draw(
+        &path,
+        1100,
+        300,
+        &[
+            Panel {
+                title: format!("{title}: mesh stiffness over one planet revolution"),
+                x_label: "time (ms, rigid kinematics at 237 rpm)".into(),
+                y_label: "k (10^8 N/m)".into(),
+                series: stiffness,
+                markers: Vec::new(),
+                x_range: None,
+            },
+            Panel {
+                title: format!(
+                    "ring sensor, {show_s} s from {from} s (RMS {:.3} m/s^2, kurtosis {:.2})",
+                    stats.rms, stats.kurtosis
+                ),
+                x_label: "time (s)".into(),
+                y_label: "acceleration (m/s^2)".into(),
+                series: vec![Series {
+                    label: String::new(),
+                    points: decimate(&wave, 1500),
+                }],
+                markers: Vec::new(),
+                x_range: None,
+            },
+            Panel {
+                title: format!(
+                    "envelope spectrum, band {:.0}-{:.0} Hz (kurtogram)",
+                    band[0], band[1]
+                ),
+                x_label: "frequency (Hz)".into(),
+                y_label: "amplitude (m/s^2)".into(),
+                series: vec![Series {
+                    label: String::new(),
+                    points: env_pts,
+                }],
+                markers: fault_marks,
+                x_range: Some((0.0, ENVELOPE_MAX_HZ)),
+            },
+        ],
+    )?;
+    Ok(GalleryLine {
+        file: path,
+        title: title.to_string(),
+        faults: crate::mesh::faults::describe(&faults),
+        rms: stats.rms,
+        kurtosis: stats.kurtosis,
+        envelope_line: line,
+        verdict: run.validity.verdict,
+    })
+}
+
+/// The Markdown table of `lines`.
+pub fn markdown(lines: &[GalleryLine], quick: bool) -> String {
+    let (d, from) = durations(quick);
+    let mut md = format!(
+        "# Fault gallery\n\nPreset `{GALLERY_PRESET}` (energy-method stiffness), {GALLERY_RPM} rpm, {d} s runs analysed from {from} s, envelope band from the fast kurtogram. Regenerate with `gearscope gallery --out DIR{}`.\n\n| case | faults | RMS (m/s²) | kurtosis | strongest envelope line | verdict |\n|---|---|---|---|---|---|\n",
+        if quick { " --quick" } else { "" }
+    );
+    for l in lines {
+        let env = match &l.envelope_line {
+            Some((hz, a, label)) => format!(
+                "{hz:.2} Hz, {a:.4} m/s² ({})",
+                label.as_deref().unwrap_or("unlabelled")
+            ),
+            None => "none".into(),
+        };
+        md.push_str(&format!(
+            "| [{}]({}) | {} | {:.4} | {:.3} | {env} | {} |\n",
+            l.title,
+            l.file
+                .file_name()
+                .map(|f| f.to_string_lossy())
+                .unwrap_or_default(),
+            l.faults.replace('|', "/"),
+            l.rms,
+            l.kurtosis,
+            l.verdict.name()
+        ));
+    }
+    md
+}
