@@ -56,7 +56,7 @@ fn fault_list(ui: &mut egui::Ui, faults: &mut Vec<String>) {
         ui.horizontal(|ui| {
             ui.text_edit_singleline(spec);
             if ui
-                .small_button("✖")
+                .small_button("remove")
                 .on_hover_text("Remove this fault")
                 .clicked()
             {

@@ -31,6 +31,10 @@ pub struct Args {
     /// Broken tooth number on that planet, 1..=z_p.
     #[arg(long, default_value_t = 1)]
     pub tooth: u32,
+    /// A further tooth fault, repeatable (a spec as for `simulate --fault`, e.g.
+    /// crack@planet1#3,depth=0.5 with --preset energy-demo); editable in the window.
+    #[arg(long = "fault", value_name = "SPEC")]
+    pub faults: Vec<String>,
     /// Newmark time step, s.
     #[arg(long, default_value_t = 1e-6, value_parser = positive, allow_negative_numbers = true)]
     pub dt: f64,
@@ -105,6 +109,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         breakage_size: a.breakage,
         faulty_planet: a.planet,
         faulty_tooth: a.tooth,
+        faults: a.faults.clone(),
+        stiffness_model: a.preset.stiffness_model,
         set_speed_rpm: a.speed,
         alpha_per_s: a.preset.alpha,
         beta_s: a.preset.beta,
