@@ -183,6 +183,30 @@ fn a_spall_removes_its_share_of_the_face_width() {
         eprintln!("spall: pair ratio {ratio:.4} at {f:.3}");
         assert!((0.891..=0.895).contains(&ratio), "ratio {ratio} at {f}");
     }
+    // Wider spalls lower the engaged minimum further; a full-width one loses the contact
+    // (zero pair stiffness inside it), the limit of fault-notes §6.2.
+    let at = |w: f64| {
+        let spec = format!(
+            "spall@planet1#1,start={start:.5},length={:.5},width={w}",
+            end - start
+        );
+        MeshModel::new(&gs, &[Fault::parse(&spec).unwrap()]).unwrap()
+    };
+    let mins: Vec<f64> = [0.2, 0.5, 0.8]
+        .iter()
+        .map(|&w| stats(&series(&at(w), MeshKind::Sun, 0.0, 35.0, 35_000)).2)
+        .collect();
+    assert!(mins[0] > mins[1] && mins[1] > mins[2], "{mins:?}");
+    let full = at(1.0);
+    let x = (start + end) / 2.0 * e;
+    let pair = full.contacts(MeshKind::Sun, 0, -x * TAU / 35.0);
+    assert_eq!(
+        pair.iter()
+            .find(|c| c.planet_tooth == 1)
+            .unwrap()
+            .stiffness_n_per_m,
+        0.0
+    );
     // The ring mesh does not see a spall on the sun flank.
     assert_eq!(
         series(&m, MeshKind::Ring, 0.0, 35.0, 3500),
