@@ -306,3 +306,21 @@ fn no_command_in_the_headless_build_prints_help() {
         stderr(&o)
     );
 }
+
+#[test]
+fn a_reader_that_stops_early_is_not_a_crash() {
+    // `gearscope presets | head -0`: the read end is closed before the program writes
+    // (dropped right after the spawn; the program needs milliseconds to start). It used
+    // to panic on the broken pipe (status 101); now it ends quietly with status 0.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .arg("presets")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("runs");
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}

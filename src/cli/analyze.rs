@@ -207,7 +207,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             spectrum_peaks: &a.spectrum_peaks,
             envelope_peaks: &a.envelope_peaks,
         };
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        out!("{}", serde_json::to_string_pretty(&j)?);
     } else {
         print_summary(&args, &sig.source, &a, [start, end], carrier_rpm);
     }
@@ -215,7 +215,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 fn print_summary(args: &Args, source: &str, a: &Analysis, window: [f64; 2], rpm: Option<f64>) {
-    println!(
+    out!(
         "{} ({source}): {} samples at {} Hz, window {:.3}–{:.3} s",
         args.input.display(),
         a.n_samples,
@@ -224,31 +224,40 @@ fn print_summary(args: &Args, source: &str, a: &Analysis, window: [f64; 2], rpm:
         window[1]
     );
     let s = &a.stats;
-    println!(
+    out!(
         "  RMS {:.6}  peak {:.6}  peak-to-peak {:.6}  crest factor {:.3}  kurtosis {:.3}",
-        s.rms, s.peak, s.peak_to_peak, s.crest_factor, s.kurtosis
+        s.rms,
+        s.peak,
+        s.peak_to_peak,
+        s.crest_factor,
+        s.kurtosis
     );
     match rpm {
-        Some(r) => println!(
+        Some(r) => out!(
             "  cursors for carrier speed {r:.3} rpm (preset {})",
             args.preset.preset
         ),
-        None => println!("  no carrier speed known: peaks unlabelled (give --speed)"),
+        None => out!("  no carrier speed known: peaks unlabelled (give --speed)"),
     }
-    println!(
+    out!(
         "  spectrum (resolution {:.4} Hz), strongest peaks:",
         a.spectrum.resolution_hz
     );
     print_peaks(&a.spectrum_peaks);
     if let Some(k) = &a.kurtogram {
-        println!(
+        out!(
             "  kurtogram: level {:.1}, centre {:.1} Hz, bandwidth {:.1} Hz, kurtosis {:.3}",
-            k.level, k.centre_hz, k.bandwidth_hz, k.kurtosis
+            k.level,
+            k.centre_hz,
+            k.bandwidth_hz,
+            k.kurtosis
         );
     }
-    println!(
+    out!(
         "  envelope spectrum of band {:.1}–{:.1} Hz, 0–{} Hz, strongest peaks:",
-        a.band_hz[0], a.band_hz[1], args.envelope_max
+        a.band_hz[0],
+        a.band_hz[1],
+        args.envelope_max
     );
     print_peaks(&a.envelope_peaks);
 }
@@ -256,6 +265,6 @@ fn print_summary(args: &Args, source: &str, a: &Analysis, window: [f64; 2], rpm:
 fn print_peaks(peaks: &[gearscope::signal::Peak]) {
     for p in peaks {
         let label = p.label.as_deref().unwrap_or("");
-        println!("    {:>10.3} Hz  {:>12.5e}  {label}", p.hz, p.amplitude);
+        out!("    {:>10.3} Hz  {:>12.5e}  {label}", p.hz, p.amplitude);
     }
 }

@@ -54,8 +54,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     std::fs::write(&md, markdown(&lines, args.quick))
         .with_context(|| format!("cannot write `{}`", md.display()))?;
     for l in &lines {
-        println!("{}", l.file.display());
+        out!("{}", l.file.display());
     }
-    println!("{}", md.display());
+    out!("{}", md.display());
     Ok(())
 }

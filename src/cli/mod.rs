@@ -1,5 +1,8 @@
 //! Command-line interface: one module per command, each `run(args) -> anyhow::Result<()>`.
 
+#[macro_use]
+mod output;
+
 mod analyze;
 #[cfg(feature = "gui")]
 mod app;

@@ -31,22 +31,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             planet_hz: &r.planet_hz,
             rigid_inertia_kg_m2: r.rigid_inertia_kg_m2,
         };
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        out!("{}", serde_json::to_string_pretty(&j)?);
         return Ok(());
     }
-    println!(
+    out!(
         "{}: natural frequencies at mean mesh stiffness ({:?} mass matrix)",
-        gs.name, gs.mass_matrix
+        gs.name,
+        gs.mass_matrix
     );
     let rows = r
         .rotational_hz
         .len()
         .max(r.translational_hz.len())
         .max(r.planet_hz.len());
-    println!("  #   rotational (Hz)  translational (Hz)  planet (Hz)");
+    out!("  #   rotational (Hz)  translational (Hz)  planet (Hz)");
     let cell = |v: &[f64], i: usize| v.get(i).map_or(String::new(), |f| format!("{f:.2}"));
     for i in 0..rows {
-        println!(
+        out!(
             "  {:<3} {:>15}  {:>18}  {:>11}",
             i + 1,
             cell(&r.rotational_hz, i),
@@ -54,9 +55,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             cell(&r.planet_hz, i)
         );
     }
-    println!("  translational modes are degenerate pairs, listed once");
+    out!("  translational modes are degenerate pairs, listed once");
     let j = r.rigid_inertia_kg_m2;
-    println!(
+    out!(
         "rigid-mode inertia J_lss = {j:.5} kg m^2 (Eq. 17: t0 = pi J/3 = {:.4} s)",
         std::f64::consts::PI * j / 3.0
     );

@@ -17,16 +17,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .iter()
             .find(|(n, _)| *n == name)
             .ok_or_else(|| usage(format!("unknown preset `{name}`; built-in: {}", names())))?;
-        print!("{text}");
+        crate::cli::output::write(format_args!("{text}"));
         return Ok(());
     }
     for (name, _) in BUILTIN {
         let gs = GearSet::load(name)?;
-        println!("{name:<18} {}", gs.description);
+        out!("{name:<18} {}", gs.description);
         for e in &gs.errata {
-            println!(
+            out!(
                 "  erratum {}: printed {} -> used {} ({})",
-                e.field, e.printed, e.used, e.reason
+                e.field,
+                e.printed,
+                e.used,
+                e.reason
             );
         }
     }

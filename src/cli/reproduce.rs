@@ -39,7 +39,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let summary = reproduce(&args.out, study, &|k| bar.inc(k))?;
     bar.finish_and_clear();
     for f in &summary.files {
-        println!("{}", f.display());
+        out!("{}", f.display());
     }
     eprintln!(
         "sweep {:.1} s; report: {} reproduced, {} differ, {} unresolved -> {}",

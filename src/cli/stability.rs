@@ -109,9 +109,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(rpm) = args.speed {
         let s = stability(&gs, rpm, args.dt).map_err(usage)?;
         if args.json {
-            println!("{}", serde_json::to_string_pretty(&s)?);
+            out!("{}", serde_json::to_string_pretty(&s)?);
         } else {
-            println!("{}", describe(&gs.name, &s));
+            out!("{}", describe(&gs.name, &s));
         }
         return Ok(());
     }
@@ -151,19 +151,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "unstable_ranges_rpm": ranges,
             "crossings": cross,
         });
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        out!("{}", serde_json::to_string_pretty(&j)?);
     } else {
         for s in &points {
-            println!("{}", describe(&gs.name, s));
+            out!("{}", describe(&gs.name, s));
         }
         if ranges.is_empty() {
-            println!("stable at every speed from {lo} to {hi} rpm");
+            out!("stable at every speed from {lo} to {hi} rpm");
         } else {
             let list: Vec<String> = ranges
                 .iter()
                 .map(|r| format!("{}-{} rpm", r[0], r[1]))
                 .collect();
-            println!("UNSTABLE at {}", list.join(", "));
+            out!("UNSTABLE at {}", list.join(", "));
         }
     }
     if let Some(out) = &args.out {

@@ -243,7 +243,7 @@ fn print_table(f: &SweepFile) {
         .zip(widths)
         .map(|(c, w)| format!("{c:>w$}"))
         .collect();
-    println!("{}", header.join(" "));
+    out!("{}", header.join(" "));
     let numeric: Vec<usize> = widths
         .iter()
         .enumerate()
@@ -265,7 +265,7 @@ fn print_table(f: &SweepFile) {
             })
             .collect();
         cells.insert(11, format!("{:>7}", r.verdict.name()));
-        println!("{}", cells.join(" "));
+        out!("{}", cells.join(" "));
     }
 }
 
