@@ -161,18 +161,10 @@ impl Settings {
             self.pose_rate_hz,
             "100 Hz ..= the sample rate",
         )?;
-        let mut all = Vec::new();
-        for spec in gs.fault_specs.iter().chain(&self.faults) {
-            all.push(Fault::parse(spec).map_err(|e| SettingsError::Config(e.to_string()))?);
-        }
-        if p > 0.0 {
-            all.push(Fault::planet_break(
-                self.faulty_planet - 1,
-                self.faulty_tooth,
-                p,
-            ));
-        }
-        faults::check_all(&all, &gs).map_err(|e| SettingsError::Config(e.to_string()))?;
+        let breakage =
+            (p > 0.0).then(|| Fault::planet_break(self.faulty_planet - 1, self.faulty_tooth, p));
+        let all = faults::gather(&gs, breakage, &self.faults)
+            .map_err(|e| SettingsError::Config(e.to_string()))?;
         let config = RunConfig {
             set_speed_rpm: self.set_speed_rpm,
             dt_s: self.dt_us * 1e-6,

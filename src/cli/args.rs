@@ -194,30 +194,15 @@ impl FaultArgs {
                 self.tooth, gs.teeth.planet, gs.teeth.planet
             )));
         }
-        let mut out = preset_faults(gs)?;
-        if self.breakage > 0.0 {
-            out.push(Fault::planet_break(
-                self.planet - 1,
-                self.tooth,
-                self.breakage,
-            ));
-        }
-        for spec in &self.faults {
-            out.push(Fault::parse(spec).map_err(|e| usage(format!("--fault: {e}")))?);
-        }
-        faults::check_all(&out, gs).map_err(|e| usage(format!("--fault: {e}")))?;
-        Ok(out)
+        let breakage = (self.breakage > 0.0)
+            .then(|| Fault::planet_break(self.planet - 1, self.tooth, self.breakage));
+        faults::gather(gs, breakage, &self.faults).map_err(|e| usage(format!("--fault: {e}")))
     }
 }
 
-/// The faults of the preset's `[[faults]]`, parsed.
+/// The faults of the preset's `[[faults]]`, parsed and checked.
 pub fn preset_faults(gs: &GearSet) -> anyhow::Result<Vec<Fault>> {
-    gs.fault_specs
-        .iter()
-        .map(|s| {
-            Fault::parse(s).map_err(|e| usage(format!("preset `{}` [[faults]]: {e}", gs.name)))
-        })
-        .collect()
+    faults::gather(gs, None, &[]).map_err(usage)
 }
 
 /// A dynamic run: speed, breakage, duration, step and sample rate.
@@ -249,7 +234,7 @@ impl RunArgs {
             faults: self.faults.faults(gs)?,
         };
         config.validate(gs).map_err(usage)?;
-        for w in gearscope::mesh::MeshModel::healthy(gs).warnings {
+        for w in gearscope::mesh::MeshModel::warnings_of(gs) {
             eprintln!("warning: {w}");
         }
         let samples = (self.duration * self.sample_rate).round();

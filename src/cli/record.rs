@@ -75,6 +75,30 @@ fn parameters(gs: &GearSet, a: &Args, config: &RunConfig) -> String {
     md
 }
 
+/// What drives a recording: the dynamic run (with its own mesh model), or the mesh model
+/// alone for `--stiffness-only`.
+enum Source {
+    Run(Box<Simulation>),
+    Rigid(Box<MeshModel>),
+}
+
+impl Source {
+    fn mesh(&self) -> &MeshModel {
+        match self {
+            Self::Run(sim) => sim.mesh_model(),
+            Self::Rigid(mesh) => mesh,
+        }
+    }
+
+    /// The run's verdict (none for rigid kinematics).
+    fn validity(&self) -> Option<gearscope::dynamics::Validity> {
+        match self {
+            Self::Run(sim) => Some(sim.validity()),
+            Self::Rigid(_) => None,
+        }
+    }
+}
+
 /// The pose and sample of a rigid train at constant speed at time `t`.
 fn rigid(gs: &GearSet, mesh: &MeshModel, rpm: f64, t: f64) -> (Sample, Pose) {
     let omega = rpm * std::f64::consts::TAU / 60.0;
@@ -155,25 +179,28 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         opts,
         !a.stiffness_only,
     )?;
-    let mesh = MeshModel::new(&gs, &config.faults).map_err(usage)?;
-    recorder.log_faults(&mesh.faults)?;
-    interrupt::install();
-    let bar = progress(samples, "record")?;
-    let mut sim = (!a.stiffness_only).then(|| {
+    let mut source = if a.stiffness_only {
+        Source::Rigid(Box::new(
+            MeshModel::new(&gs, &config.faults).map_err(usage)?,
+        ))
+    } else {
         let mut sim = Simulation::new(&gs, &config);
         sim.judge_from(from);
-        sim
-    });
+        Source::Run(Box::new(sim))
+    };
+    recorder.log_faults(&source.mesh().faults)?;
+    interrupt::install();
+    let bar = progress(samples, "record")?;
     for i in 0..samples {
         let due = recorder.frame_due();
-        let step = match &mut sim {
-            Some(sim) => sim
+        let step = match &mut source {
+            Source::Run(sim) => sim
                 .next_sample()
                 .map(|s| (s, due.then(|| Pose::of(sim, &gs)))),
-            None => {
+            Source::Rigid(mesh) => {
                 let (s, p) = rigid(
                     &gs,
-                    &mesh,
+                    mesh,
                     config.set_speed_rpm,
                     (i + 1) as f64 / config.sample_rate_hz,
                 );
@@ -198,7 +225,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                     "interrupted at t = {:.6} s",
                     (i + 1) as f64 / config.sample_rate_hz
                 );
-                let v = sim.as_ref().map(Simulation::validity);
+                let v = source.validity();
                 recorder.finish(&format!("incomplete: {why}"), v.as_ref())?;
                 return Err(Interrupted(format!(
                     "{why}; the recording so far is complete and valid"
@@ -208,7 +235,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         }
     }
     bar.finish_and_clear();
-    let validity = sim.as_ref().map(Simulation::validity);
+    let validity = source.validity();
     recorder.finish(&format!("complete: {samples} samples"), validity.as_ref())?;
     if let Some(out) = &a.out {
         let size = std::fs::metadata(out).map(|m| m.len()).unwrap_or(0);

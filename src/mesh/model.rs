@@ -9,6 +9,28 @@ use super::phasing::MeshPhasing;
 use super::{MeshKind, MeshState, PairContact};
 use crate::gearset::{GearSet, StiffnessModel};
 
+/// Index of a mesh in the 2N order: sun–planet 1..N, then ring–planet 1..N.
+#[inline]
+fn mesh_index(kind: MeshKind, planet: usize, planets: usize) -> usize {
+    match kind {
+        MeshKind::Sun => planet,
+        MeshKind::Ring => planets + planet,
+    }
+}
+
+/// Σ k(X + j) over the pairs in contact of an unfaulted mesh.
+#[inline]
+fn healthy_sum(pair: &PairCurve, x: f64) -> f64 {
+    let e = pair.contact_ratio();
+    let mut k = 0.0;
+    let mut xi = x;
+    while xi <= e {
+        k += pair.at(xi);
+        xi += 1.0;
+    }
+    k
+}
+
 /// ⌊x⌋ by a truncating cast where |x| < 2^52: the baseline x86-64 target has no rounding
 /// instruction, so `f64::floor` is a libm call (7 % of a faulted run's time when measured
 /// with perf). Exact, like `floor`; larger or NaN values go to `floor`.
@@ -88,6 +110,17 @@ pub struct MeshModel {
 }
 
 impl MeshModel {
+    /// The stiffness model's warnings for `gs` (Sainsot's fit extrapolated) without
+    /// building the tables: what a command prints before its run.
+    pub fn warnings_of(gs: &GearSet) -> Vec<String> {
+        match gs.mesh.stiffness_model {
+            StiffnessModel::Energy => EnergyStage::new(gs)
+                .map(|s| s.warnings())
+                .unwrap_or_default(),
+            StiffnessModel::Paper => Vec::new(),
+        }
+    }
+
     /// The healthy model of `gs` (its preset's stiffness model).
     pub fn healthy(gs: &GearSet) -> Self {
         Self::new(gs, &[]).expect("a healthy mesh model has no fault to refuse")
@@ -135,7 +168,10 @@ impl MeshModel {
             ring_teeth: gs.teeth.ring,
             phasing: MeshPhasing::new(gs),
             stiffness_model: gs.mesh.stiffness_model,
-            warnings: energy.as_ref().map(|s| s.warnings()).unwrap_or_default(),
+            warnings: energy
+                .as_deref()
+                .map(EnergyStage::warnings)
+                .unwrap_or_default(),
             faults: faults.clone(),
             energy,
             mean_n_per_m: mean,
@@ -159,7 +195,7 @@ impl MeshModel {
                     _ => (0..n).collect(),
                 };
                 for p in planets {
-                    let i = p + if kind == MeshKind::Sun { 0 } else { n };
+                    let i = mesh_index(kind, p, n);
                     let list = if planet_side {
                         &mut model.faulted[i].planet
                     } else {
@@ -231,7 +267,7 @@ impl MeshModel {
     /// Whether a fault acts on a mesh of planet `planet` (0-based).
     pub fn is_faulted(&self, kind: MeshKind, planet: usize) -> bool {
         let n = self.planet_count();
-        !self.faulted[planet + if kind == MeshKind::Sun { 0 } else { n }].is_empty()
+        !self.faulted[mesh_index(kind, planet, n)].is_empty()
     }
 
     /// State of one mesh of planet `planet` whose spin relative to the carrier is
@@ -245,8 +281,13 @@ impl MeshModel {
     /// this mesh is faulted (the step loop's fast path).
     #[inline]
     pub fn stiffness(&self, kind: MeshKind, planet: usize, planet_spin_rad: f64) -> f64 {
-        self.evaluate(kind, planet, planet_spin_rad, false)
-            .stiffness_n_per_m
+        let (pair, faults, _, x) = self.position(kind, planet, planet_spin_rad);
+        if faults.is_empty() {
+            healthy_sum(pair, x)
+        } else {
+            self.evaluate(kind, planet, planet_spin_rad, false)
+                .stiffness_n_per_m
+        }
     }
 
     /// [`Self::stiffness`] with the tooth numbering and each pair's fault curve
@@ -260,21 +301,11 @@ impl MeshModel {
         planet_spin_rad: f64,
         memo: &mut ToothMemo,
     ) -> f64 {
-        let (pair, offset, faults) = self.select(kind, planet);
-        let gamma =
-            -planet_spin_rad * f64::from(self.planet_teeth) / std::f64::consts::TAU + offset;
-        let base = floor(gamma);
-        let x = gamma - base;
-        let e = pair.contact_ratio();
+        let (pair, faults, base, x) = self.position(kind, planet, planet_spin_rad);
         if faults.is_empty() {
-            let mut k = 0.0;
-            let mut xi = x;
-            while xi <= e {
-                k += pair.at(xi);
-                xi += 1.0;
-            }
-            return k;
+            return healthy_sum(pair, x);
         }
+        let e = pair.contact_ratio();
         if memo.base != base {
             let (mut t, mut c) = self.numbering(kind, planet, base);
             for j in 0..3 {
@@ -303,22 +334,24 @@ impl MeshModel {
         k
     }
 
-    /// The healthy pair curve, the contact-position offset and the faults of a mesh.
+    /// A mesh's healthy pair curve and faults, and where its contact is: ⌊γ⌋ and the
+    /// newest pair's position X = γ − ⌊γ⌋, γ = −φ_n z_p/2π + the mesh's phase offset.
     #[inline]
-    fn select(&self, kind: MeshKind, planet: usize) -> (&PairCurve, f64, &MeshFaults) {
-        let n = self.planet_count();
-        match kind {
-            MeshKind::Sun => (
-                &self.sun_pair,
-                self.phasing.sun_offset_pitch[planet],
-                &self.faulted[planet],
-            ),
-            MeshKind::Ring => (
-                &self.ring_pair,
-                self.phasing.ring_offset_pitch[planet],
-                &self.faulted[n + planet],
-            ),
-        }
+    fn position(
+        &self,
+        kind: MeshKind,
+        planet: usize,
+        planet_spin_rad: f64,
+    ) -> (&PairCurve, &MeshFaults, f64, f64) {
+        let (pair, offset) = match kind {
+            MeshKind::Sun => (&self.sun_pair, self.phasing.sun_offset_pitch[planet]),
+            MeshKind::Ring => (&self.ring_pair, self.phasing.ring_offset_pitch[planet]),
+        };
+        let faults = &self.faulted[mesh_index(kind, planet, self.planet_count())];
+        let gamma =
+            -planet_spin_rad * f64::from(self.planet_teeth) / std::f64::consts::TAU + offset;
+        let base = floor(gamma);
+        (pair, faults, base, gamma - base)
     }
 
     /// The planet and central teeth of the newest pair at ⌊γ⌋ = `base`.
@@ -406,11 +439,7 @@ impl MeshModel {
         number_teeth: bool,
         mut f: impl FnMut(PairContact),
     ) -> (f64, u32) {
-        let (pair, offset, faults) = self.select(kind, planet);
-        let gamma =
-            -planet_spin_rad * f64::from(self.planet_teeth) / std::f64::consts::TAU + offset;
-        let base = floor(gamma);
-        let x = gamma - base;
+        let (pair, faults, base, x) = self.position(kind, planet, planet_spin_rad);
         let faulted = !faults.is_empty();
         let number = number_teeth || faulted;
         let (newest, mut central) = if number {

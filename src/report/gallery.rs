@@ -82,6 +82,10 @@ pub struct GalleryLine {
     /// The strongest envelope line below [`ENVELOPE_MAX_HZ`]: Hz, amplitude, label.
     pub envelope_line: Option<(f64, f64, Option<String>)>,
     pub verdict: Verdict,
+    /// Why the verdict is not `valid`.
+    pub reasons: Vec<String>,
+    /// The stiffness model's warnings (Sainsot's fit extrapolated).
+    pub model_warnings: Vec<String>,
 }
 
 /// Run lengths: (duration, analysed from), s.
@@ -232,8 +236,13 @@ pub fn run_case(
             },
             Panel {
                 title: format!(
-                    "ring sensor, {show_s} s from {from} s (RMS {:.3} m/s^2, kurtosis {:.2})",
-                    stats.rms, stats.kurtosis
+                    "ring sensor, {show_s} s from {from} s (RMS {:.3} m/s^2, kurtosis {:.2}){}",
+                    stats.rms,
+                    stats.kurtosis,
+                    match run.validity.verdict {
+                        Verdict::Valid => String::new(),
+                        v => format!(", verdict {}", v.name()),
+                    }
                 ),
                 x_label: "time (s)".into(),
                 y_label: "acceleration (m/s^2)".into(),
@@ -268,6 +277,8 @@ pub fn run_case(
         kurtosis: stats.kurtosis,
         envelope_line: line,
         verdict: run.validity.verdict,
+        reasons: run.validity.reasons.clone(),
+        model_warnings: mesh.warnings.clone(),
     })
 }
 
@@ -298,6 +309,32 @@ pub fn markdown(lines: &[GalleryLine], quick: bool) -> String {
             l.kurtosis,
             l.verdict.name()
         ));
+    }
+    let mut notes: Vec<String> = Vec::new();
+    for l in lines {
+        for r in &l.reasons {
+            notes.push(format!("{} is {}: {r}", l.title, l.verdict.name()));
+        }
+    }
+    for w in lines.iter().flat_map(|l| &l.model_warnings) {
+        let w = format!("model: {w}");
+        if !notes.contains(&w) {
+            notes.push(w);
+        }
+    }
+    if !notes.is_empty() {
+        md.push_str(
+            "
+Read with care:
+
+",
+        );
+        for n in notes {
+            md.push_str(&format!(
+                "- {n}
+"
+            ));
+        }
     }
     md
 }

@@ -267,6 +267,28 @@ pub fn check_all(faults: &[Fault], gs: &GearSet) -> Result<(), FaultError> {
     Ok(())
 }
 
+/// A run's faults: the preset's `[[faults]]`, then `breakage` (the shorthand), then the
+/// `extra` specs, checked together against `gs` (what the CLI and the explorer both use).
+pub fn gather(
+    gs: &GearSet,
+    breakage: Option<Fault>,
+    extra: &[String],
+) -> Result<Vec<Fault>, FaultError> {
+    let mut out = Vec::with_capacity(gs.fault_specs.len() + extra.len() + 1);
+    for spec in &gs.fault_specs {
+        out.push(Fault::parse(spec).map_err(|e| FaultError {
+            reason: format!("{} (preset `{}` [[faults]])", e.reason, gs.name),
+            ..e
+        })?);
+    }
+    out.extend(breakage);
+    for spec in extra {
+        out.push(Fault::parse(spec)?);
+    }
+    check_all(&out, gs)?;
+    Ok(out)
+}
+
 /// The fault specs joined by `; ` (`healthy` when there are none), for outputs.
 pub fn describe(faults: &[Fault]) -> String {
     if faults.iter().all(Fault::is_noop) {
