@@ -2,12 +2,23 @@
 //! a broken tooth and Rayleigh damping (`cargo bench --bench stepper`): the paper's linear
 //! contact, and the `separation` and `backlash` contact laws (issue 11; the validity
 //! monitor runs in every case, as in every run); the energy-method stiffness of
-//! `energy-demo` with two faults (issue 10); and how long a preset's stiffness tables take.
+//! `energy-demo` with two faults (issue 10); the sensors and sampling of issue 12; and how
+//! long a preset's stiffness tables take.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use gearscope::dynamics::{RunConfig, Simulation};
-use gearscope::gearset::{ContactModel, GearSet};
+use gearscope::gearset::{ContactModel, GearSet, Sampling, SensorModel};
 use gearscope::mesh::{Fault, MeshModel};
+
+/// A run of `gs` past its start-up (0.2 s: the load and the mesh impulses are on).
+fn warmed(gs: &GearSet, config: &RunConfig) -> Simulation {
+    let mut sim = Simulation::new(gs, config);
+    sim.judge_from(0.2);
+    for _ in 0..8_000 {
+        sim.next_sample().unwrap();
+    }
+    sim
+}
 
 fn steps(c: &mut Criterion) {
     let mut config = RunConfig::paper(237.0);
@@ -35,12 +46,7 @@ fn steps(c: &mut Criterion) {
         gs.mesh.contact.model = contact;
         gs.mesh.contact.sun_backlash_m = 50e-6;
         gs.mesh.contact.ring_backlash_m = 50e-6;
-        let mut sim = Simulation::new(&gs, &config);
-        sim.judge_from(0.2);
-        // Past the start-up, so the load and the mesh impulses are on.
-        for _ in 0..8_000 {
-            sim.next_sample().unwrap();
-        }
+        let mut sim = warmed(&gs, &config);
         group.bench_function(name, |b| {
             b.iter(|| {
                 for _ in 0..STEPS {
@@ -59,6 +65,39 @@ fn steps(c: &mut Criterion) {
             });
         }
     }
+    // The sensors of issue 12, in whole samples as above: the transfer path (point
+    // sampling: evaluated once per sample), the anti-alias filter on the ring sensor
+    // (every step), and both sensors filtered (the transfer path's forces every step).
+    config.faults = vec![Fault::planet_break(0, 1, 1.0)];
+    for (name, sensor, sampling) in [
+        (
+            "yang2017_18dof_steps_via_samples_transfer_path",
+            SensorModel::TransferPath,
+            Sampling::Point,
+        ),
+        (
+            "yang2017_18dof_steps_via_samples_antialiased",
+            SensorModel::Paper,
+            Sampling::Antialiased,
+        ),
+        (
+            "yang2017_18dof_steps_via_samples_both_antialiased",
+            SensorModel::Both,
+            Sampling::Antialiased,
+        ),
+    ] {
+        let mut gs = GearSet::load("yang2017").unwrap();
+        gs.sensor.model = sensor;
+        gs.sensor.sampling = sampling;
+        let mut sim = warmed(&gs, &config);
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                for _ in 0..STEPS / 25 {
+                    sim.next_sample().unwrap();
+                }
+            })
+        });
+    }
     // The energy model with a crack and a spall: table lookups instead of the parabola.
     let gs = GearSet::load("energy-demo").unwrap();
     let two = [
@@ -66,11 +105,7 @@ fn steps(c: &mut Criterion) {
         Fault::parse("spall@sun#3,start=0.3,length=0.3,width=0.5").unwrap(),
     ];
     config.faults = two.to_vec();
-    let mut sim = Simulation::new(&gs, &config);
-    sim.judge_from(0.2);
-    for _ in 0..8_000 {
-        sim.next_sample().unwrap();
-    }
+    let mut sim = warmed(&gs, &config);
     group.bench_function("energy_demo_18dof_steps_two_faults", |b| {
         b.iter(|| {
             for _ in 0..STEPS {

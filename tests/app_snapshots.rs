@@ -11,11 +11,12 @@ use egui_kittest::kittest::Queryable;
 use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
 use egui_kittest::{Harness, SnapshotOptions};
 use gearscope::app::Explorer;
-use gearscope::app::gear_view::{self, FaultLabel, GearViewInput, GearViewOptions};
+use gearscope::app::gear_view::{self, FaultLabel, GearViewInput, GearViewOptions, SensorMark};
 use gearscope::app::settings::Settings;
 use gearscope::app::worker::Halt;
 use gearscope::dynamics::{Pose, RunConfig, Simulation};
-use gearscope::gearset::GearSet;
+use gearscope::gearset::geometry::GearShapes;
+use gearscope::gearset::{GearSet, SensorModel};
 use gearscope::mesh::{Fault, MeshModel};
 use gearscope::render::{GearPipeline, Scene, View};
 
@@ -96,7 +97,7 @@ fn plots_at_a_fixed_instant() {
 fn gear_view_with_a_broken_tooth() {
     // p = 0.6 on planet 1's tooth 3, 2 ms into the run, zoomed on planet 1.
     gear_view_snapshot(
-        "yang2017",
+        GearSet::load("yang2017").unwrap(),
         &[Fault::planet_break(0, 3, 0.6)],
         |f| [f.bodies[3][0], f.bodies[3][1]],
         2.5,
@@ -116,7 +117,7 @@ fn gear_view_draws_cracks_spalls_and_central_faults() {
     ]
     .map(|s| Fault::parse(s).unwrap());
     gear_view_snapshot(
-        "energy-demo",
+        GearSet::load("energy-demo").unwrap(),
         &faults,
         |f| [0.55 * f.bodies[3][0], 0.55 * f.bodies[3][1]],
         3.0,
@@ -125,18 +126,35 @@ fn gear_view_draws_cracks_spalls_and_central_faults() {
     );
 }
 
-/// A 480 × 480 gear view of `preset` with `faults`, 2 ms into the run, centred by `centre`
-/// on the frame and zoomed `zoom` × the fit scale.
+#[test]
+fn gear_view_draws_the_transfer_path_sensor_and_its_window() {
+    // The housing sensor at 90° (the preset's), its Hann window of ±60° shaded; planet 2
+    // (at 120° + the carrier's 2 ms of rotation) is inside the window, ringed by its gain.
+    let mut gs = GearSet::load("yang2017").unwrap();
+    gs.sensor.model = SensorModel::TransferPath;
+    gear_view_snapshot(
+        gs,
+        &[],
+        |_| [0.0, 0.0],
+        1.0,
+        "transfer-path sensor at 90°, window ±60°",
+        "gear_view_sensor",
+    );
+}
+
+/// A 480 × 480 gear view of `gs` with `faults`, 2 ms into the run, centred by `centre`
+/// on the frame and zoomed `zoom` × the fit scale; with the transfer-path sensor drawn
+/// when `gs` has one.
 fn gear_view_snapshot(
-    preset: &str,
+    gs: GearSet,
     faults: &[Fault],
     centre: impl Fn(&gearscope::render::Frame) -> [f64; 2],
     zoom: f64,
     caption: &str,
     name: &str,
 ) {
-    let gs = GearSet::load(preset).unwrap();
     let config = RunConfig {
+        speed_profile: None,
         faults: faults.to_vec(),
         ..RunConfig::paper(237.0)
     };
@@ -158,6 +176,10 @@ fn gear_view_snapshot(
     };
     let labels: Vec<FaultLabel> = faults.iter().map(|f| FaultLabel::of(&gs, f)).collect();
     let caption = caption.to_string();
+    let sensor = gs.sensor.model.has_transfer_path().then(|| SensorMark {
+        sensor: gs.sensor,
+        housing_radius_m: GearShapes::of(&gs).housing_radius_m(),
+    });
     let mut h = Harness::builder()
         .with_size([480.0, 480.0])
         .renderer(renderer())
@@ -167,6 +189,7 @@ fn gear_view_snapshot(
                 frame: &frame,
                 faults: labels.clone(),
                 caption: caption.clone(),
+                sensor,
             };
             gear_view::show(ui, &mut options, &input, egui::vec2(480.0, 480.0));
         });

@@ -272,3 +272,49 @@ fn bad_outputs_are_errors_not_panics() {
         stderr(&o)
     );
 }
+
+/// Both sensors, antialiased: `signal/transfer_path` beside `signal/ring_accel`, and the
+/// STFT of the analysed window as `analysis/spectrogram` with its axes.
+#[test]
+fn both_sensors_and_the_spectrogram_are_recorded() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("both.rrd");
+    let o = gearscope(&[
+        "record",
+        "--speed",
+        "237",
+        "--duration",
+        "0.2",
+        "--analyze-from",
+        "0.1",
+        "--sensor",
+        "both",
+        "--sampling",
+        "antialiased",
+        "--out",
+        rrd.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let e = engine(&rrd);
+    let names = entities(&e);
+    for want in [
+        "/signal/ring_accel",
+        "/signal/transfer_path",
+        "/analysis/spectrogram",
+        "/analysis/spectrogram_axes",
+    ] {
+        assert!(names.iter().any(|n| n == want), "{want} not in {names:?}");
+    }
+    let tp = series(&e, "/signal/transfer_path");
+    assert_eq!(tp.len(), 8000, "0.2 s at 40 kHz");
+    assert!(tp.iter().all(|p| p.1.is_finite()));
+    // After the filter's start (its 1343 taps, 54 samples) the housing sensor hears the
+    // meshes: not a flat line.
+    let late: Vec<f64> = tp[4000..].iter().map(|p| p.1).collect();
+    let (lo, hi) = late
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    assert!(hi - lo > 1e-3, "{lo} .. {hi}");
+}

@@ -1,10 +1,12 @@
 //! The sliding-window analysis off the UI thread: spectrum, band and envelope spectrum
-//! of the newest window (and of the healthy twin's), on a named thread with one request
+//! of the newest window (and of the healthy twin's), and the spectrogram panel's STFT,
+//! on a named thread with one request
 //! in flight at a time.
 
 use std::sync::mpsc::{self, Receiver, SyncSender};
 use std::thread::{self, JoinHandle};
 
+use super::spectrogram;
 use crate::signal::{Analysis, AnalysisOptions, Analyzer};
 
 /// One window to analyse.
@@ -14,6 +16,8 @@ pub struct Request {
     pub healthy_m_per_s2: Option<Vec<f64>>,
     pub fs_hz: f64,
     pub options: AnalysisOptions,
+    /// The newest seconds for the spectrogram panel, when it is shown.
+    pub spectrogram: Option<spectrogram::Input>,
 }
 
 /// Its result.
@@ -21,6 +25,8 @@ pub struct Request {
 pub struct Outcome {
     pub analysis: Result<Analysis, String>,
     pub healthy: Option<Analysis>,
+    /// The spectrogram panel's frames, when asked for.
+    pub spectrogram: Option<spectrogram::Frames>,
     /// Wall time the analysis took, s.
     pub took_s: f64,
 }
@@ -50,11 +56,16 @@ impl AnalysisWorker {
                     let healthy = r
                         .healthy_m_per_s2
                         .and_then(|h| analyzer.analyze(&h, r.fs_hz, &r.options).ok());
+                    let frames = r
+                        .spectrogram
+                        .as_ref()
+                        .and_then(|input| spectrogram::compute(input, r.fs_hz));
                     let took_s = start.elapsed().as_secs_f64();
                     if outcome_tx
                         .send(Outcome {
                             analysis,
                             healthy,
+                            spectrogram: frames,
                             took_s,
                         })
                         .is_err()

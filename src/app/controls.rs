@@ -6,7 +6,7 @@ use egui::{DragValue, RichText, Slider};
 
 use super::gear_view::GearViewOptions;
 use super::settings::{PAPER_SPEEDS_RPM, Settings};
-use crate::gearset::{BUILTIN, MassMatrixVariant, StiffnessModel};
+use crate::gearset::{BUILTIN, MassMatrixVariant, Sampling, SensorModel, StiffnessModel};
 
 /// What the panel asks of the app.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -25,6 +25,8 @@ pub struct LiveOptions {
     /// Envelope spectrum up to, Hz.
     pub envelope_max_hz: f64,
     pub debug_overlay: bool,
+    /// Show the spectrogram panel (switched on by a run-up).
+    pub spectrogram: bool,
 }
 
 impl Default for LiveOptions {
@@ -34,6 +36,7 @@ impl Default for LiveOptions {
             spectrum_max_hz: 5000.0,
             envelope_max_hz: 100.0,
             debug_overlay: true,
+            spectrogram: false,
         }
     }
 }
@@ -150,6 +153,9 @@ pub fn show(
     })
     .response
     .on_hover_text("The paper's seven speeds.");
+    ui.checkbox(&mut s.run_up, "run-up 77 to 317 rpm in 20 s")
+        .on_hover_text("The paper's speed range as one run-up (set speed 0:77,20:317, held at 317 rpm after 20 s): the loads of Eqs. 15–16 follow it; the spectrogram shows the mesh orders crossing the modes.");
+    sensor_controls(ui, s);
     optional(
         ui,
         "α (1/s)",
@@ -255,6 +261,8 @@ pub fn show(
             .text("time span (s)"),
     )
     .on_hover_text("Width of the stiffness and waveform plots.");
+    ui.checkbox(&mut live.spectrogram, "spectrogram")
+        .on_hover_text("The short-time spectrum of the newest 4 s (0–4 kHz, dB), scrolling with the simulation; against carrier speed, with the mesh orders, during a run-up.");
 
     ui.separator();
     ui.heading("View");
@@ -293,4 +301,39 @@ fn optional(ui: &mut egui::Ui, name: &str, value: &mut Option<f64>, default: f64
             (false, _) => *value = None,
         }
     });
+}
+
+/// Sensor model, sampling and the housing sensor's angle.
+fn sensor_controls(ui: &mut egui::Ui, s: &mut Settings) {
+    egui::ComboBox::from_label("sensor")
+        .selected_text(s.sensor.map_or("preset's", SensorModel::name))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut s.sensor, None, "preset's");
+            for m in [SensorModel::Paper, SensorModel::TransferPath, SensorModel::Both] {
+                ui.selectable_value(&mut s.sensor, Some(m), m.name());
+            }
+        })
+        .response
+        .on_hover_text("paper: Eq. 18, the ring's acceleration. transfer-path: a housing accelerometer hearing each planet through a Hann window of its distance from the sensor (drawn on the housing). both: side by side.");
+    egui::ComboBox::from_label("sampling")
+        .selected_text(s.sampling.map_or("preset's", Sampling::name))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut s.sampling, None, "preset's");
+            for m in [Sampling::Point, Sampling::Antialiased] {
+                ui.selectable_value(&mut s.sampling, Some(m), m.name());
+            }
+        })
+        .response
+        .on_hover_text("point: every (1/fs)/dt-th step, no anti-alias filter (the paper's; content near multiples of fs folds onto the mesh lines). antialiased: FIR low-pass to 0.4 fs, ≥ 80 dB from 0.5 fs, then decimation.");
+    ui.horizontal(|ui| {
+        let mut set = s.sensor_angle_deg.is_some();
+        ui.checkbox(&mut set, "sensor angle");
+        let mut a = s.sensor_angle_deg.unwrap_or(0.0);
+        if set {
+            ui.add(DragValue::new(&mut a).range(0.0..=359.9).suffix("°").speed(1.0));
+        }
+        s.sensor_angle_deg = set.then_some(a);
+    })
+    .response
+    .on_hover_text("Where the transfer-path sensor sits on the housing, degrees in [0, 360) counter-clockwise from +x. Unset: the preset's.");
 }

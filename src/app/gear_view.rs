@@ -95,6 +95,72 @@ pub struct GearViewInput<'a> {
     /// The faulted teeth, labelled beside them.
     pub faults: Vec<FaultLabel>,
     pub caption: String,
+    /// The transfer-path sensor on the housing, when the run has one.
+    pub sensor: Option<SensorMark>,
+}
+
+/// The housing accelerometer of the transfer-path model, for drawing.
+#[derive(Debug, Clone, Copy)]
+pub struct SensorMark {
+    pub sensor: crate::gearset::Sensor,
+    /// Radius at which it sits (the drawn housing), m.
+    pub housing_radius_m: f64,
+}
+
+impl SensorMark {
+    /// Draws the window as an arc band, shaded by the path gain of the planets in it,
+    /// the sensor as a square, and each planet's gain as a ring around it.
+    fn draw(&self, painter: &egui::Painter, frame: &Frame, to_screen: &impl Fn(f64, f64) -> Pos2) {
+        let s = &self.sensor;
+        let planets = &frame.bodies[3..];
+        let gain = |b: &[f64; 3]| s.path_gain(b[1].atan2(b[0]));
+        let hearing = planets.iter().map(gain).fold(0.0, f64::max);
+        let (r0, r1) = (self.housing_radius_m * 0.97, self.housing_radius_m * 1.05);
+        let steps = 48;
+        let mut band = Vec::with_capacity(2 * steps + 2);
+        for i in 0..=steps {
+            let a =
+                s.angle_rad - s.half_width_rad + 2.0 * s.half_width_rad * i as f64 / steps as f64;
+            band.push(to_screen(r1 * a.cos(), r1 * a.sin()));
+        }
+        for i in (0..=steps).rev() {
+            let a =
+                s.angle_rad - s.half_width_rad + 2.0 * s.half_width_rad * i as f64 / steps as f64;
+            band.push(to_screen(r0 * a.cos(), r0 * a.sin()));
+        }
+        let alpha = (40.0 + 160.0 * hearing) as u8;
+        // The band is not convex: drawn as quads (outer edge i..i+1, inner edge back).
+        for i in 0..steps {
+            let quad = vec![
+                band[i],
+                band[i + 1],
+                band[2 * steps + 1 - i - 1],
+                band[2 * steps + 1 - i],
+            ];
+            painter.add(egui::Shape::convex_polygon(
+                quad,
+                Color32::from_rgba_unmultiplied(255, 190, 60, alpha),
+                egui::Stroke::NONE,
+            ));
+        }
+        let rs = self.housing_radius_m * 1.01;
+        let c = to_screen(rs * s.angle_rad.cos(), rs * s.angle_rad.sin());
+        painter.rect_filled(
+            egui::Rect::from_center_size(c, egui::vec2(10.0, 10.0)),
+            1.0,
+            Color32::from_rgb(255, 190, 60),
+        );
+        for b in planets {
+            let g = gain(b);
+            if g > 0.0 {
+                painter.circle_stroke(
+                    to_screen(b[0], b[1]),
+                    14.0,
+                    egui::Stroke::new(1.0 + 3.0 * g as f32, Color32::from_rgb(255, 190, 60)),
+                );
+            }
+        }
+    }
 }
 
 /// Draws the pane in `size` points and handles its mouse input.
@@ -155,6 +221,9 @@ pub fn show(
         )
     };
     let text = Color32::from_gray(230);
+    if let Some(m) = &input.sensor {
+        m.draw(&painter, input.frame, &to_screen);
+    }
     if options.labels {
         for (i, b) in input.frame.bodies.iter().enumerate().skip(3) {
             painter.text(

@@ -8,6 +8,7 @@ use std::ops::Range;
 use super::settings::Settings;
 use super::worker::RunSetup;
 use crate::dynamics::{Pose, Sample};
+use crate::gearset::SensorModel;
 
 /// A fixed-capacity series of samples and poses, oldest dropped first.
 #[derive(Debug, Clone)]
@@ -60,8 +61,15 @@ impl History {
         self.sample_capacity
     }
 
-    /// Appends samples (and their healthy twins, if any) and poses.
-    pub fn extend(&mut self, samples: &[Sample], healthy: &[Sample], poses: &[Pose]) {
+    /// Appends samples (and their healthy twins, if any) and poses; the signal kept is
+    /// the one `sensor` analyses ([`Sample::analysed`]).
+    pub fn extend(
+        &mut self,
+        samples: &[Sample],
+        healthy: &[Sample],
+        poses: &[Pose],
+        sensor: SensorModel,
+    ) {
         let cap = self.sample_capacity;
         fn push<T>(q: &mut VecDeque<T>, v: T, cap: usize) {
             if q.len() == cap {
@@ -71,7 +79,7 @@ impl History {
         }
         for (i, s) in samples.iter().enumerate() {
             push(&mut self.times_s, s.time_s, cap);
-            push(&mut self.signal_m_per_s2, s.signal_m_per_s2 as f32, cap);
+            push(&mut self.signal_m_per_s2, s.analysed(sensor) as f32, cap);
             push(&mut self.carrier_rpm, s.carrier_speed_rpm as f32, cap);
             for (q, &k) in self
                 .stiffness_n_per_m
@@ -83,7 +91,7 @@ impl History {
             if let Some(h) = healthy.get(i) {
                 push(
                     &mut self.healthy_signal_m_per_s2,
-                    h.signal_m_per_s2 as f32,
+                    h.analysed(sensor) as f32,
                     cap,
                 );
                 for (q, &k) in self
@@ -235,7 +243,7 @@ mod tests {
         let samples: Vec<Sample> = (0..250)
             .map(|i| sample(f64::from(i) / 100.0, f64::from(i)))
             .collect();
-        h.extend(&samples, &[], &[]);
+        h.extend(&samples, &[], &[], SensorModel::Paper);
         assert_eq!(h.times_s.len(), 100);
         assert_eq!(h.span_s(), Some((1.5, 2.49)));
         assert_eq!(h.last_signal(3), vec![247.0, 248.0, 249.0]);
@@ -254,7 +262,7 @@ mod tests {
                 sample(t, v)
             })
             .collect();
-        h.extend(&samples, &[], &[]);
+        h.extend(&samples, &[], &[], SensorModel::Paper);
         let pts = decimate_series(&h.times_s, &h.signal_m_per_s2, 0..10_000, 400);
         assert!(pts.len() <= 800, "{} points", pts.len());
         assert!(pts.iter().any(|p| p[1] == 50.0));

@@ -13,6 +13,7 @@ pub mod history;
 pub mod playback;
 pub mod plots;
 pub mod settings;
+pub mod spectrogram;
 pub mod stats;
 mod window;
 pub mod worker;
@@ -46,6 +47,7 @@ struct Loaded {
     mesh: MeshModel,
     scene: Arc<Scene>,
     faults: Vec<gear_view::FaultLabel>,
+    sensor_mark: Option<gear_view::SensorMark>,
 }
 
 impl Loaded {
@@ -58,11 +60,21 @@ impl Loaded {
             .iter()
             .map(|f| gear_view::FaultLabel::of(&setup.gear_set, f))
             .collect();
+        let gs = &setup.gear_set;
+        let sensor_mark = gs
+            .sensor
+            .model
+            .has_transfer_path()
+            .then(|| gear_view::SensorMark {
+                sensor: gs.sensor,
+                housing_radius_m: crate::gearset::geometry::GearShapes::of(gs).housing_radius_m(),
+            });
         Self {
             setup,
             mesh,
             scene,
             faults,
+            sensor_mark,
         }
     }
 
@@ -87,6 +99,9 @@ pub struct Explorer {
     worker: Worker,
     analysis: analysis::AnalysisWorker,
     latest_analysis: Option<analysis::Outcome>,
+    spectrogram: spectrogram::Panel,
+    /// A new analysis outcome has frames the spectrogram's texture does not show yet.
+    spectrogram_stale: bool,
     last_analysis_at: Option<Instant>,
     history: History,
     run: u64,
@@ -139,6 +154,8 @@ impl Explorer {
             worker,
             analysis,
             latest_analysis: None,
+            spectrogram: spectrogram::Panel::default(),
+            spectrogram_stale: false,
             last_analysis_at: None,
             history,
             run: 0,
@@ -178,6 +195,8 @@ impl Explorer {
         self.history = History::for_run(&self.settings, &setup);
         self.loaded = Loaded::new(setup);
         self.applied = self.settings.clone();
+        // A run-up is watched in the Campbell view.
+        self.live.spectrogram |= self.applied.run_up;
         self.latest_analysis = None;
         self.halt = None;
         self.validity = None;
@@ -194,7 +213,9 @@ impl Explorer {
             if b.run != self.run {
                 continue;
             }
-            self.history.extend(&b.samples, &b.healthy, &b.poses);
+            let sensor = self.loaded.gs().sensor.model;
+            self.history
+                .extend(&b.samples, &b.healthy, &b.poses, sensor);
             self.stats.speed(b.speed_x_real_time);
             if b.validity.is_some() {
                 self.validity = b.validity;
@@ -212,6 +233,7 @@ impl Explorer {
             }
         }
         if let Some(o) = self.analysis.poll() {
+            self.spectrogram_stale = o.spectrogram.is_some();
             self.latest_analysis = Some(o);
         }
         self.submit_analysis();
@@ -245,11 +267,26 @@ impl Explorer {
         };
         let healthy = (!self.history.healthy_signal_m_per_s2.is_empty())
             .then(|| self.history.last_healthy_signal(n));
+        let spectrogram = self.live.spectrogram.then(|| {
+            let m = (spectrogram::SPAN_S * fs) as usize;
+            let h = &self.history;
+            let first = h.times_s.len().saturating_sub(m);
+            spectrogram::Input {
+                signal_m_per_s2: h.last_signal(m),
+                carrier_rpm: h
+                    .carrier_rpm
+                    .range(first..)
+                    .map(|&v| f64::from(v))
+                    .collect(),
+                t0_s: h.times_s.get(first).copied().unwrap_or(0.0),
+            }
+        });
         let request = analysis::Request {
             signal_m_per_s2: self.history.last_signal(n),
             healthy_m_per_s2: healthy,
             fs_hz: fs,
             options,
+            spectrogram,
         };
         if self.analysis.submit(request) {
             self.last_analysis_at = Some(Instant::now());
@@ -514,6 +551,7 @@ impl Explorer {
                     frame: &frame,
                     faults: self.loaded.faults.clone(),
                     caption: format!("t = {t:.6} s"),
+                    sensor: self.loaded.sensor_mark,
                 };
                 gear_view::show(ui, &mut self.view, &input, egui::vec2(side, side));
             }
@@ -538,8 +576,10 @@ impl Explorer {
     }
 
     fn plots(&mut self, ui: &mut egui::Ui, height: f32) {
-        // Four plots and their four captions (about 22 points each) share the height.
-        let h = ((height - 4.0 * 22.0 - 24.0) / 4.0).max(80.0);
+        // Four plots (five with the spectrogram) and their captions (about 22 points
+        // each) share the height.
+        let plots = if self.live.spectrogram { 5.0 } else { 4.0 };
+        let h = ((height - plots * 22.0 - 24.0) / plots).max(80.0);
         let span = self.live.time_span_s;
         let newest = self.simulated_s();
         let centre = self.playback.time_s;
@@ -579,6 +619,24 @@ impl Explorer {
         if let Some(t) = a.clicked_s.or(b.clicked_s) {
             let pose_span = self.history.pose_span_s();
             self.playback.seek(t, pose_span);
+        }
+        if self.live.spectrogram {
+            if self.spectrogram_stale {
+                if let Some(f) = self
+                    .latest_analysis
+                    .as_ref()
+                    .and_then(|o| o.spectrogram.as_ref())
+                {
+                    self.spectrogram.update(ui.ctx(), f, self.applied.run_up);
+                }
+                self.spectrogram_stale = false;
+            }
+            ui.label(if self.applied.run_up {
+                "Spectrogram of the newest 4 s against carrier speed, mesh orders k f_m (Campbell)"
+            } else {
+                "Spectrogram of the newest 4 s (dB re its largest cell)"
+            });
+            self.spectrogram.show(ui, h, self.loaded.gs().teeth.ring);
         }
         match self
             .latest_analysis

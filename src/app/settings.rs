@@ -2,8 +2,8 @@
 //! checked by the core's validation, whose message (option, value, allowed range) is shown.
 
 use crate::app::worker::RunSetup;
-use crate::dynamics::RunConfig;
-use crate::gearset::{GearSet, MassMatrixVariant, StiffnessModel};
+use crate::dynamics::{PAPER_RUN_UP, RunConfig, SpeedProfile};
+use crate::gearset::{GearSet, MassMatrixVariant, Sampling, SensorModel, StiffnessModel};
 use crate::mesh::{Fault, faults};
 use crate::signal::BandChoice;
 
@@ -26,6 +26,14 @@ pub struct Settings {
     /// Mesh-stiffness model; None keeps the preset's.
     pub stiffness_model: Option<StiffnessModel>,
     pub set_speed_rpm: f64,
+    /// Run the paper's run-up ([`crate::dynamics::PAPER_RUN_UP`]) instead of the constant
+    /// set speed.
+    pub run_up: bool,
+    /// Sensor model and sampling; None keeps the preset's.
+    pub sensor: Option<SensorModel>,
+    pub sampling: Option<Sampling>,
+    /// Housing angle of the transfer-path sensor, degrees; None keeps the preset's.
+    pub sensor_angle_deg: Option<f64>,
     /// Rayleigh damping C = αM + βK; None keeps the preset's.
     pub alpha_per_s: Option<f64>,
     pub beta_s: Option<f64>,
@@ -56,6 +64,10 @@ impl Default for Settings {
             faults: Vec::new(),
             stiffness_model: None,
             set_speed_rpm: 237.0,
+            run_up: false,
+            sensor: None,
+            sampling: None,
+            sensor_angle_deg: None,
             alpha_per_s: None,
             beta_s: None,
             dt_us: 1.0,
@@ -119,6 +131,17 @@ impl Settings {
         if let Some(m) = self.mass_matrix {
             gs.mass_matrix = m;
         }
+        if let Some(m) = self.sensor {
+            gs.sensor.model = m;
+        }
+        if let Some(m) = self.sampling {
+            gs.sensor.sampling = m;
+        }
+        if let Some(a) = self.sensor_angle_deg {
+            gs.sensor
+                .set_angle_deg(a)
+                .map_err(|(_, why)| SettingsError::Config(format!("sensor angle {why}")))?;
+        }
         if let Some(m) = self.stiffness_model {
             if m == StiffnessModel::Energy && gs.tooth.is_none() {
                 return Err(SettingsError::GearSet(format!(
@@ -166,10 +189,16 @@ impl Settings {
         let all = faults::gather(&gs, breakage, &self.faults)
             .map_err(|e| SettingsError::Config(e.to_string()))?;
         let config = RunConfig {
+            speed_profile: None,
             set_speed_rpm: self.set_speed_rpm,
             dt_s: self.dt_us * 1e-6,
             sample_rate_hz: self.sample_rate_hz,
             faults: all,
+        };
+        let config = if self.run_up {
+            config.with_profile(SpeedProfile::parse(PAPER_RUN_UP).expect("a valid profile"))
+        } else {
+            config
         };
         config
             .validate(&gs)

@@ -144,6 +144,7 @@ impl Run {
         sim.judge_from(JUDGE_FROM_S);
         let healthy = (setup.with_healthy && !setup.config.faults.is_empty()).then(|| {
             let config = RunConfig {
+                speed_profile: None,
                 faults: Vec::new(),
                 ..setup.config.clone()
             };

@@ -47,6 +47,10 @@ pub struct Args {
     /// Also simulate p = 0 and overlay it in the plots.
     #[arg(long)]
     pub compare_healthy: bool,
+    /// Run the paper's run-up (set speed 77 -> 317 rpm over 20 s, then held) instead of
+    /// --speed, with the spectrogram panel against carrier speed.
+    #[arg(long)]
+    pub run_up: bool,
     /// History kept for scrubbing and plots, s of simulated time (a ring buffer).
     #[arg(long, default_value_t = 10.0, value_parser = positive, allow_negative_numbers = true)]
     pub history: f64,
@@ -125,8 +129,17 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         history_s: a.history,
         duration_s: a.stop_at,
         analysis_window_s: a.window,
+        run_up: a.run_up,
+        sensor: a.preset.sensor,
+        sampling: a.preset.sampling,
+        sensor_angle_deg: a.preset.sensor_angle,
         ..Settings::default()
     };
+    if a.preset.sensor_width.is_some() {
+        return Err(usage(
+            "--sensor-width is not an explorer option: set [sensor] width_deg in a preset file",
+        ));
+    }
     settings.setup().map_err(usage)?;
     for p in [&a.screenshot, &a.stats_out].into_iter().flatten() {
         check_output_dir(p)?;

@@ -3,9 +3,9 @@
 use std::path::Path;
 
 use anyhow::Context;
-use gearscope::dynamics::RunConfig;
+use gearscope::dynamics::{RunConfig, SpeedProfile};
 use gearscope::gearset::StiffnessModel;
-use gearscope::gearset::{ContactModel, GearSet, MassMatrixVariant};
+use gearscope::gearset::{ContactModel, GearSet, MassMatrixVariant, Sampling, SensorModel};
 use gearscope::mesh::{Fault, faults};
 
 /// A bad command-line value or input file: the binary exits with status 2.
@@ -70,6 +70,11 @@ pub fn speed(s: &str) -> Result<f64, String> {
     }
 }
 
+/// A set-speed profile `T0:RPM0,...`.
+pub fn profile(s: &str) -> Result<SpeedProfile, String> {
+    SpeedProfile::parse(s).map_err(|e| e.reason)
+}
+
 /// The gear set and the model readings a user can override.
 #[derive(Debug, clap::Args)]
 pub struct PresetArgs {
@@ -98,6 +103,25 @@ pub struct PresetArgs {
     /// energy method from the preset's [tooth] geometry, e.g. --preset energy-demo).
     #[arg(long, value_enum)]
     pub stiffness_model: Option<StiffnessModel>,
+    /// Sensor model (overrides the preset's `[sensor] model`): paper (Eq. 18, the ring's
+    /// acceleration), transfer-path (a housing accelerometer hearing each planet's
+    /// ring-mesh force through a Hann window of its distance from the sensor, the sun
+    /// meshes through a constant path) or both (side by side; the paper's is analysed).
+    #[arg(long, value_enum)]
+    pub sensor: Option<SensorModel>,
+    /// Sampling of the sensor (overrides `[sensor] sampling`): point (every (1/fs)/dt-th
+    /// step, no anti-alias filter: the paper's) or antialiased (FIR low-pass to 0.4 fs,
+    /// >= 80 dB from 0.5 fs, then decimation).
+    #[arg(long, value_enum)]
+    pub sampling: Option<Sampling>,
+    /// Housing angle of the transfer-path sensor, degrees in [0, 360) (overrides
+    /// `[sensor] angle_deg`; the planets' frame, counter-clockwise from +x).
+    #[arg(long, allow_negative_numbers = true)]
+    pub sensor_angle: Option<f64>,
+    /// Half-width of the transfer path's Hann window, degrees in (0, 180/N] (overrides
+    /// `[sensor] width_deg`; default 180/N: a window as wide as the planet spacing).
+    #[arg(long, allow_negative_numbers = true)]
+    pub sensor_width: Option<f64>,
 }
 
 impl PresetArgs {
@@ -121,6 +145,26 @@ impl PresetArgs {
                 )));
             }
             gs.mesh.stiffness_model = m;
+        }
+        let sensor = &mut gs.sensor;
+        if let Some(m) = self.sensor {
+            sensor.model = m;
+        }
+        if let Some(m) = self.sampling {
+            sensor.sampling = m;
+        }
+        let n = gs.planet_angles_rad.len();
+        let checked = [
+            self.sensor_angle.map(|a| sensor.set_angle_deg(a)),
+            self.sensor_width.map(|w| sensor.set_width_deg(w, n)),
+        ];
+        for (r, option) in checked
+            .into_iter()
+            .zip(["--sensor-angle", "--sensor-width"])
+        {
+            if let Some(Err((_, why))) = r {
+                return Err(usage(format!("invalid value for {option}: {why}")));
+            }
         }
         let contact = &mut gs.mesh.contact;
         if let Some(c) = self.contact {
@@ -209,8 +253,13 @@ pub fn preset_faults(gs: &GearSet) -> anyhow::Result<Vec<Fault>> {
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
     /// Set speed C of the carrier, rpm (the paper: 77, 117, 157, 197, 237, 277, 317).
-    #[arg(long, value_parser = speed, allow_negative_numbers = true)]
-    pub speed: f64,
+    #[arg(long, value_parser = speed, allow_negative_numbers = true, required_unless_present = "speed_profile", conflicts_with = "speed_profile")]
+    pub speed: Option<f64>,
+    /// A time-varying set speed instead of --speed: T0:RPM0,T1:RPM1,... (s, rpm; times
+    /// increasing), linear between the points and held after the last; the loads of
+    /// Eqs. 15-16 follow it (the paper's run-up: 0:77,20:317).
+    #[arg(long, value_name = "T:RPM,...", value_parser = profile, allow_negative_numbers = true)]
+    pub speed_profile: Option<SpeedProfile>,
     #[command(flatten)]
     pub faults: FaultArgs,
     /// Simulated time, s (the paper: 5).
@@ -228,10 +277,15 @@ impl RunArgs {
     /// The validated run configuration and the number of samples to produce.
     pub fn config(&self, gs: &GearSet) -> anyhow::Result<(RunConfig, u64)> {
         let config = RunConfig {
-            set_speed_rpm: self.speed,
+            speed_profile: None,
+            set_speed_rpm: self.speed.unwrap_or(1.0),
             dt_s: self.dt,
             sample_rate_hz: self.sample_rate,
             faults: self.faults.faults(gs)?,
+        };
+        let config = match &self.speed_profile {
+            Some(p) => config.with_profile(p.clone()),
+            None => config,
         };
         config.validate(gs).map_err(usage)?;
         for w in gearscope::mesh::MeshModel::warnings_of(gs) {

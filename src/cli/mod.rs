@@ -7,6 +7,7 @@ mod analyze;
 #[cfg(feature = "gui")]
 mod app;
 mod args;
+mod campbell;
 mod frequencies;
 mod gallery;
 mod interrupt;
@@ -59,6 +60,9 @@ enum Command {
     Analyze(analyze::Args),
     /// Run a breakage × speed grid in parallel (the paper's 56 runs by default), or merge shards.
     Sweep(sweep::Args),
+    /// The Campbell diagram of a run-up: spectrogram against carrier speed with the mesh
+    /// orders and natural frequencies over it (PNG).
+    Campbell(campbell::Args),
     /// Parametric stability: Floquet multipliers at a speed, or a stability map over a range.
     Stability(stability::Args),
     /// Rerun the paper's study: figures (PNG), Tables 2-3 and a claim-by-claim report.md.
@@ -85,6 +89,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Record(a) => record::run(a),
         Command::Analyze(a) => analyze::run(a),
         Command::Sweep(a) => sweep::run(a),
+        Command::Campbell(a) => campbell::run(a),
         Command::Stability(a) => stability::run(a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Gallery(a) => gallery::run(a),

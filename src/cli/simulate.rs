@@ -15,8 +15,9 @@ pub struct Args {
     preset: PresetArgs,
     #[command(flatten)]
     run: RunArgs,
-    /// Output file: `.csv` (time_s, signal_m_per_s2, carrier_speed_rpm, then the 2N mesh
-    /// stiffness columns) or `.wav` (32-bit float sensor signal).
+    /// Output file: `.csv` (time_s, the sensor columns signal_m_per_s2 and/or
+    /// transfer_path_m_per_s2 as --sensor asks, carrier_speed_rpm, then the 2N mesh
+    /// stiffness columns) or `.wav` (32-bit float, one channel per sensor, same order).
     #[arg(long)]
     out: PathBuf,
     /// Start of the window the validity verdict judges, s (default: 1 s for runs of at
@@ -39,8 +40,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     check_output_dir(&args.out)?;
     args.verdict.check()?;
     let from = analyze_from(args.analyze_from, args.run.duration)?;
-    let mut writer =
-        SampleWriter::create(&args.out, format, gs.planet_count(), config.sample_rate_hz)?;
+    let mut writer = SampleWriter::create(
+        &args.out,
+        format,
+        gs.planet_count(),
+        config.sample_rate_hz,
+        gs.sensor.model,
+    )?;
     let mut sim = Simulation::new(&gs, &config);
     sim.judge_from(from);
     interrupt::install();
@@ -92,6 +98,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "wrote {samples} samples to {} (load on at t0 = {t0})",
         args.out.display()
     );
+    let delay = sim.sensor_delay_s();
+    if delay > 0.0 {
+        eprintln!(
+            "sensor: {} sampling; its anti-alias filter delays the sensor columns by {:.4} ms against the time stamps and the other columns",
+            gs.sensor.sampling.name(),
+            delay * 1e3
+        );
+    }
     args.verdict
         .report(&validity, config.set_speed_rpm, &args.out)
 }

@@ -56,6 +56,11 @@ pub struct RunSweep {
     /// Set speeds in rpm, comma-separated (default: the paper's 7).
     #[arg(long, default_value = "77,117,157,197,237,277,317")]
     speed: String,
+    /// One set-speed profile for every point instead of --speed: T0:RPM0,T1:RPM1,...
+    /// (s, rpm, times increasing; linear between the points, held after the last). The
+    /// rows' speed is the profile's final speed.
+    #[arg(long, value_name = "T:RPM,...", value_parser = super::args::profile, allow_negative_numbers = true)]
+    speed_profile: Option<gearscope::dynamics::SpeedProfile>,
     /// Simulated time per point, s.
     #[arg(long, default_value_t = 5.0, value_parser = positive, allow_negative_numbers = true)]
     duration: f64,
@@ -117,11 +122,11 @@ fn write(path: &Path, file: &SweepFile) -> anyhow::Result<()> {
 
 fn run_grid(a: RunSweep) -> anyhow::Result<()> {
     let gs = a.preset.load()?;
-    let grid = Grid::new(
-        float_list(&a.breakage, "breakage")?,
-        float_list(&a.speed, "speed")?,
-    )
-    .map_err(usage)?;
+    let speeds = match &a.speed_profile {
+        Some(p) => vec![p.final_rpm()],
+        None => float_list(&a.speed, "speed")?,
+    };
+    let grid = Grid::new(float_list(&a.breakage, "breakage")?, speeds).map_err(usage)?;
     let shard = match &a.shard {
         Some(s) => Shard::parse(s).map_err(usage)?,
         None => Shard::all(),
@@ -149,6 +154,7 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
             .clone()
             .unwrap_or_else(|| breakage_template(a.planet - 1, a.tooth)),
         extra_faults: preset_faults(&gs)?,
+        speed_profile: a.speed_profile.clone(),
         ..SweepSettings::paper()
     };
     settings
@@ -186,7 +192,7 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
     let file = SweepFile {
         version: FORMAT_VERSION,
         settings: format!(
-            "preset={} mass_matrix={:?} alpha={} beta={} contact={} backlash_um={},{} duration_s={} analyze_from_s={} band={} dt_s={} sample_rate_hz={} stiffness_model={} fault={} extra_faults={}",
+            "preset={} mass_matrix={:?} alpha={} beta={} contact={} backlash_um={},{} duration_s={} analyze_from_s={} band={} dt_s={} sample_rate_hz={} stiffness_model={} fault={} extra_faults={} sensor={} sampling={} speed_profile={}",
             gs.name,
             gs.mass_matrix,
             gs.damping.alpha_per_s,
@@ -201,7 +207,10 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
             settings.sample_rate_hz,
             gs.mesh.stiffness_model.name(),
             settings.fault_template,
-            gearscope::mesh::faults::describe(&settings.extra_faults).replace(' ', "")
+            gearscope::mesh::faults::describe(&settings.extra_faults).replace(' ', ""),
+            gs.sensor.model.name(),
+            gs.sensor.sampling.name(),
+            a.speed_profile.as_ref().map_or("none".into(), |p| p.text())
         ),
         grid: format!(
             "breakages={} speeds_rpm={}",

@@ -1,13 +1,17 @@
 //! Run parameters and their validation.
 
+use super::profile::SpeedProfile;
 use crate::gearset::GearSet;
 use crate::mesh::{Fault, faults};
 
 /// What one simulation run needs beyond the gear set (rapier-style plain data).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunConfig {
-    /// Set speed C of Eqs. 15–16, rpm.
+    /// Set speed C of Eqs. 15–16, rpm; with a profile, the speed it holds after its last
+    /// point (what the run's speed checks and frequency cursors use).
     pub set_speed_rpm: f64,
+    /// A time-varying set speed (None: the constant `set_speed_rpm`).
+    pub speed_profile: Option<SpeedProfile>,
     /// Newmark time step, s (the paper: 1e-6).
     pub dt_s: f64,
     /// Sensor sample rate, Hz (the paper: 40 kHz). 1/rate must be a whole number of steps.
@@ -30,7 +34,22 @@ impl RunConfig {
             dt_s: 1e-6,
             sample_rate_hz: 40_000.0,
             faults: Vec::new(),
+            speed_profile: None,
         }
+    }
+
+    /// The run with set speed `profile` (a constant one is kept as the plain set speed).
+    pub fn with_profile(mut self, profile: SpeedProfile) -> Self {
+        self.set_speed_rpm = profile.final_rpm();
+        self.speed_profile = (!profile.is_constant()).then_some(profile);
+        self
+    }
+
+    /// The set speed at `t_s`, rpm.
+    pub fn set_speed_at(&self, t_s: f64) -> f64 {
+        self.speed_profile
+            .as_ref()
+            .map_or(self.set_speed_rpm, |p| p.rpm_at(t_s))
     }
 
     /// Checks every value against `gs`; the error names the option, value and range.

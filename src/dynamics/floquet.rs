@@ -89,6 +89,7 @@ type Monodromy = (DMatrix<f64>, DVector<f64>, f64, u64);
 fn monodromy(gs: &GearSet, speed_rpm: f64, dt_s: f64) -> Result<Monodromy, StabilityError> {
     // A run's checks of speed and step (one step per "sample": the rate always fits).
     let config = RunConfig {
+        speed_profile: None,
         set_speed_rpm: speed_rpm,
         dt_s,
         sample_rate_hz: 1.0 / dt_s,

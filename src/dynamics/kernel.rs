@@ -25,6 +25,8 @@ use nalgebra::DMatrix;
 
 use super::config::{RunConfig, SimError};
 use super::model::{self, CENTRAL_TRANSLATIONS, Model};
+use super::profile::SpeedProfile;
+use super::sensor::{Sensors, StepState};
 use crate::gearset::{Contact, ContactModel, GearSet};
 use crate::mesh::{MeshModel, ToothMemo};
 
@@ -43,6 +45,11 @@ pub struct StepParams {
     /// Floquet analysis, whose states are perturbations of the steady rotation with the
     /// load on from the start, so Eq. 16's load enters by its change, −2 T_s δθ̇_c / Ω.
     pub reference_speed_rad_s: f64,
+    /// A time-varying set speed (None: `omega_set` and the torques are constant).
+    pub profile: Option<SpeedProfile>,
+    /// Eq. 15's drive torque per rpm and Eq. 16's ratio, for the profile.
+    pub drive_n_m_per_rpm: f64,
+    pub load_ratio: f64,
 }
 
 impl StepParams {
@@ -59,6 +66,27 @@ impl StepParams {
             omega_set: config.set_speed_rpm * std::f64::consts::TAU / 60.0,
             contact: gs.mesh.contact,
             reference_speed_rad_s: 0.0,
+            profile: config.speed_profile.clone(),
+            drive_n_m_per_rpm: gs.drive_torque_n_m_per_rpm,
+            load_ratio: gs.load_ratio,
+        }
+    }
+
+    /// (drive torque, sun load, Ω) at the start of the step at `t_s`: the constants, or
+    /// Eqs. 15–16 at the profile's set speed C(t).
+    #[inline(always)]
+    fn loads_at(&self, t_s: f64) -> (f64, f64, f64) {
+        match &self.profile {
+            None => (self.drive_torque_n_m, self.sun_load_n_m, self.omega_set),
+            Some(profile) => {
+                let rpm = profile.rpm_at(t_s);
+                let drive = self.drive_n_m_per_rpm * rpm;
+                (
+                    drive,
+                    drive / self.load_ratio,
+                    rpm * std::f64::consts::TAU / 60.0,
+                )
+            }
         }
     }
 }
@@ -67,6 +95,15 @@ impl StepParams {
 pub trait Kernel: std::fmt::Debug + Send {
     /// Advances `steps` time steps.
     fn advance(&mut self, mesh: &MeshModel, steps: u64) -> Result<(), SimError>;
+    /// Advances `steps` time steps, handing `sensors` every step's state (the
+    /// anti-alias filters' input), with the mesh compressions when the transfer path
+    /// needs them.
+    fn advance_sensed(
+        &mut self,
+        mesh: &MeshModel,
+        steps: u64,
+        sensors: &mut Sensors,
+    ) -> Result<(), SimError>;
     fn displacement(&self) -> &[f64];
     fn velocity(&self) -> &[f64];
     fn acceleration(&self) -> &[f64];
@@ -79,6 +116,11 @@ pub trait Kernel: std::fmt::Debug + Send {
     /// (states counted, per mesh the counted states with contact lost).
     fn contact_loss(&self) -> (u64, &[u64]);
     fn step_count(&self) -> u64;
+    /// Each mesh's compression c_j = −w_j·q at the current state (carrier frame), m,
+    /// into `out[..M]`.
+    fn compressions(&self, out: &mut [f64]);
+    /// The sun's load torque of Eq. 16 in the last step, N m (0 before t₀).
+    fn sun_torque_n_m(&self) -> f64;
     /// t₀ once the load is on, s.
     fn load_on_since(&self) -> Option<f64>;
     fn set_state(&mut self, mesh: &MeshModel, q: &[f64], v: &[f64], a: &[f64]);
@@ -166,6 +208,9 @@ pub struct Core<const D: usize, const M: usize> {
     counted: u64,
     step: u64,
     t0: Option<f64>,
+    sun_torque: f64,
+    /// (sin, cos) of the last step's predicted carrier angle.
+    rotation: (f64, f64),
 }
 
 impl<const D: usize, const M: usize> Core<D, M> {
@@ -250,6 +295,19 @@ impl<const D: usize, const M: usize> Core<D, M> {
             t0: (p.reference_speed_rad_s > 0.0).then_some(0.0),
             p,
             step: 0,
+            sun_torque: 0.0,
+            rotation: (0.0, 1.0),
+        }
+    }
+
+    /// c_j = −w_j·(T q), T the rotation into the carrier frame of (sin, cos) `rot`.
+    fn compressions_at(&self, (sn, cs): (f64, f64), out: &mut [f64]) {
+        let mut qr = self.q;
+        for b in CENTRAL_TRANSLATIONS {
+            rotate(&mut qr, b, cs, sn);
+        }
+        for (c, w) in out.iter_mut().zip(&self.w) {
+            *c = -w.dot(&qr);
         }
     }
 
@@ -389,18 +447,20 @@ impl<const D: usize, const M: usize> Core<D, M> {
         let th_c = model::CARRIER + 2;
         // Load switching at the start of the step (Eq. 16), with θ̇_c(t_n).
         let wc = self.v[th_c];
-        if self.t0.is_none() && wc + p.reference_speed_rad_s >= p.omega_set {
+        let (drive, sun_load, omega_set) = p.loads_at(self.step as f64 * dt);
+        if self.t0.is_none() && wc + p.reference_speed_rad_s >= omega_set {
             self.t0 = Some(self.step as f64 * dt);
         }
         // −T_s ((w + w₀)² − w₀²)/Ω² = −T_s (w/Ω)((w + 2w₀)/Ω): with w₀ = 0 (a run) the
         // paper's −T_s (θ̇_c/Ω)², with w₀ = Ω its change, free of cancellation.
         let sun_torque = if self.t0.is_some() {
-            let r = wc / p.omega_set;
-            let s = (wc + 2.0 * p.reference_speed_rad_s) / p.omega_set;
-            -p.sun_load_n_m * r * s
+            let r = wc / omega_set;
+            let s = (wc + 2.0 * p.reference_speed_rad_s) / omega_set;
+            -sun_load * r * s
         } else {
             0.0
         };
+        self.sun_torque = sun_torque;
         // Predictor.
         let mut qt = [0.0; D];
         let mut vt = [0.0; D];
@@ -413,6 +473,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
         // Carrier frame at the predicted carrier angle: qr = T q̃, vr = T ṽ,
         // u = T(q̃ + β ṽ).
         let (sn, cs) = qt[th_c].sin_cos();
+        self.rotation = (sn, cs);
         let mut u = [0.0; D];
         let mut vr = vt;
         for i in 0..D {
@@ -427,7 +488,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
         for i in 0..D {
             rhs[i] = -self.diag_k[i] * u[i] - p.alpha * self.mass_diag[i] * vr[i];
         }
-        rhs[th_c] += p.drive_torque_n_m;
+        rhs[th_c] += drive;
         rhs[model::SUN + 2] += sun_torque;
         for &(i, j, m) in &self.mass_off {
             rhs[i] -= p.alpha * m * vr[j];
@@ -473,6 +534,30 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
         Ok(())
     }
 
+    fn advance_sensed(
+        &mut self,
+        mesh: &MeshModel,
+        steps: u64,
+        sensors: &mut Sensors,
+    ) -> Result<(), SimError> {
+        let mut c = [0.0; M];
+        let compress = sensors.needs_compression();
+        for _ in 0..steps {
+            self.step_once(mesh)?;
+            if compress {
+                self.compressions_at(self.rotation, &mut c);
+            }
+            sensors.push(&StepState {
+                displacement: &self.q,
+                acceleration: &self.a,
+                mesh_stiffness_n_per_m: &self.mesh_k,
+                compression_m: &c,
+                sun_torque_n_m: self.sun_torque,
+            });
+        }
+        Ok(())
+    }
+
     fn displacement(&self) -> &[f64] {
         &self.q
     }
@@ -490,16 +575,22 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
     }
 
     fn count_contact(&mut self) {
-        let (sn, cs) = self.q[model::CARRIER + 2].sin_cos();
-        let mut qr = self.q;
-        for b in CENTRAL_TRANSLATIONS {
-            rotate(&mut qr, b, cs, sn);
-        }
+        let mut c = [0.0; M];
+        self.compressions_at(self.q[model::CARRIER + 2].sin_cos(), &mut c);
         for j in 0..M {
-            let c = -self.w[j].dot(&qr);
-            self.loss_counts[j] += u64::from(c < 0.0 && self.geometric_k[j] > 0.0);
+            self.loss_counts[j] += u64::from(c[j] < 0.0 && self.geometric_k[j] > 0.0);
         }
         self.counted += 1;
+    }
+
+    fn compressions(&self, out: &mut [f64]) {
+        // The last step's rotation (its predicted carrier angle, h²/4 θ̈ ≈ 1e-12 rad from
+        // the corrected one) saves a sine and a cosine per step.
+        self.compressions_at(self.rotation, out);
+    }
+
+    fn sun_torque_n_m(&self) -> f64 {
+        self.sun_torque
     }
 
     fn contact_loss(&self) -> (u64, &[u64]) {
@@ -516,6 +607,7 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
 
     fn set_state(&mut self, mesh: &MeshModel, q: &[f64], v: &[f64], a: &[f64]) {
         self.q.copy_from_slice(q);
+        self.rotation = self.q[model::CARRIER + 2].sin_cos();
         self.v.copy_from_slice(v);
         self.a.copy_from_slice(a);
         let q = self.q;

@@ -6,6 +6,8 @@ mod kernel;
 pub mod modal;
 pub mod model;
 mod pose;
+mod profile;
+mod sensor;
 mod stepper;
 pub mod validity;
 
@@ -14,5 +16,6 @@ pub use floquet::{Crossing, Stability, StabilityError, crossings, stability};
 pub use modal::{ModalResult, ModeClass, natural_frequencies};
 pub use model::Model;
 pub use pose::Pose;
+pub use profile::{PAPER_RUN_UP, ProfileError, SpeedProfile};
 pub use stepper::{MAX_MESHES, Sample, Simulation, StateView};
 pub use validity::{Validity, Verdict};

@@ -4,8 +4,10 @@
 use super::config::{RunConfig, SimError};
 use super::kernel::{self, Kernel, StepParams};
 use super::model::{self, Model};
+use super::profile::SpeedProfile;
+use super::sensor::{Compressions, Sensors, StepState};
 use super::validity::{Validity, ValidityMonitor};
-use crate::gearset::GearSet;
+use crate::gearset::{GearSet, SensorModel};
 use crate::mesh::{MeshKind, MeshModel, MeshState};
 
 /// The largest number of meshes a [`Sample`] carries (2 × 12 planets).
@@ -16,8 +18,11 @@ pub const MAX_MESHES: usize = 24;
 pub struct Sample {
     /// Time of the sample, s.
     pub time_s: f64,
-    /// Eq. 18: s = ü_rY + r_r θ̈_rZ, m/s².
+    /// Eq. 18: s = ü_rY + r_r θ̈_rZ, m/s² (as sampled: see [`crate::gearset::Sampling`]).
     pub signal_m_per_s2: f64,
+    /// The transfer-path housing sensor, m/s² (NaN when the run's sensor model does not
+    /// compute it).
+    pub transfer_path_m_per_s2: f64,
     /// θ̇_c, rpm.
     pub carrier_speed_rpm: f64,
     /// Absolute sun speed θ̇_s, rpm.
@@ -41,6 +46,7 @@ impl Sample {
         Self {
             time_s,
             signal_m_per_s2,
+            transfer_path_m_per_s2: f64::NAN,
             carrier_speed_rpm,
             sun_speed_rpm,
             mesh,
@@ -52,6 +58,15 @@ impl Sample {
     /// 1..N, then ring–planet 1..N.
     pub fn mesh_stiffness_n_per_m(&self) -> &[f64] {
         &self.mesh[..self.meshes]
+    }
+
+    /// The signal of the sensor `model` analyses: the transfer path's for
+    /// `transfer-path`, else the paper's.
+    pub fn analysed(&self, model: SensorModel) -> f64 {
+        match model {
+            SensorModel::TransferPath => self.transfer_path_m_per_s2,
+            _ => self.signal_m_per_s2,
+        }
     }
 }
 
@@ -77,9 +92,12 @@ pub struct Simulation {
     mesh_model: MeshModel,
     dt: f64,
     steps_per_sample: u64,
-    sensor_radius_m: f64,
+    sensors: Sensors,
     planets: usize,
     monitor: ValidityMonitor,
+    /// The set-speed profile, if not constant (the monitor judges speeds relative to it).
+    profile: Option<SpeedProfile>,
+    final_rpm: f64,
 }
 
 impl Simulation {
@@ -108,9 +126,16 @@ impl Simulation {
             mesh_model,
             dt: config.dt_s,
             steps_per_sample: config.steps_per_sample().unwrap_or(1),
-            sensor_radius_m: gs.sensor_radius_m,
+            sensors: Sensors::new(gs, config.steps_per_sample().unwrap_or(1)),
             planets: model.planets,
-            monitor: ValidityMonitor::new(config.set_speed_rpm, 0.0, gs.mesh.contact.model),
+            monitor: ValidityMonitor::new(
+                config.set_speed_rpm,
+                0.0,
+                gs.mesh.contact.model,
+                config.speed_profile.is_some(),
+            ),
+            profile: config.speed_profile.clone(),
+            final_rpm: config.set_speed_rpm,
         }
     }
 
@@ -172,6 +197,28 @@ impl Simulation {
             .set_state(&self.mesh_model, displacement, velocity, acceleration);
     }
 
+    /// The sensors' sample at the kernel's current state.
+    fn sampled(&self) -> (f64, f64) {
+        let k = &*self.kernel;
+        let mut c: Compressions = [0.0; MAX_MESHES];
+        if self.sensors.needs_compression() {
+            k.compressions(&mut c);
+        }
+        self.sensors.sample(&StepState {
+            displacement: k.displacement(),
+            acceleration: k.acceleration(),
+            mesh_stiffness_n_per_m: k.mesh_stiffness(),
+            compression_m: &c,
+            sun_torque_n_m: k.sun_torque_n_m(),
+        })
+    }
+
+    /// The anti-alias filter's delay, s: the sampled sensor signals lag the state (and the
+    /// CSV's other columns) by this much (0 under `point` sampling).
+    pub fn sensor_delay_s(&self) -> f64 {
+        self.sensors.delay_s(self.dt)
+    }
+
     /// Advances one time step.
     pub fn step(&mut self) -> Result<(), SimError> {
         self.kernel.advance(&self.mesh_model, 1)
@@ -179,8 +226,21 @@ impl Simulation {
 
     /// Advances to the next sensor sample and returns it.
     pub fn next_sample(&mut self) -> Result<Sample, SimError> {
-        self.kernel
-            .advance(&self.mesh_model, self.steps_per_sample)?;
+        if self.sensors.every_step() {
+            let (q, v) = (self.kernel.displacement(), self.kernel.velocity());
+            let th = model::CARRIER + 2;
+            self.sensors
+                .begin_sample(q[th], v[th], self.steps_per_sample, self.dt);
+            self.kernel.advance_sensed(
+                &self.mesh_model,
+                self.steps_per_sample,
+                &mut self.sensors,
+            )?;
+        } else {
+            self.kernel
+                .advance(&self.mesh_model, self.steps_per_sample)?;
+        }
+        let (ring, transfer_path) = self.sampled();
         self.kernel.count_contact();
         let (q, v, a) = (
             self.kernel.displacement(),
@@ -199,15 +259,21 @@ impl Simulation {
         mesh[..k.len()].copy_from_slice(k);
         let sample = Sample {
             time_s: self.time_s(),
-            signal_m_per_s2: a[model::RING + 1] + self.sensor_radius_m * a[model::RING + 2],
+            signal_m_per_s2: ring,
+            transfer_path_m_per_s2: transfer_path,
             carrier_speed_rpm: v[model::CARRIER + 2] * rpm,
             sun_speed_rpm: v[model::SUN + 2] * rpm,
             mesh,
             meshes: k.len(),
         };
         let (counted, lost) = self.kernel.contact_loss();
+        // With a profile the monitor judges the speed relative to the set speed reached.
+        let mut judged = sample;
+        if let Some(p) = &self.profile {
+            judged.carrier_speed_rpm *= self.final_rpm / p.rpm_at(sample.time_s);
+        }
         self.monitor.observe(
-            &sample,
+            &judged,
             lost,
             counted,
             self.kernel.load_on_since().is_some(),

@@ -179,6 +179,7 @@ pub struct ValidityMonitor {
     contact: ContactModel,
     /// Contact-loss counters and step count when the judged window opened.
     window_start: Option<(Vec<u64>, u64, f64)>,
+    profiled: bool,
     n: u64,
     rpm_sum: f64,
     rpm_min: f64,
@@ -189,9 +190,12 @@ pub struct ValidityMonitor {
 
 impl ValidityMonitor {
     /// A monitor for a run at `set_rpm` judged from `analyze_from_s` on.
-    pub fn new(set_rpm: f64, analyze_from_s: f64, contact: ContactModel) -> Self {
+    /// With `profiled`, the observed speeds are relative to a set-speed profile (scaled
+    /// to its final speed `set_rpm`), and the messages say so.
+    pub fn new(set_rpm: f64, analyze_from_s: f64, contact: ContactModel, profiled: bool) -> Self {
         Self {
             set_rpm,
+            profiled,
             analyze_from_s,
             contact,
             window_start: None,
@@ -209,7 +213,7 @@ impl ValidityMonitor {
 
     /// Starts over, judging from `analyze_from_s` on (same set speed and contact law).
     pub fn restart_from(&mut self, analyze_from_s: f64) {
-        *self = Self::new(self.set_rpm, analyze_from_s, self.contact);
+        *self = Self::new(self.set_rpm, analyze_from_s, self.contact, self.profiled);
     }
 
     /// Takes one sample; `lost` (per mesh) and `counted` are the kernel's contact-loss
@@ -278,9 +282,14 @@ impl ValidityMonitor {
                     self.rpm_min, self.rpm_max
                 ));
             }
+            let relative = if self.profiled {
+                " (speeds relative to the set-speed profile, scaled to its final speed)"
+            } else {
+                ""
+            };
             let swing = format!(
                 "the carrier speed swings by up to {:.1} % of the set speed ({:.1} to {:.1} \
-                 rpm around a mean of {mean:.1} rpm)",
+                 rpm around a mean of {mean:.1} rpm{relative})",
                 100.0 * dev,
                 self.rpm_min,
                 self.rpm_max
@@ -292,7 +301,7 @@ impl ValidityMonitor {
                 |t, _| format!("{swing}; more than {:.0} %", 100.0 * t),
             );
             let slip = format!(
-                "the mean carrier speed {mean:.2} rpm is {:.4} x the set {set} rpm",
+                "the mean carrier speed {mean:.2} rpm is {:.4} x the set {set} rpm{relative}",
                 ratio
             );
             grade(
@@ -317,7 +326,13 @@ impl ValidityMonitor {
         }
         let growth = self.energy.rms(0.75, 1.01) / self.energy.rms(0.25, 0.5);
         let quarter2_s = 0.25 * self.last_time_s;
-        if t0.is_some_and(|t0| t0 <= quarter2_s) {
+        if self.profiled {
+            // A run-up's response grows with its speed: growth says nothing of stability.
+            warnings.push(
+                "the growth check is not applied: the set speed follows a profile (use                  `gearscope stability` for the stability at each speed)"
+                    .into(),
+            );
+        } else if t0.is_some_and(|t0| t0 <= quarter2_s) {
             let grow = format!(
                 "the sensor RMS of the run's last quarter is {growth:.2} x that of its \
                  second quarter"
@@ -397,8 +412,8 @@ mod tests {
 
     #[test]
     fn a_steady_run_is_valid_and_a_swinging_one_invalid() {
-        let mut steady = ValidityMonitor::new(100.0, 0.1, ContactModel::Linear);
-        let mut swing = ValidityMonitor::new(100.0, 0.1, ContactModel::Linear);
+        let mut steady = ValidityMonitor::new(100.0, 0.1, ContactModel::Linear, false);
+        let mut swing = ValidityMonitor::new(100.0, 0.1, ContactModel::Linear, false);
         for i in 0..4000u64 {
             let t = i as f64 * 1e-3;
             let wobble = (t * 50.0).sin();
@@ -436,7 +451,7 @@ mod tests {
 
     #[test]
     fn growth_and_start_up_are_judged() {
-        let mut m = ValidityMonitor::new(100.0, 0.0, ContactModel::Separation);
+        let mut m = ValidityMonitor::new(100.0, 0.0, ContactModel::Separation, false);
         for i in 0..4000u64 {
             let t = i as f64 * 1e-3;
             // Amplitude doubles every second: last quarter / second quarter ≈ 2^2 = 4.

@@ -8,6 +8,7 @@ mod contact;
 pub mod geometry;
 mod kinematics;
 mod preset;
+mod sensor;
 mod tooth;
 
 use std::path::Path;
@@ -17,6 +18,7 @@ use serde::{Deserialize, Serialize};
 pub use contact::{Contact, ContactModel, MAX_BACKLASH_UM};
 pub use kinematics::{FaultyCentral, Kinematics};
 pub use preset::BUILTIN;
+pub use sensor::{Sampling, Sensor, SensorModel};
 #[cfg(test)]
 pub(crate) use tooth::notes_tooth;
 pub use tooth::{ActivePath, GearCircles, StiffnessModel, ToothParams, involute};
@@ -150,6 +152,8 @@ pub struct GearSet {
     pub flank_sign: f64,
     /// r_r of Eq. 18, m.
     pub sensor_radius_m: f64,
+    /// The sensor model, its housing position and its sampling (`[sensor]`).
+    pub sensor: Sensor,
     pub mesh: MeshParams,
     pub bearings_n_per_m: Bearings,
     pub torsion_n_m_per_rad: Torsion,

@@ -6,6 +6,7 @@
 
 use serde::Deserialize;
 
+use super::sensor::SensorFile;
 use super::tooth::{StiffnessModel, ToothFile, check_stage};
 use super::{
     Bearings, Bodies, Contact, ContactModel, Damping, Erratum, GearSet, GearSetError,
@@ -54,6 +55,8 @@ pub(crate) struct PresetFile {
     tooth: Option<ToothFile>,
     #[serde(default)]
     faults: Vec<toml::Table>,
+    #[serde(default)]
+    sensor: SensorFile,
 }
 
 #[derive(Debug, Deserialize)]
@@ -285,7 +288,7 @@ impl PresetFile {
             ));
         }
         let n = self.planets.count as usize;
-        let planet_angles_rad = match &self.planets.angles_deg {
+        let planet_angles_rad: Vec<f64> = match &self.planets.angles_deg {
             None => (0..n)
                 .map(|i| 2.0 * std::f64::consts::PI * i as f64 / n as f64)
                 .collect(),
@@ -428,12 +431,18 @@ impl PresetFile {
             .check()
             .map_err(|(field, why)| c.fail(&format!("mesh.{field}"), why))?;
         let default_ratio = 1.0 + teeth.ring as f64 / teeth.sun as f64;
+        let mass_kg = c.bodies("mass_kg", &self.mass_kg, true)?;
+        let sensor = self
+            .sensor
+            .build(planet_angles_rad.len(), mass_kg.ring)
+            .map_err(|(field, why)| c.fail(&format!("sensor.{field}"), why))?;
         let gs = GearSet {
             name: self.name,
             description: self.description,
             teeth,
             planet_angles_rad,
-            mass_kg: c.bodies("mass_kg", &self.mass_kg, true)?,
+            mass_kg,
+            sensor,
             inertia_kg_m2: c.bodies("inertia_kg_m2", &self.inertia_kg_m2, true)?,
             carrier_radius_m: c.positive("geometry.carrier_radius_mm", carrier_radius_mm)? * mm,
             ring_base_radius_m: c.positive("geometry.ring_base_radius_mm", ring_base_radius_mm)?

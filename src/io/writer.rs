@@ -12,6 +12,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use crate::dynamics::Sample;
+use crate::gearset::SensorModel;
 
 /// Output format, chosen by the file extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,15 +56,31 @@ enum Inner {
 pub struct SampleWriter {
     inner: Inner,
     path: PathBuf,
+    sensor: SensorModel,
+}
+
+/// The CSV columns of each sensor model: `signal_m_per_s2` (Eq. 18) and/or
+/// `transfer_path_m_per_s2`; a WAV holds the same signals as channels, in this order.
+pub fn sensor_column_names(sensor: SensorModel) -> Vec<&'static str> {
+    let mut v = Vec::new();
+    if sensor.has_paper() {
+        v.push("signal_m_per_s2");
+    }
+    if sensor.has_transfer_path() {
+        v.push("transfer_path_m_per_s2");
+    }
+    v
 }
 
 impl SampleWriter {
-    /// Creates `path` for a gear set with `planets` planets at `sample_rate_hz`.
+    /// Creates `path` for a gear set with `planets` planets at `sample_rate_hz`, with the
+    /// signals of `sensor`.
     pub fn create(
         path: &Path,
         format: Format,
         planets: usize,
         sample_rate_hz: f64,
+        sensor: SensorModel,
     ) -> Result<Self, WriteError> {
         let err = |e: &dyn std::fmt::Display| WriteError::Io {
             path: path.display().to_string(),
@@ -72,8 +89,9 @@ impl SampleWriter {
         let inner = match format {
             Format::Csv => {
                 let mut w = BufWriter::new(File::create(path).map_err(|e| err(&e))?);
-                let header = ["time_s", "signal_m_per_s2", "carrier_speed_rpm"]
-                    .into_iter()
+                let header = std::iter::once("time_s")
+                    .chain(sensor_column_names(sensor))
+                    .chain(["carrier_speed_rpm"])
                     .map(String::from)
                     .chain(mesh_column_names(planets))
                     .collect::<Vec<_>>()
@@ -90,7 +108,7 @@ impl SampleWriter {
                     )));
                 }
                 let spec = hound::WavSpec {
-                    channels: 1,
+                    channels: sensor_column_names(sensor).len() as u16,
                     sample_rate: rate as u32,
                     bits_per_sample: 32,
                     sample_format: hound::SampleFormat::Float,
@@ -102,6 +120,7 @@ impl SampleWriter {
         Ok(Self {
             inner,
             path: path.to_path_buf(),
+            sensor,
         })
     }
 
@@ -114,11 +133,13 @@ impl SampleWriter {
 
     /// Appends one sample.
     pub fn write(&mut self, s: &Sample) -> Result<(), WriteError> {
+        let sensor = self.sensor;
         let r = match &mut self.inner {
-            Inner::Csv(w) => write_csv_row(w, s),
-            Inner::Wav(w) => w
-                .write_sample(s.signal_m_per_s2 as f32)
-                .map_err(|e| std::io::Error::other(e.to_string())),
+            Inner::Csv(w) => write_csv_row(w, s, sensor),
+            Inner::Wav(w) => sensor_values(s, sensor).try_for_each(|v| {
+                w.write_sample(v as f32)
+                    .map_err(|e| std::io::Error::other(e.to_string()))
+            }),
         };
         r.map_err(|e| self.err(&e))
     }
@@ -178,12 +199,24 @@ pub fn marker(path: &Path, kind: &str) -> PathBuf {
     PathBuf::from(s)
 }
 
-fn write_csv_row(w: &mut impl Write, s: &Sample) -> std::io::Result<()> {
-    write!(
-        w,
-        "{:.7},{:e},{:.6}",
-        s.time_s, s.signal_m_per_s2, s.carrier_speed_rpm
-    )?;
+/// The sensor values of `s` in the order of [`sensor_column_names`].
+fn sensor_values(s: &Sample, sensor: SensorModel) -> impl Iterator<Item = f64> {
+    [
+        sensor.has_paper().then_some(s.signal_m_per_s2),
+        sensor
+            .has_transfer_path()
+            .then_some(s.transfer_path_m_per_s2),
+    ]
+    .into_iter()
+    .flatten()
+}
+
+fn write_csv_row(w: &mut impl Write, s: &Sample, sensor: SensorModel) -> std::io::Result<()> {
+    write!(w, "{:.7}", s.time_s)?;
+    for v in sensor_values(s, sensor) {
+        write!(w, ",{v:e}")?;
+    }
+    write!(w, ",{:.6}", s.carrier_speed_rpm)?;
     for k in s.mesh_stiffness_n_per_m() {
         write!(w, ",{k:.6e}")?;
     }

@@ -2,7 +2,9 @@
 //! gearbox, the final spectrum and envelope spectrum, and the run's parameters.
 //!
 //! Entity paths (timeline `sim_time`, a duration in seconds):
-//! - `signal/ring_accel`: Eq. 18's sensor, m/s², at the sample rate;
+//! - `signal/ring_accel`: Eq. 18's sensor, m/s², at the sample rate (sensor `paper` or
+//!   `both`); `signal/transfer_path`: the housing sensor of the transfer-path model
+//!   (`transfer-path` or `both`);
 //! - `mesh/sun_planet_N/stiffness`, `mesh/ring_planet_N/stiffness` (N/m) and
 //!   `…/pairs_in_contact` (tooth pairs geometrically in mesh);
 //! - `speed/carrier_rpm`, `speed/sun_rpm`, `speed/planet_N_rpm` (absolute);
@@ -12,7 +14,9 @@
 //!   `gearbox/contacts`: the pitch points of every mesh, labelled with its pairs in contact;
 //! - `analysis/spectrum`, `analysis/envelope_spectrum`: bar charts with a frequency
 //!   abscissa (Hz) of the analysed window; `analysis/envelope_cursors`: the fault cursors
-//!   as bars; `analysis/peaks`: the labelled peaks (Markdown);
+//!   as bars; `analysis/peaks`: the labelled peaks (Markdown); `analysis/spectrogram`:
+//!   the STFT of the analysed window, a tensor [time_frame, frequency_bin] of amplitudes
+//!   (m/s², up to 5 kHz) whose axes `analysis/spectrogram_axes` states;
 //! - `run/parameters`: the preset, its errata and the run settings (Markdown);
 //!   `run/status`: complete, or why the run stopped, with the validity verdict;
 //!   `run/validity`: the verdict, its reasons and numbers (Markdown with the JSON).
@@ -28,7 +32,11 @@ use crate::dynamics::{Pose, Sample, Validity};
 use crate::gearset::geometry::{GearShapes, planet_tooth_angle_rad};
 use crate::gearset::{FaultyCentral, GearSet, Kinematics};
 use crate::mesh::{Fault, Gear, MeshKind};
+use crate::signal::stft::{StftOptions, spectrogram};
 use crate::signal::{AnalysisOptions, Analyzer, BandChoice, line_value};
+
+/// Highest frequency of the recorded spectrogram, Hz.
+pub const SPECTROGRAM_MAX_HZ: f64 = 5000.0;
 
 /// Timeline of every time series.
 pub const TIMELINE: &str = "sim_time";
@@ -130,6 +138,7 @@ pub struct RecordOptions {
 struct Columns {
     times: Vec<f64>,
     signal: Vec<f64>,
+    transfer_path: Vec<f64>,
     carrier_rpm: Vec<f64>,
     sun_rpm: Vec<f64>,
     stiffness: Vec<Vec<f64>>,
@@ -292,6 +301,7 @@ impl Recorder {
         self.samples += 1;
         self.cols.times.push(sample.time_s);
         self.cols.signal.push(sample.signal_m_per_s2);
+        self.cols.transfer_path.push(sample.transfer_path_m_per_s2);
         self.cols.carrier_rpm.push(sample.carrier_speed_rpm);
         self.cols.sun_rpm.push(sample.sun_speed_rpm);
         for (c, &k) in self
@@ -303,7 +313,7 @@ impl Recorder {
             c.push(k);
         }
         if self.with_signal && sample.time_s > self.opts.analyze_from_s {
-            self.analysed.push(sample.signal_m_per_s2);
+            self.analysed.push(sample.analysed(self.gs.sensor.model));
             self.analysed_rpm += sample.carrier_speed_rpm;
         }
         if let Some(p) = pose {
@@ -396,7 +406,13 @@ impl Recorder {
         let n = self.gs.planet_count();
         let c = std::mem::replace(&mut self.cols, Columns::new(n));
         if self.with_signal {
-            self.scalars("signal/ring_accel".into(), &c.times, &c.signal)?;
+            let sensor = self.gs.sensor.model;
+            if sensor.has_paper() {
+                self.scalars("signal/ring_accel".into(), &c.times, &c.signal)?;
+            }
+            if sensor.has_transfer_path() {
+                self.scalars("signal/transfer_path".into(), &c.times, &c.transfer_path)?;
+            }
             self.scalars("speed/carrier_rpm".into(), &c.times, &c.carrier_rpm)?;
             self.scalars("speed/sun_rpm".into(), &c.times, &c.sun_rpm)?;
         }
@@ -447,6 +463,51 @@ impl Recorder {
         self.rec.flush_blocking().map_err(rr)
     }
 
+    /// `analysis/spectrogram`: the STFT of the analysed window as a tensor of shape
+    /// [frames, bins] (dims `time_frame`, `frequency_bin`; amplitude, m/s²), up to
+    /// [`SPECTROGRAM_MAX_HZ`] or the Nyquist frequency; `analysis/spectrogram_axes`
+    /// gives frame i's centre time and bin k's frequency.
+    fn log_spectrogram(&self) -> Result<(), RecordError> {
+        let n = self.analysed.len();
+        // 4096-point segments (0.1 s at 40 kHz), shorter for short windows; at most
+        // about 1000 frames.
+        let segment = (n / 4).clamp(256, 4096).next_power_of_two().min(n);
+        let hop_at_most = (n / 1000).max(segment / 4);
+        let opts = StftOptions {
+            segment,
+            overlap: 1.0 - hop_at_most as f64 / segment as f64,
+            window: crate::signal::Window::Hann,
+        };
+        let fmax = SPECTROGRAM_MAX_HZ.min(self.fs_hz / 2.0);
+        let sg = spectrogram(&self.analysed, self.fs_hz, &opts, Some(fmax)).map_err(rr)?;
+        let frames = sg.times_s.len();
+        let data = rerun::datatypes::TensorData::new(
+            vec![frames as u64, sg.bins as u64],
+            rerun::datatypes::TensorBuffer::F32(sg.amplitude.clone().into()),
+        );
+        self.rec
+            .log_static(
+                "analysis/spectrogram",
+                &rerun::Tensor::new(data).with_dim_names(["time_frame", "frequency_bin"]),
+            )
+            .map_err(rr)?;
+        let t0 = self.opts.analyze_from_s;
+        let md = format!(
+            "## analysis/spectrogram axes\n\nShape [{frames}, {}] (time_frame, frequency_bin), amplitude in m/s² (a sine of amplitude A on a bin reads A).\n\n- frame i: centre time {:.6} + i × {:.6} s (segments of {segment} samples, Hann, hop {} samples)\n- bin k: k × {:.4} Hz, up to {fmax} Hz\n",
+            sg.bins,
+            t0 + sg.times_s.first().copied().unwrap_or(0.0),
+            sg.hop as f64 / self.fs_hz,
+            sg.hop,
+            sg.resolution_hz
+        );
+        self.rec
+            .log_static(
+                "analysis/spectrogram_axes",
+                &rerun::TextDocument::from_markdown(md),
+            )
+            .map_err(rr)
+    }
+
     fn log_analysis(&self) -> Result<(), RecordError> {
         let rpm = self.analysed_rpm / self.analysed.len() as f64;
         let k = Kinematics::new(&self.gs, rpm)
@@ -476,6 +537,7 @@ impl Recorder {
                 .with_color(rerun::Color::from_rgb(rgb.0, rgb.1, rgb.2));
             self.rec.log_static(path, &bars).map_err(rr)
         };
+        self.log_spectrogram()?;
         chart(
             "analysis/spectrum",
             bars(&a.spectrum, self.fs_hz / 2.0),

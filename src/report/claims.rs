@@ -451,6 +451,7 @@ pub fn evaluate(r: &Results) -> Vec<Claim> {
             format!("{hf:.1}x healthy, {bf:.1}x faulty"),
         ),
     );
+    c.push(super::run_up::claim(&r.run_up));
     c
 }
 
@@ -539,9 +540,11 @@ pub fn markdown(r: &Results, claims: &[Claim]) -> String {
             c.verdict
         );
     }
+    s.push('\n');
+    s.push_str(&r.symmetry.markdown());
     let _ = writeln!(
         s,
-        "\n## Table 2, recomputed\n\n| # | rotational, paper (Hz) | ours | translational, paper (Hz) | ours |\n|---|---|---|---|---|"
+        "## Table 2, recomputed\n\n| # | rotational, paper (Hz) | ours | translational, paper (Hz) | ours |\n|---|---|---|---|---|"
     );
     for i in 0..6 {
         let o = |v: &[f64]| v.get(i).map_or("-".into(), |x| format!("{x:.2}"));

@@ -141,6 +141,7 @@ pub fn run_case(
     let faults = faults_of(spec)?;
     let mesh = MeshModel::new(&gs, &faults).map_err(|e| e.to_string())?;
     let config = RunConfig {
+        speed_profile: None,
         faults: faults.clone(),
         ..RunConfig::paper(GALLERY_RPM)
     };

@@ -1,19 +1,24 @@
 //! `reproduce`: rerun the paper's study, draw its figures and write a claim-by-claim report.
 
+pub mod campbell;
 mod claims;
 mod figures;
 pub mod gallery;
 mod plot;
+mod run_up;
 mod stability_map;
+mod symmetry;
 
 use std::path::{Path, PathBuf};
 
-use crate::dynamics::{ModalResult, RunConfig, natural_frequencies};
+use crate::dynamics::{ModalResult, PAPER_RUN_UP, RunConfig, SpeedProfile, natural_frequencies};
 use crate::gearset::{GearSet, Kinematics};
 use crate::signal::{Analysis, AnalysisOptions, Analyzer, BandChoice};
 use crate::sweep::{self, Grid, Shard, SweepFile, SweepRow, SweepSettings};
 
+pub use claims::Claim;
 pub use plot::{Panel, Series, decimate, draw};
+pub use run_up::{RunUp, RunUpStudy};
 pub use stability_map::draw_stability_map;
 
 /// How much of the study to rerun.
@@ -24,6 +29,10 @@ pub struct Study {
     /// Duration and analysis start of the three 237-rpm runs of Figs. 7–9, s.
     pub detail_duration_s: f64,
     pub detail_from_s: f64,
+    /// The healthy run-up of Figure R1.
+    pub run_up: RunUpStudy,
+    /// Length of the two rig2017 runs of the symmetry check (Figure R2), s.
+    pub symmetry_duration_s: f64,
     pub jobs: usize,
 }
 
@@ -35,6 +44,12 @@ impl Study {
             sweep: SweepSettings::paper(),
             detail_duration_s: 5.0,
             detail_from_s: 1.0,
+            run_up: RunUpStudy {
+                profile: SpeedProfile::parse(PAPER_RUN_UP).expect("a valid profile"),
+                duration_s: 20.0,
+                from_s: 0.5,
+            },
+            symmetry_duration_s: 3.0,
             jobs,
         }
     }
@@ -53,6 +68,13 @@ impl Study {
             },
             detail_duration_s: 1.5,
             detail_from_s: 0.5,
+            // 13 rpm/s through the 7 f_m crossing near 238 rpm, as the full run-up's 12.
+            run_up: RunUpStudy {
+                profile: SpeedProfile::parse("0:217,3:257").expect("a valid profile"),
+                duration_s: 3.0,
+                from_s: 0.3,
+            },
+            symmetry_duration_s: 2.0,
             jobs,
         }
     }
@@ -81,6 +103,8 @@ pub struct Results {
     pub modes: ModalResult,
     pub sweep: SweepFile,
     pub details: Vec<DetailRun>,
+    pub run_up: RunUp,
+    pub symmetry: symmetry::Symmetry,
     pub sweep_seconds: f64,
     /// The sweep's warnings: unresolved envelope lines and the verdicts' reasons.
     pub sweep_warnings: Vec<String>,
@@ -189,6 +213,8 @@ pub fn reproduce(
         })
         .map_err(ReportError::Run)?
     };
+    let run_up = run_up::run(&gs, &modes, &study.run_up).map_err(ReportError::Run)?;
+    let symmetry = symmetry::run(study.symmetry_duration_s).map_err(ReportError::Run)?;
     let sweep_file = SweepFile {
         version: sweep::FORMAT_VERSION,
         settings: format!("preset=yang2017 reproduce quick={}", !study.is_full()),
@@ -207,9 +233,13 @@ pub fn reproduce(
         modes,
         sweep: sweep_file,
         details,
+        run_up,
+        symmetry,
         sweep_seconds,
     };
     let mut files = figures::write_all(dir, &results).map_err(ReportError::Run)?;
+    files.push(run_up::figure(dir, &results.run_up).map_err(ReportError::Run)?);
+    files.push(symmetry::figure(dir, &results.symmetry).map_err(ReportError::Run)?);
     let csv = dir.join("sweep.csv");
     sweep::write_csv(&csv, &results.sweep).map_err(|e| ReportError::Run(e.to_string()))?;
     files.push(csv);

@@ -89,6 +89,35 @@ pub fn line_value(s: &Spectrum, hz: f64, label: &str, cursors: &[Cursor]) -> Lin
     }
 }
 
+/// The amplitude of the line at exactly `f_hz` in `x` (sampled at `fs_hz`): the
+/// Hann-weighted projection 2|Σ w_n x_n e^{−2πi f n/fs}| / Σ w_n (a sine of amplitude A at
+/// f reads A wherever f falls between bins). Lines closer than two window resolutions
+/// (2 fs/len) leak into each other; the callers keep them further apart.
+pub fn line_amplitude(x: &[f64], fs_hz: f64, f_hz: f64) -> f64 {
+    let n = x.len();
+    let (mut re, mut im, mut wsum) = (0.0, 0.0, 0.0);
+    // The phasor advances by a fixed rotation (recomputed every 4096 samples from the
+    // exact angle, so rounding does not accumulate).
+    let step = std::f64::consts::TAU * f_hz / fs_hz;
+    let (ds, dc) = step.sin_cos();
+    let (mut s, mut c) = (0.0, 1.0);
+    for (i, &v) in x.iter().enumerate() {
+        if i % 4096 == 0 {
+            (s, c) = (step * i as f64).sin_cos();
+        }
+        let w = 0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / n as f64).cos();
+        re += w * v * c;
+        im -= w * v * s;
+        wsum += w;
+        (s, c) = (s * dc + c * ds, c * dc - s * ds);
+    }
+    if wsum > 0.0 {
+        2.0 * re.hypot(im) / wsum
+    } else {
+        0.0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,5 +160,21 @@ mod tests {
             ..s
         };
         assert!(line_value(&padded, 10.0, "f_p", &cs).or_nan().is_nan());
+    }
+
+    #[test]
+    fn line_amplitude_reads_a_sine_between_bins() {
+        // 0.3 × sin at 123.4 Hz plus 1.0 at 150 Hz, 2 s at 1 kHz: within 1e-3 (the 150-Hz
+        // line's Hann leakage 26.6 Hz = 53 resolutions away is below 1e-5 of it).
+        let x: Vec<f64> = (0..2000)
+            .map(|i| {
+                let t = i as f64 / 1000.0;
+                0.3 * (std::f64::consts::TAU * 123.4 * t).sin()
+                    + (std::f64::consts::TAU * 150.0 * t).cos()
+            })
+            .collect();
+        assert!((line_amplitude(&x, 1000.0, 123.4) - 0.3).abs() < 1e-3);
+        assert!((line_amplitude(&x, 1000.0, 150.0) - 1.0).abs() < 1e-3);
+        assert!(line_amplitude(&x, 1000.0, 137.0) < 1e-3);
     }
 }

@@ -3,18 +3,20 @@
 //! characteristic-frequency cursors.
 
 mod cursors;
+pub mod decimator;
 mod filter;
 mod kurtogram;
 mod lines;
 mod spectrum;
 mod stats;
+pub mod stft;
 
 use serde::Serialize;
 
 pub use cursors::{Cursor, Peak, cursors, find_peaks, label_tolerance_hz};
 pub use filter::BandPass;
 pub use kurtogram::{KurtogramPick, kurtogram};
-pub use lines::{LineValue, RESOLVED_BINS, line_value};
+pub use lines::{LineValue, RESOLVED_BINS, line_amplitude, line_value};
 pub use spectrum::{FftCache, Spectrum, Window};
 pub use stats::Stats;
 

@@ -22,7 +22,7 @@ pub enum Window {
 
 impl Window {
     /// Window coefficient i of n.
-    fn at(self, i: usize, n: usize) -> f64 {
+    pub fn at(self, i: usize, n: usize) -> f64 {
         let x = std::f64::consts::TAU * i as f64 / n as f64;
         match self {
             Self::Rectangular => 1.0,

@@ -7,7 +7,7 @@ mod table;
 
 use serde::Serialize;
 
-use crate::dynamics::{RunConfig, Simulation, Validity, Verdict};
+use crate::dynamics::{RunConfig, Simulation, SpeedProfile, Validity, Verdict};
 use crate::gearset::{GearSet, Kinematics};
 use crate::mesh::{Fault, FaultError};
 use crate::signal::{Analyzer, BandChoice, Stats, Window, cursors, line_value};
@@ -170,6 +170,9 @@ pub struct SweepSettings {
     pub fault_template: String,
     /// Faults every point has besides the template's (a preset's `[[faults]]`).
     pub extra_faults: Vec<Fault>,
+    /// A set-speed profile every point follows (its grid speed is then the profile's final
+    /// speed); None: each point's constant grid speed.
+    pub speed_profile: Option<SpeedProfile>,
 }
 
 /// The default template: the paper's broken tooth on planet `planet` (0-based), tooth
@@ -189,6 +192,7 @@ impl SweepSettings {
             sample_rate_hz: 40_000.0,
             fault_template: breakage_template(0, 1),
             extra_faults: Vec::new(),
+            speed_profile: None,
         }
     }
 
@@ -215,7 +219,8 @@ impl SweepSettings {
 
     /// The run configuration of `point`.
     pub fn config(&self, point: &GridPoint) -> Result<RunConfig, FaultError> {
-        Ok(RunConfig {
+        let config = RunConfig {
+            speed_profile: None,
             set_speed_rpm: point.speed_rpm,
             dt_s: self.dt_s,
             sample_rate_hz: self.sample_rate_hz,
@@ -225,6 +230,10 @@ impl SweepSettings {
                 .copied()
                 .chain([self.fault(point.breakage)?])
                 .collect(),
+        };
+        Ok(match &self.speed_profile {
+            Some(p) => config.with_profile(p.clone()),
+            None => config,
         })
     }
 }
@@ -298,7 +307,7 @@ pub fn simulate_signal(
     for i in 0..samples {
         let s = sim.next_sample().map_err(|e| e.to_string())?;
         if s.time_s > from_s + 1e-12 {
-            signal.push(s.signal_m_per_s2);
+            signal.push(s.analysed(gs.sensor.model));
             rpm_sum += s.carrier_speed_rpm;
         }
         if i % 4096 == 4095 {
