@@ -174,6 +174,28 @@ fn kurtogram_finds_the_band_of_buried_impulses() {
     );
 }
 
+/// Limited to a pass band (an anti-alias filtered signal's 0.4 fs), the kurtogram keeps
+/// its pick inside it: impulses ringing at 9 kHz (fs = 20 kHz) are passed over for bands
+/// below 8 kHz, and the band found lies wholly below the limit.
+#[test]
+fn kurtogram_stays_inside_a_pass_band() {
+    let (fs, n) = (20_000.0, 40_000);
+    let mut x = noise(n, 1.0, 7);
+    let period = (fs / 23.0) as usize;
+    for start in (100..n).step_by(period) {
+        for j in 0..400.min(n - start) {
+            let t = j as f64 / fs;
+            x[start + j] += 4.0 * (-t * 600.0).exp() * (TAU * 9000.0 * t).sin();
+        }
+    }
+    let mut an = Analyzer::default();
+    let (free, _) = an.band(&x, fs, BandChoice::Auto).unwrap();
+    assert!(free[0] < 9000.0 && free[1] > 9000.0, "{free:?}");
+    let (band, _) = an.band(&x, fs, BandChoice::Auto.within(8000.0)).unwrap();
+    assert!(band[1] <= 8000.0 && band[0] < band[1], "{band:?}");
+    assert_eq!(BandChoice::Auto.within(f64::INFINITY), BandChoice::Auto);
+}
+
 /// Peaks are labelled with the nearest characteristic frequency.
 #[test]
 fn cursors_label_peaks() {

@@ -260,7 +260,10 @@ impl Explorer {
             .mean_carrier_rpm(n)
             .unwrap_or(self.applied.set_speed_rpm);
         let options = crate::signal::AnalysisOptions {
-            band: self.settings.band(),
+            band: self
+                .settings
+                .band()
+                .within(self.loaded.gs().sensor.pass_band_hz(fs)),
             envelope_max_hz: self.live.envelope_max_hz,
             kinematics: Some(self.loaded.kinematics(rpm)),
             ..Default::default()

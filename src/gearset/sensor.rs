@@ -182,6 +182,15 @@ impl Sensor {
         Ok(())
     }
 
+    /// The highest frequency the sampled sensor signal carries at `fs_hz`, Hz: the
+    /// anti-alias filter's pass-band edge 0.4 fs, or unlimited under point sampling.
+    pub fn pass_band_hz(&self, fs_hz: f64) -> f64 {
+        match self.sampling {
+            Sampling::Antialiased => crate::signal::decimator::PASS_EDGE * fs_hz,
+            Sampling::Point => f64::INFINITY,
+        }
+    }
+
     /// The Hann path gain of a planet at angle `planet_rad` (any turn), in [0, 1].
     pub fn path_gain(&self, planet_rad: f64) -> f64 {
         let turns = (planet_rad - self.angle_rad) / std::f64::consts::TAU;

@@ -514,7 +514,10 @@ impl Recorder {
             .at_model_mesh_rate(&self.gs)
             .with_faulty_central(self.faulty_central);
         let opts = AnalysisOptions {
-            band: self.opts.band,
+            band: self
+                .opts
+                .band
+                .within(self.gs.sensor.pass_band_hz(self.fs_hz)),
             kinematics: Some(k),
             peaks: 12,
             ..AnalysisOptions::default()

@@ -152,7 +152,7 @@ pub fn run_case(
     let stats = Stats::of(x);
     let mut an = Analyzer::default();
     let (band, _) = an
-        .band(x, fs, BandChoice::Auto)
+        .band(x, fs, BandChoice::Auto.within(gs.sensor.pass_band_hz(fs)))
         .map_err(|e| e.to_string())?;
     let env = an
         .envelope_spectrum(x, fs, band, 4, Window::Hann, 0)

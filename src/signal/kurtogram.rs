@@ -27,12 +27,14 @@ pub struct KurtogramPick {
 const MIN_BAND_SAMPLES: usize = 32;
 
 /// Picks the band of largest spectral kurtosis, levels up to `max_level` (clipped so every
-/// band keeps at least 32 envelope samples).
+/// band keeps at least 32 envelope samples), among the bands whose upper edge is at most
+/// `max_hz` (infinite: all).
 pub fn kurtogram(
     fft: &mut FftCache,
     x: &[f64],
     fs_hz: f64,
     max_level: u32,
+    max_hz: f64,
 ) -> Option<KurtogramPick> {
     let n = x.len();
     if n < 4 * MIN_BAND_SAMPLES {
@@ -59,6 +61,9 @@ pub fn kurtogram(
             }
             for b in 0..bands {
                 let (lo, hi) = (b * width, (b + 1) * width);
+                if hi as f64 * bin_hz > max_hz {
+                    continue;
+                }
                 buf.clear();
                 buf.extend_from_slice(&spec[lo..hi]);
                 fft.inverse(width).process(&mut buf);

@@ -52,6 +52,21 @@ pub enum BandChoice {
     Fixed(f64, f64),
     /// By the kurtogram.
     Auto,
+    /// By the kurtogram among the bands below this frequency, Hz (the pass band of an
+    /// anti-alias filtered signal: above it lies filter residue, whose kurtosis means
+    /// nothing).
+    AutoBelow(f64),
+}
+
+impl BandChoice {
+    /// `Auto` limited to bands below `max_hz` (a fixed band, or an infinite limit, stays
+    /// as it is).
+    pub fn within(self, max_hz: f64) -> Self {
+        match self {
+            Self::Auto if max_hz.is_finite() => Self::AutoBelow(max_hz),
+            other => other,
+        }
+    }
 }
 
 /// Options of [`Analyzer::analyze`].
@@ -158,14 +173,19 @@ impl Analyzer {
     ) -> Result<([f64; 2], Option<KurtogramPick>), SignalError> {
         match choice {
             BandChoice::Fixed(lo, hi) => Ok(([lo, hi], None)),
-            BandChoice::Auto => {
+            BandChoice::Auto | BandChoice::AutoBelow(_) => {
+                let max_hz = match choice {
+                    BandChoice::AutoBelow(f) => f,
+                    _ => f64::INFINITY,
+                };
                 let max_level = ((x.len() as f64 / 64.0).log2().floor() as u32).min(8);
-                let pick =
-                    kurtogram(&mut self.fft, x, fs_hz, max_level).ok_or(SignalError::TooShort {
+                let pick = kurtogram(&mut self.fft, x, fs_hz, max_level, max_hz).ok_or(
+                    SignalError::TooShort {
                         got: x.len(),
                         need: 128,
                         what: "the kurtogram",
-                    })?;
+                    },
+                )?;
                 let nyq = fs_hz / 2.0;
                 let lo = (pick.centre_hz - pick.bandwidth_hz / 2.0).max(1.0);
                 let hi = (pick.centre_hz + pick.bandwidth_hz / 2.0).min(0.98 * nyq);

@@ -351,7 +351,8 @@ pub fn run_point(
     let mut an = Analyzer::default();
     Analyzer::check(&x, fs).map_err(|e| e.to_string())?;
     let stats = Stats::of(&x);
-    let (band, _) = an.band(&x, fs, settings.band).map_err(|e| e.to_string())?;
+    let choice = settings.band.within(gs.sensor.pass_band_hz(fs));
+    let (band, _) = an.band(&x, fs, choice).map_err(|e| e.to_string())?;
     let env = an
         .envelope_spectrum(&x, fs, band, 4, Window::Hann, 0)
         .map_err(|e| e.to_string())?;
