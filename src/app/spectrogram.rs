@@ -48,13 +48,7 @@ pub fn compute(input: &Input, fs_hz: f64) -> Option<Frames> {
         Some(MAX_HZ.min(fs_hz / 2.0)),
     )
     .ok()?;
-    let rpm = (0..sg.times_s.len())
-        .map(|i| {
-            let seg = &input.carrier_rpm
-                [i * sg.hop..(i * sg.hop + opts.segment).min(input.carrier_rpm.len())];
-            seg.iter().sum::<f64>() / seg.len().max(1) as f64
-        })
-        .collect();
+    let rpm = sg.frame_means(&input.carrier_rpm);
     let times_s = sg.times_s.iter().map(|t| t + input.t0_s).collect();
     Some(Frames {
         spectrogram: sg,

@@ -89,13 +89,7 @@ pub fn compute(
         ));
     }
     let spec = spectrogram(x, fs_hz, &opts.stft, Some(opts.fmax_hz)).map_err(|e| e.to_string())?;
-    let n = opts.stft.segment;
-    let frame_rpm: Vec<f64> = (0..spec.times_s.len())
-        .map(|i| {
-            let seg = &rpm[i * spec.hop..i * spec.hop + n];
-            seg.iter().sum::<f64>() / n as f64
-        })
-        .collect();
+    let frame_rpm = spec.frame_means(rpm);
     let mut c = Campbell {
         spectrogram: spec,
         frame_rpm,

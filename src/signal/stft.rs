@@ -42,9 +42,23 @@ pub struct Spectrogram {
     pub amplitude: Vec<f32>,
     /// Samples between frames.
     pub hop: usize,
+    /// Samples per frame (the segment length).
+    pub segment: usize,
 }
 
 impl Spectrogram {
+    /// The mean of a per-sample quantity (e.g. the carrier speed) over each frame's
+    /// samples (those of `per_sample` there are, when it is shorter than the signal).
+    pub fn frame_means(&self, per_sample: &[f64]) -> Vec<f64> {
+        (0..self.times_s.len())
+            .map(|i| {
+                let start = (i * self.hop).min(per_sample.len());
+                let seg = &per_sample[start..(start + self.segment).min(per_sample.len())];
+                seg.iter().sum::<f64>() / seg.len().max(1) as f64
+            })
+            .collect()
+    }
+
     /// The spectrum of frame `i`.
     pub fn frame(&self, i: usize) -> &[f32] {
         &self.amplitude[i * self.bins..(i + 1) * self.bins]
@@ -111,6 +125,7 @@ pub fn spectrogram(
         bins,
         amplitude,
         hop,
+        segment: n,
     })
 }
 
