@@ -3,7 +3,12 @@
 # build (--no-default-features) and the default build (which adds the explorer's tests:
 # kittest snapshots on wgpu's software adapter, and a real window under a private Xvfb
 # that tests/app_window.rs starts when DISPLAY is unset), and a quick reproduction of the
-# paper (`gearscope reproduce --quick`, figures and report under target/reproduce-quick).
+# paper (`gearscope reproduce --quick`, figures and report under target/reproduce-quick),
+# and the recording baselines (scripts/baselines.sh: rrd verify, deterministic recordings,
+# `gearscope compare` with tests/baselines/), and the Slurm test (scripts/slurm-test.sh:
+# a single-node cluster runs the README's job array and merge; needs root). The fuzzers
+# (scripts/fuzz.sh) are not run here yet: their instrumented cold build would take CI
+# past its 90 minutes (README "Fuzzing"); `cargo test` replays their corpus.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # winit and Mesa want a private runtime directory (mode 700); without one they warn.
@@ -20,3 +25,5 @@ target="${CARGO_TARGET_DIR:-target}"
 out="$target/reproduce-quick"
 "$target/debug/gearscope" reproduce --quick --out "$out"
 grep -q "Verdicts:" "$out/report.md"
+GEARSCOPE="$target/debug/gearscope" OUT_DIR="$target/baselines" bash scripts/baselines.sh
+GEARSCOPE="$target/debug/gearscope" bash scripts/slurm-test.sh

@@ -8,7 +8,9 @@
 
 #[cfg(feature = "gui")]
 pub mod app;
+pub mod compare;
 pub mod dynamics;
+pub mod fuzz;
 pub mod gearset;
 pub mod io;
 pub mod mesh;

@@ -31,9 +31,16 @@ pub struct Outcome {
     pub took_s: f64,
 }
 
+/// What the thread is asked to do.
+enum Job {
+    Analyse(Box<Request>),
+    /// Panic with this message (a test-only command: the failure path).
+    Panic(String),
+}
+
 /// Handle of the analysis thread; dropping it stops and joins the thread.
 pub struct AnalysisWorker {
-    requests: Option<SyncSender<Request>>,
+    requests: Option<SyncSender<Job>>,
     outcomes: Receiver<Outcome>,
     in_flight: bool,
     handle: Option<JoinHandle<()>>,
@@ -42,13 +49,17 @@ pub struct AnalysisWorker {
 impl AnalysisWorker {
     /// Starts the thread; `notify` is called after every outcome.
     pub fn spawn(notify: impl Fn() + Send + 'static) -> std::io::Result<Self> {
-        let (requests, request_rx) = mpsc::sync_channel::<Request>(1);
+        let (requests, request_rx) = mpsc::sync_channel::<Job>(1);
         let (outcome_tx, outcomes) = mpsc::sync_channel(1);
         let handle = thread::Builder::new()
             .name("gearscope-analysis".into())
             .spawn(move || {
                 let mut analyzer = Analyzer::default();
-                for r in request_rx {
+                for job in request_rx {
+                    let r = match job {
+                        Job::Analyse(r) => r,
+                        Job::Panic(message) => panic!("{message}"),
+                    };
                     let start = std::time::Instant::now();
                     let analysis = analyzer
                         .analyze(&r.signal_m_per_s2, r.fs_hz, &r.options)
@@ -96,9 +107,25 @@ impl AnalysisWorker {
         let taken = self
             .requests
             .as_ref()
-            .is_some_and(|tx| tx.try_send(request).is_ok());
+            .is_some_and(|tx| tx.try_send(Job::Analyse(Box::new(request))).is_ok());
         self.in_flight = taken;
         taken
+    }
+
+    /// Makes the thread panic with `message` (a test-only command).
+    pub fn inject_panic(&mut self, message: &str) {
+        if let Some(tx) = &self.requests {
+            let _ = tx.try_send(Job::Panic(message.to_string()));
+        }
+    }
+
+    /// Why the thread ended, once it has (a panic: its message); None while it runs.
+    /// Reported once; the worker takes no more requests then (spawn a fresh one).
+    pub fn failure(&mut self) -> Option<String> {
+        let why = super::failure::take_finished(&mut self.handle)?;
+        self.requests = None;
+        self.in_flight = false;
+        Some(why)
     }
 
     /// The finished outcome, if one has arrived.

@@ -8,6 +8,7 @@
 pub mod analysis;
 pub mod controls;
 mod facts;
+pub mod failure;
 pub mod gear_view;
 pub mod history;
 pub mod playback;
@@ -22,6 +23,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use controls::{GearSetFacts, LiveOptions};
+use failure::ThreadFailure;
 use gear_view::GearViewOptions;
 use history::History;
 use playback::Playback;
@@ -118,6 +120,10 @@ pub struct Explorer {
     live: LiveOptions,
     stats: FrameStats,
     last_frame: Option<Instant>,
+    /// Background threads that failed (their banners), until Reset restarts them.
+    failures: Vec<ThreadFailure>,
+    /// Makes the repaint callback a fresh thread gets.
+    notify: Box<dyn Fn() -> Box<dyn Fn() + Send>>,
 }
 
 impl Explorer {
@@ -142,7 +148,9 @@ impl Explorer {
         };
         let history = History::for_run(&applied, &setup);
         let worker = Worker::spawn(setup.clone(), repaint.clone())?;
-        let analysis = analysis::AnalysisWorker::spawn(repaint)?;
+        let analysis = analysis::AnalysisWorker::spawn(repaint.clone())?;
+        let notify: Box<dyn Fn() -> Box<dyn Fn() + Send>> =
+            Box::new(move || Box::new(repaint.clone()));
         if autorun {
             worker.send(Command::Run);
         }
@@ -169,6 +177,8 @@ impl Explorer {
             live: LiveOptions::default(),
             stats: FrameStats::default(),
             last_frame: None,
+            failures: Vec::new(),
+            notify,
         })
     }
 
@@ -182,6 +192,7 @@ impl Explorer {
                 return;
             }
         };
+        self.restart_failed_threads(&setup);
         let reset = Command::Reset {
             run: self.run + 1,
             setup: Box::new(setup.clone()),
@@ -207,8 +218,9 @@ impl Explorer {
         }
     }
 
-    /// Takes what the threads have sent.
+    /// Takes what the threads have sent, and notes a thread that failed.
     pub fn pump(&mut self) {
+        self.note_failed_threads();
         for b in self.worker.receive() {
             if b.run != self.run {
                 continue;
@@ -320,7 +332,8 @@ impl Explorer {
         1.0 / self.loaded.kinematics(rpm.max(1e-3)).model_mesh_hz
     }
 
-    fn set_running(&mut self, on: bool) {
+    /// Runs or pauses the simulation (the toolbar's button).
+    pub fn set_running(&mut self, on: bool) {
         if self
             .worker
             .send(if on { Command::Run } else { Command::Pause })
@@ -393,6 +406,11 @@ impl Explorer {
         let span = self.history.pose_span_s();
         self.playback.advance(wall_dt, span);
         self.toolbar(ui, span);
+        if !self.failures.is_empty() {
+            egui::Panel::top("thread failures").show(ui, |ui| {
+                failure::banners(ui, &self.failures);
+            });
+        }
         facts::validity_banner(ui, self.validity.as_ref());
         egui::Panel::left("controls")
             .resizable(true)

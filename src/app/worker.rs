@@ -46,6 +46,9 @@ pub enum Command {
         setup: Box<RunSetup>,
     },
     Shutdown,
+    /// Makes the thread panic with this message: the failure path the explorer reports
+    /// and recovers from (a test-only command; nothing in the window sends it).
+    InjectPanic(String),
 }
 
 /// Why the simulation is not running.
@@ -109,6 +112,18 @@ impl Worker {
     /// Every batch that has arrived, oldest first, without blocking.
     pub fn receive(&self) -> Vec<Batch> {
         self.batches.try_iter().collect()
+    }
+
+    /// Why the thread ended, once it has ended without being asked to (a panic: its
+    /// message); None while it runs. Reported once: the handle is joined then, and the
+    /// worker takes no more commands (spawn a fresh one).
+    pub fn failure(&mut self) -> Option<String> {
+        super::failure::take_finished(&mut self.handle)
+    }
+
+    /// Whether the thread is still there to take commands.
+    pub fn alive(&self) -> bool {
+        self.handle.as_ref().is_some_and(|h| !h.is_finished())
     }
 
     /// Waits up to `timeout` for one batch (tests and headless use).
@@ -249,6 +264,7 @@ impl Thread {
                 };
             }
             Command::Shutdown => return false,
+            Command::InjectPanic(message) => panic!("{message}"),
         }
         true
     }

@@ -10,7 +10,7 @@ use gearscope::signal::{Analysis, AnalysisOptions, Analyzer, Window};
 use serde::Serialize;
 
 use super::args::{PresetArgs, positive, speed, usage};
-use super::parse::band_choice;
+use super::parse::{band_choice, span};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -94,32 +94,6 @@ struct Json<'a> {
     envelope_peaks: &'a [gearscope::signal::Peak],
 }
 
-fn parse_pair(s: &str, what: &str) -> anyhow::Result<(Option<f64>, Option<f64>)> {
-    let (a, b) = s.split_once(':').ok_or_else(|| {
-        usage(format!(
-            "invalid value `{s}` for --{what}: expected START:END"
-        ))
-    })?;
-    let num = |x: &str| -> anyhow::Result<Option<f64>> {
-        if x.trim().is_empty() {
-            return Ok(None);
-        }
-        let v: f64 = x.trim().parse().map_err(|_| {
-            usage(format!(
-                "invalid value `{s}` for --{what}: `{x}` is not a number"
-            ))
-        })?;
-        if v.is_finite() {
-            Ok(Some(v))
-        } else {
-            Err(usage(format!(
-                "invalid value `{s}` for --{what}: not finite"
-            )))
-        }
-    };
-    Ok((num(a)?, num(b)?))
-}
-
 pub fn run(args: Args) -> anyhow::Result<()> {
     let sel = Selection {
         channel: args.channel,
@@ -136,7 +110,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let duration = n as f64 / fs;
     let (start, end) = match &args.window {
         Some(w) => {
-            let (a, b) = parse_pair(w, "window")?;
+            let (a, b) = span(w, "window")?;
             (a.unwrap_or(0.0), b.unwrap_or(duration))
         }
         None => (super::verdict::analyze_from(None, duration)?, duration),

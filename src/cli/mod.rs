@@ -8,6 +8,7 @@ mod analyze;
 mod app;
 mod args;
 mod campbell;
+mod compare;
 mod frequencies;
 mod gallery;
 mod interrupt;
@@ -63,6 +64,10 @@ enum Command {
     /// The Campbell diagram of a run-up: spectrogram against carrier speed with the mesh
     /// orders and natural frequencies over it (PNG).
     Campbell(campbell::Args),
+    /// Compare two recordings (.rrd) or two CSV outputs within a tolerance: what differs,
+    /// by how much and where; exit 0 when all match, 1 when something differs, 2 when a
+    /// file is unreadable or the two are incompatible.
+    Compare(compare::Args),
     /// Parametric stability: Floquet multipliers at a speed, or a stability map over a range.
     Stability(stability::Args),
     /// Rerun the paper's study: figures (PNG), Tables 2-3 and a claim-by-claim report.md.
@@ -90,6 +95,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Analyze(a) => analyze::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Campbell(a) => campbell::run(a),
+        Command::Compare(a) => compare::run(a),
         Command::Stability(a) => stability::run(a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Gallery(a) => gallery::run(a),

@@ -39,16 +39,29 @@ pub struct Args {
     /// Demodulation band `LO:HI` in Hz, or `auto`.
     #[arg(long, default_value = "1700:2500")]
     band: String,
+    /// The recording's id (default: derived from the run's settings, so the same run
+    /// always gets the same id and the same file content).
+    #[arg(long)]
+    recording_id: Option<String>,
     #[command(flatten)]
     verdict: VerdictArgs,
 }
 
-fn parameters(gs: &GearSet, a: &Args, config: &RunConfig) -> String {
+fn parameters(gs: &GearSet, a: &Args, config: &RunConfig, id: &str, from: f64) -> String {
     let mut md = format!(
-        "# gearscope run\n\n**{}** — {}\n\n| setting | value |\n|---|---|\n| set speed | {} rpm |\n| faults | {} |\n| stiffness model | {} |\n| duration | {} s |\n| dt | {} s |\n| sample rate | {} Hz |\n| mode | {} |\n| mass matrix | {:?} |\n| Rayleigh α, β | {} 1/s, {} s |\n| flank sign σ | {} |\n| gearscope | {} |\n",
+        "# gearscope run\n\n**{}** — {}\n\n| setting | value |\n|---|---|\n| recording id | {id} |\n| set speed | {} rpm |\n| speed profile | {} |\n| contact law | {} |\n| sensor | {} |\n| sampling | {} |\n| animation rate | {} Hz |\n| analysed from | {from} s |\n| band | {} |\n| faults | {} |\n| stiffness model | {} |\n| duration | {} s |\n| dt | {} s |\n| sample rate | {} Hz |\n| mode | {} |\n| mass matrix | {:?} |\n| Rayleigh α, β | {} 1/s, {} s |\n| flank sign σ | {} |\n| gearscope | {} |\n",
         gs.name,
         gs.description,
         config.set_speed_rpm,
+        config
+            .speed_profile
+            .as_ref()
+            .map_or("constant".to_string(), |p| p.text()),
+        gs.mesh.contact.model.name(),
+        gs.sensor.model.name(),
+        gs.sensor.sampling.name(),
+        a.animation_rate,
+        a.band,
         gearscope::mesh::faults::describe(&config.faults),
         gs.mesh.stiffness_model.name(),
         a.run.duration,
@@ -146,7 +159,25 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let band = band_choice(&a.band)?;
     let from = analyze_from(a.analyze_from, a.run.duration)?;
     a.verdict.check()?;
+    // Everything that determines the recording's content (the output path does not).
+    let id = a.recording_id.clone().unwrap_or_else(|| {
+        gearscope::record::recording_id(&format!(
+            "{gs:?}|{config:?}|{from}|{band:?}|{}|{}|{}",
+            a.animation_rate,
+            a.stiffness_only,
+            env!("CARGO_PKG_VERSION")
+        ))
+    });
+    if id.trim().is_empty() {
+        return Err(usage(
+            "invalid value `` for --recording-id: allowed a non-empty text",
+        ));
+    }
+    // No wall-clock values in the file: the recording's properties (RecordingInfo, whose
+    // start time is the wall clock) are replaced by its name, sent by the recorder.
     let builder = rerun::RecordingStreamBuilder::new("gearscope")
+        .recording_id(id.clone())
+        .send_properties(false)
         .with_blueprint(gearscope::record::blueprint(gs.planet_count()));
     let rec = match (&a.out, &a.connect) {
         (Some(out), _) => {
@@ -174,7 +205,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let mut recorder = Recorder::new(
         rec,
         &gs,
-        &parameters(&gs, &a, &config),
+        &parameters(&gs, &a, &config, &id, from),
         config.sample_rate_hz,
         opts,
         !a.stiffness_only,

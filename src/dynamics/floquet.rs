@@ -72,6 +72,11 @@ pub enum StabilityError {
     Step(#[from] SimError),
     #[error("the rigid angle is not invariant under the period map (residual {0:.3e})")]
     NotInvariant(f64),
+    /// An overflow (e.g. absurd loads): the eigenvalue iteration would not end on it.
+    #[error(
+        "the period map is not finite (the linearised stage overflows: check the preset's loads and damping)"
+    )]
+    NotFinite,
 }
 
 /// Perturbations of q (m or rad) and of q̇ (m/s or rad/s). Their size cancels out of Φ:
@@ -245,6 +250,9 @@ fn restricted_eigenvalues(
     phi: &DMatrix<f64>,
     rigid: &DVector<f64>,
 ) -> Result<Vec<[f64; 2]>, StabilityError> {
+    if !phi.iter().all(|x| x.is_finite()) {
+        return Err(StabilityError::NotFinite);
+    }
     let n = phi.nrows();
     let d = n / 2;
     let r = rigid.normalize();
@@ -271,7 +279,7 @@ fn restricted_eigenvalues(
     let p = DMatrix::from_columns(&basis[1..]);
     // Invariance check: the part of Φ V outside V, relative to ‖Φ‖ (rounding only).
     let leak = (p.transpose() * (phi * &v)).norm() / phi.norm().max(f64::MIN_POSITIVE);
-    if leak > 1e-9 {
+    if leak.is_nan() || leak > 1e-9 {
         return Err(StabilityError::NotInvariant(leak));
     }
     let a22 = p.transpose() * phi * &p;
@@ -287,6 +295,16 @@ fn restricted_eigenvalues(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_overflowing_stage_is_an_error_not_a_hang() {
+        // Found by tests/app_threads.rs: with a drive torque of 1e300 N m/rpm the period
+        // map is NaN, on which the eigenvalue iteration never ended.
+        let mut gs = GearSet::load("yang2017").unwrap();
+        gs.drive_torque_n_m_per_rpm = 1e300;
+        let e = stability(&gs, 237.0, 1e-6).unwrap_err();
+        assert!(matches!(e, StabilityError::NotFinite), "{e}");
+    }
 
     #[test]
     fn constant_stiffness_gives_the_modal_decay() {
@@ -321,34 +339,5 @@ mod tests {
         let gs = GearSet::load("yang2017").unwrap();
         let e = stability(&gs, -1.0, 1e-6).unwrap_err().to_string();
         assert!(e.contains("--speed") && e.contains("-1"), "{e}");
-    }
-}
-#[cfg(test)]
-mod debug_probe {
-    use super::*;
-    #[test]
-    fn probe() {
-        let gs = GearSet::load("yang2017").unwrap();
-        let (phi, rigid, _, _) = monodromy(&gs, 237.0, 1e-6).unwrap();
-        let n = phi.nrows();
-        let mu = 0.999661;
-        let a = &phi - DMatrix::identity(n, n) * mu;
-        let svd = a.svd(true, true);
-        let (i, s) = svd
-            .singular_values
-            .iter()
-            .enumerate()
-            .min_by(|x, y| x.1.total_cmp(y.1))
-            .unwrap();
-        eprintln!("smallest sv {s:e}");
-        let v_t = svd.v_t.unwrap();
-        let v = v_t.row(i);
-        eprintln!(
-            "{:?}",
-            v.iter()
-                .map(|x| (x * 1000.0).round() / 1000.0)
-                .collect::<Vec<_>>()
-        );
-        eprintln!("rigid {:?}", rigid.as_slice());
     }
 }

@@ -301,6 +301,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
     }
 
     /// c_j = −w_j·(T q), T the rotation into the carrier frame of (sin, cos) `rot`.
+    #[inline(always)]
     fn compressions_at(&self, (sn, cs): (f64, f64), out: &mut [f64]) {
         let mut qr = self.q;
         for b in CENTRAL_TRANSLATIONS {

@@ -138,10 +138,11 @@ impl Sensors {
         let ring = a[model::RING + 1] + self.sensor_radius_m * a[model::RING + 2];
         let tp = self.transfer_path.as_ref().map_or(f64::NAN, |tp| {
             let mut g = [0.0; MAX_PLANETS];
+            let n = tp.planet_angles_rad.len();
             if exact_gains {
                 tp.gains(s.displacement[model::CARRIER + 2], &mut g);
             } else {
-                for ((g, g0), d) in g.iter_mut().zip(self.gains).zip(self.gain_steps) {
+                for ((g, g0), d) in g[..n].iter_mut().zip(&self.gains).zip(&self.gain_steps) {
                     *g = g0 + d * self.step_in_sample;
                 }
             }

@@ -21,8 +21,11 @@
 //!   `run/status`: complete, or why the run stopped, with the validity verdict;
 //!   `run/validity`: the verdict, its reasons and numbers (Markdown with the JSON).
 //!
-//! Long series go out with `send_columns` in blocks of 0.1 s; the file's footer is
-//! written when the stream is dropped or flushed, on every path.
+//! Long series (and the animation's transforms) go out with `send_columns` in blocks of
+//! 0.1 s, static data in one chunk per entity, all built on the caller's thread: the same
+//! run gives the same chunks in the same order (deterministic recordings, compared by
+//! `gearscope compare` and `rerun rrd compare`). The file's footer is written when the
+//! stream is dropped or flushed, on every path.
 
 use std::f64::consts::TAU;
 
@@ -145,6 +148,20 @@ struct Columns {
     frame_times: Vec<f64>,
     pairs: Vec<Vec<f64>>,
     planet_rpm: Vec<Vec<f64>>,
+    frames: Frames,
+}
+
+/// The animation frames of a block: poses (translation in mm, rotation in rad) and the
+/// contact points.
+#[derive(Default)]
+struct Frames {
+    carrier: Vec<([f32; 3], f32)>,
+    ring: Vec<([f32; 3], f32)>,
+    sun: Vec<([f32; 3], f32)>,
+    planets: Vec<Vec<([f32; 3], f32)>>,
+    contact_points: Vec<[f32; 2]>,
+    contact_labels: Vec<String>,
+    contact_colors: Vec<rerun::Color>,
 }
 
 impl Columns {
@@ -153,9 +170,43 @@ impl Columns {
             stiffness: vec![Vec::new(); 2 * planets],
             pairs: vec![Vec::new(); 2 * planets],
             planet_rpm: vec![Vec::new(); planets],
+            frames: Frames {
+                planets: vec![Vec::new(); planets],
+                ..Frames::default()
+            },
             ..Self::default()
         }
     }
+}
+
+/// Sends `arch` as static data at `path` in a chunk of its own, built on this thread:
+/// chunks reach the file in the order they are sent, so a recording's content and order
+/// depend only on the run (`RecordingStream::log` batches rows on a background thread
+/// that flushes its entities in no fixed order).
+fn send_static(
+    rec: &RecordingStream,
+    path: impl Into<rerun::EntityPath>,
+    arch: &dyn rerun::AsComponents,
+) -> Result<(), RecordError> {
+    let chunk = rerun::log::Chunk::builder(path.into())
+        .with_archetype(rerun::log::RowId::new(), rerun::TimePoint::default(), arch)
+        .build()
+        .map_err(rr)?;
+    rec.send_chunk(chunk);
+    Ok(())
+}
+
+/// The id of a recording of the run described by `settings` (everything that determines
+/// its content): `gearscope-` and the 64-bit FNV-1a hash of the text, in hex, so the same
+/// run gives the same id. FNV-1a (Fowler–Noll–Vo, IETF draft-eastlake-fnv) is written
+/// here because std's hasher does not promise a stable output across Rust versions.
+pub fn recording_id(settings: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in settings.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("gearscope-{h:016x}")
 }
 
 /// Streams one run into a Rerun recording.
@@ -202,24 +253,31 @@ impl Recorder {
         opts: RecordOptions,
         with_signal: bool,
     ) -> Result<Self, RecordError> {
-        rec.log_static(
+        // The recording's name, in place of the SDK's properties (whose start time is the
+        // wall clock): see `record`'s builder.
+        send_static(
+            &rec,
+            rerun::EntityPath::properties(),
+            &rerun::RecordingInfo::new().with_name(format!("gearscope: {}", gs.name)),
+        )?;
+        send_static(
+            &rec,
             "run/parameters",
             &rerun::TextDocument::from_markdown(parameters_markdown),
-        )
-        .map_err(rr)?;
+        )?;
         let n = gs.planet_count();
         let shapes = GearShapes::of(gs);
         let GearShapes { sun, ring, planet } = shapes;
         let grey = rerun::Color::from_rgb(90, 90, 90);
         let strip =
             |path: String, pts: Vec<[f32; 2]>, color: rerun::Color| -> Result<(), RecordError> {
-                rec.log_static(
+                send_static(
+                    &rec,
                     path,
                     &rerun::LineStrips2D::new([pts])
                         .with_colors([color])
                         .with_radii([0.15]),
                 )
-                .map_err(rr)
             };
         strip(
             "gearbox/sun".into(),
@@ -241,13 +299,13 @@ impl Recorder {
         for &psi in &gs.planet_angles_rad {
             arms.push(vec![view(0.0, 0.0), view(rc * psi.cos(), rc * psi.sin())]);
         }
-        rec.log_static(
+        send_static(
+            &rec,
             "gearbox/carrier",
             &rerun::LineStrips2D::new(arms)
                 .with_colors([rerun::Color::from_rgb(200, 150, 40)])
                 .with_radii([0.6]),
-        )
-        .map_err(rr)?;
+        )?;
         for p in 0..n {
             strip(
                 format!("gearbox/planet_{}", p + 1),
@@ -283,15 +341,14 @@ impl Recorder {
                 Gear::Ring => "ring".to_string(),
                 Gear::Planet(p) => format!("planet_{}", p + 1),
             };
-            self.rec
-                .log_static(
-                    format!("gearbox/{gear}/fault_{}", k + 1),
-                    &rerun::LineStrips2D::new([mm_outline(&mark.points_m)])
-                        .with_colors([rerun::Color::from_rgb(220, 30, 30)])
-                        .with_radii([0.35])
-                        .with_labels([mark.label]),
-                )
-                .map_err(rr)?;
+            send_static(
+                &self.rec,
+                format!("gearbox/{gear}/fault_{}", k + 1),
+                &rerun::LineStrips2D::new([mm_outline(&mark.points_m)])
+                    .with_colors([rerun::Color::from_rgb(220, 30, 30)])
+                    .with_radii([0.35])
+                    .with_labels([mark.label]),
+            )?;
         }
         Ok(())
     }
@@ -317,7 +374,7 @@ impl Recorder {
             self.analysed_rpm += sample.carrier_speed_rpm;
         }
         if let Some(p) = pose {
-            self.frame(p)?;
+            self.frame(p);
         }
         if self.cols.times.len() >= self.block {
             self.send_columns()?;
@@ -330,56 +387,36 @@ impl Recorder {
         (self.samples + 1).is_multiple_of(self.frame_every)
     }
 
-    fn frame(&mut self, p: &Pose) -> Result<(), RecordError> {
-        let rec = &self.rec;
-        rec.set_duration_secs(TIMELINE, p.time_s);
-        let tf = |pose: [f64; 3]| {
-            let [x, y] = view(pose[0], pose[1]);
-            rerun::Transform3D::from_translation_rotation(
-                [x, y, 0.0],
-                rerun::RotationAxisAngle::new(
-                    [0.0, 0.0, 1.0],
-                    rerun::Angle::from_radians(-pose[2] as f32),
-                ),
-            )
+    /// Buffers one animation frame (sent with the next block of columns).
+    fn frame(&mut self, p: &Pose) {
+        let pose = |q: [f64; 3]| {
+            let [x, y] = view(q[0], q[1]);
+            ([x, y, 0.0], -q[2] as f32)
         };
-        rec.log("gearbox/carrier", &tf(p.carrier)).map_err(rr)?;
-        rec.log("gearbox/ring", &tf(p.ring)).map_err(rr)?;
-        rec.log("gearbox/sun", &tf(p.sun)).map_err(rr)?;
+        let f = &mut self.cols.frames;
+        f.carrier.push(pose(p.carrier));
+        f.ring.push(pose(p.ring));
+        f.sun.push(pose(p.sun));
         let n = p.planets.len();
-        let mut contact_pts = Vec::with_capacity(2 * n);
-        let mut labels = Vec::with_capacity(2 * n);
-        let mut colors = Vec::with_capacity(2 * n);
+        let rp = self.gs.planet_base_radius_m / self.gs.pressure_angle_rad.cos();
         for (i, pl) in p.planets.iter().enumerate() {
+            f.planets[i].push(pose([pl[0], pl[1], pl[2]]));
             // The planet's own spin, relative to its orbit position, is what its outline
             // was drawn for (tooth 1 facing the sun at t = 0).
             let psi = self.gs.planet_angles_rad[i] + p.carrier[2];
-            rec.log(
-                format!("gearbox/planet_{}", i + 1),
-                &tf([pl[0], pl[1], pl[2]]),
-            )
-            .map_err(rr)?;
-            let rp = self.gs.planet_base_radius_m / self.gs.pressure_angle_rad.cos();
             for (side, mesh) in [(-1.0, i), (1.0, n + i)] {
                 let (c, s) = (psi.cos(), psi.sin());
-                contact_pts.push(view(pl[0] + side * rp * c, pl[1] + side * rp * s));
+                f.contact_points
+                    .push(view(pl[0] + side * rp * c, pl[1] + side * rp * s));
                 let pairs = p.pairs.get(mesh).copied().unwrap_or(0);
-                labels.push(format!("{pairs}"));
-                colors.push(if pairs >= 2 {
+                f.contact_labels.push(format!("{pairs}"));
+                f.contact_colors.push(if pairs >= 2 {
                     rerun::Color::from_rgb(240, 140, 0)
                 } else {
                     rerun::Color::from_rgb(240, 220, 0)
                 });
             }
         }
-        rec.log(
-            "gearbox/contacts",
-            &rerun::Points2D::new(contact_pts)
-                .with_radii([1.2])
-                .with_colors(colors)
-                .with_labels(labels),
-        )
-        .map_err(rr)?;
         self.cols.frame_times.push(p.time_s);
         for (c, &k) in self.cols.pairs.iter_mut().zip(&p.pairs) {
             c.push(f64::from(k));
@@ -387,7 +424,42 @@ impl Recorder {
         for (c, &r) in self.cols.planet_rpm.iter_mut().zip(&p.planet_rpm) {
             c.push(r);
         }
-        Ok(())
+    }
+
+    /// The buffered frames' transforms (`gearbox/{carrier,ring,sun,planet_N}`) and contact
+    /// points (`gearbox/contacts`), as columns on `sim_time`.
+    fn send_frames(&self, times: &[f64], f: Frames) -> Result<(), RecordError> {
+        if times.is_empty() {
+            return Ok(());
+        }
+        let time = || TimeColumn::new_duration_secs(TIMELINE, times.iter().copied());
+        let transforms = |path: String, poses: &[([f32; 3], f32)]| {
+            let cols = rerun::Transform3D::update_fields()
+                .with_many_translation(poses.iter().map(|p| p.0))
+                .with_many_rotation_axis_angle(poses.iter().map(|p| {
+                    rerun::RotationAxisAngle::new([0.0, 0.0, 1.0], rerun::Angle::from_radians(p.1))
+                }))
+                .columns_of_unit_batches()
+                .map_err(rr)?;
+            self.rec.send_columns(path, [time()], cols).map_err(rr)
+        };
+        transforms("gearbox/carrier".into(), &f.carrier)?;
+        transforms("gearbox/ring".into(), &f.ring)?;
+        transforms("gearbox/sun".into(), &f.sun)?;
+        for (i, poses) in f.planets.iter().enumerate() {
+            transforms(format!("gearbox/planet_{}", i + 1), poses)?;
+        }
+        let per_frame = f.contact_points.len() / times.len();
+        let cols = rerun::Points2D::update_fields()
+            .with_positions(f.contact_points)
+            .with_radii(vec![1.2_f32; per_frame * times.len()])
+            .with_colors(f.contact_colors)
+            .with_labels(f.contact_labels)
+            .columns(std::iter::repeat_n(per_frame, times.len()))
+            .map_err(rr)?;
+        self.rec
+            .send_columns("gearbox/contacts", [time()], cols)
+            .map_err(rr)
     }
 
     fn scalars(&self, path: String, times: &[f64], values: &[f64]) -> Result<(), RecordError> {
@@ -429,7 +501,7 @@ impl Recorder {
         for (p, rpm) in c.planet_rpm.iter().enumerate() {
             self.scalars(format!("speed/planet_{}_rpm", p + 1), &c.frame_times, rpm)?;
         }
-        Ok(())
+        self.send_frames(&c.frame_times, c.frames)
     }
 
     /// Sends what is buffered, the analysis (runs with a signal), the validity verdict
@@ -447,19 +519,20 @@ impl Recorder {
                     md.push_str(&format!("- {r}\n"));
                 }
                 md.push_str(&format!("\n```json\n{json}\n```\n"));
-                self.rec
-                    .log_static("run/validity", &rerun::TextDocument::from_markdown(md))
-                    .map_err(rr)?;
+                send_static(
+                    &self.rec,
+                    "run/validity",
+                    &rerun::TextDocument::from_markdown(md),
+                )?;
                 format!("{status}; validity: {}", v.verdict.name())
             }
             None => status.to_string(),
         };
-        self.rec
-            .log_static(
-                "run/status",
-                &rerun::TextDocument::from_markdown(format!("**{status}**")),
-            )
-            .map_err(rr)?;
+        send_static(
+            &self.rec,
+            "run/status",
+            &rerun::TextDocument::from_markdown(format!("**{status}**")),
+        )?;
         self.rec.flush_blocking().map_err(rr)
     }
 
@@ -485,12 +558,11 @@ impl Recorder {
             vec![frames as u64, sg.bins as u64],
             rerun::datatypes::TensorBuffer::F32(sg.amplitude.clone().into()),
         );
-        self.rec
-            .log_static(
-                "analysis/spectrogram",
-                &rerun::Tensor::new(data).with_dim_names(["time_frame", "frequency_bin"]),
-            )
-            .map_err(rr)?;
+        send_static(
+            &self.rec,
+            "analysis/spectrogram",
+            &rerun::Tensor::new(data).with_dim_names(["time_frame", "frequency_bin"]),
+        )?;
         let t0 = self.opts.analyze_from_s;
         let md = format!(
             "## analysis/spectrogram axes\n\nShape [{frames}, {}] (time_frame, frequency_bin), amplitude in m/s² (a sine of amplitude A on a bin reads A).\n\n- frame i: centre time {:.6} + i × {:.6} s (segments of {segment} samples, Hann, hop {} samples)\n- bin k: k × {:.4} Hz, up to {fmax} Hz\n",
@@ -500,12 +572,11 @@ impl Recorder {
             sg.hop,
             sg.resolution_hz
         );
-        self.rec
-            .log_static(
-                "analysis/spectrogram_axes",
-                &rerun::TextDocument::from_markdown(md),
-            )
-            .map_err(rr)
+        send_static(
+            &self.rec,
+            "analysis/spectrogram_axes",
+            &rerun::TextDocument::from_markdown(md),
+        )
     }
 
     fn log_analysis(&self) -> Result<(), RecordError> {
@@ -538,7 +609,7 @@ impl Recorder {
             let bars = rerun::BarChart::new(v)
                 .with_abscissa(f)
                 .with_color(rerun::Color::from_rgb(rgb.0, rgb.1, rgb.2));
-            self.rec.log_static(path, &bars).map_err(rr)
+            send_static(&self.rec, path, &bars)
         };
         self.log_spectrogram()?;
         chart(
@@ -605,9 +676,11 @@ impl Recorder {
                 p.label.as_deref().unwrap_or("")
             ));
         }
-        self.rec
-            .log_static("analysis/peaks", &rerun::TextDocument::from_markdown(md))
-            .map_err(rr)
+        send_static(
+            &self.rec,
+            "analysis/peaks",
+            &rerun::TextDocument::from_markdown(md),
+        )
     }
 }
 
@@ -618,4 +691,17 @@ fn circle(r: f64, n: usize) -> Vec<[f64; 2]> {
             [r * a.cos(), r * a.sin()]
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recording_ids_are_fnv1a() {
+        // FNV-1a 64 test vectors (draft-eastlake-fnv, appendix C): "" and "a".
+        assert_eq!(recording_id(""), "gearscope-cbf29ce484222325");
+        assert_eq!(recording_id("a"), "gearscope-af63dc4c8601ec8c");
+        assert_ne!(recording_id("p = 1"), recording_id("p = 0.9"));
+    }
 }

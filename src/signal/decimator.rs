@@ -26,9 +26,15 @@ pub const STOP_EDGE: f64 = 0.5;
 #[derive(Debug, Clone)]
 pub struct Decimator {
     taps: Vec<f64>,
-    /// The last N inputs, stored twice so that the newest N are always contiguous.
+    /// The last N inputs, stored twice so that the newest N are always contiguous,
+    /// oldest first from `head`.
     history: Vec<f64>,
     head: usize,
+    /// The same inputs newest first from `reversed_head`: the folded sum then reads both
+    /// halves of the window in ascending order, which the compiler vectorises (reading
+    /// one half backwards, it did not: 2.5× the instructions per output).
+    reversed: Vec<f64>,
+    reversed_head: usize,
 }
 
 impl Decimator {
@@ -40,6 +46,8 @@ impl Decimator {
             taps,
             history: vec![0.0; 2 * n],
             head: 0,
+            reversed: vec![0.0; 2 * n],
+            reversed_head: 0,
         }
     }
 
@@ -73,6 +81,13 @@ impl Decimator {
         if self.head == n {
             self.head = 0;
         }
+        self.reversed_head = if self.reversed_head == 0 {
+            n - 1
+        } else {
+            self.reversed_head - 1
+        };
+        self.reversed[self.reversed_head] = x;
+        self.reversed[self.reversed_head + n] = x;
     }
 
     /// The filtered value at the newest input: Σ h_k x[n − k]. The taps are symmetric
@@ -80,22 +95,31 @@ impl Decimator {
     /// the first half, half the multiplications.
     pub fn output(&self) -> f64 {
         let n = self.taps.len();
-        // history[head..head + n] holds x[n − N + 1] .. x[n], oldest first.
+        // history[head..head + n] holds x[n − N + 1] .. x[n], oldest first; reversed
+        // [reversed_head..] the same newest first, so newest[k] = window[N − 1 − k].
         let window = &self.history[self.head..self.head + n];
+        let newest = &self.reversed[self.reversed_head..self.reversed_head + n];
         let half = n / 2;
-        let (front, rest) = window.split_at(half);
-        let back = &rest[rest.len() - half..];
+        let (taps, front, back) = (&self.taps[..half], &window[..half], &newest[..half]);
         let mut acc = [0.0; 4];
-        let chunks = half / 4;
-        for c in 0..chunks {
-            for (l, a) in acc.iter_mut().enumerate() {
-                let k = 4 * c + l;
-                *a += self.taps[k] * (front[k] + back[half - 1 - k]);
+        let (t4, f4, b4) = (
+            taps.chunks_exact(4),
+            front.chunks_exact(4),
+            back.chunks_exact(4),
+        );
+        let tail = t4
+            .remainder()
+            .iter()
+            .zip(f4.remainder())
+            .zip(b4.remainder());
+        for ((t, f), b) in t4.zip(f4).zip(b4) {
+            for (a, ((t, f), b)) in acc.iter_mut().zip(t.iter().zip(f).zip(b)) {
+                *a += t * (f + b);
             }
         }
         let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-        for k in 4 * chunks..half {
-            s += self.taps[k] * (front[k] + back[half - 1 - k]);
+        for ((t, f), b) in tail {
+            s += t * (f + b);
         }
         if n % 2 == 1 {
             s += self.taps[half] * window[half];

@@ -7,6 +7,7 @@ pub mod decimator;
 mod filter;
 mod kurtogram;
 mod lines;
+pub mod options;
 mod spectrum;
 mod stats;
 pub mod stft;

@@ -53,8 +53,9 @@ impl Gear {
             "sun" => Some(Self::Sun),
             "ring" => Some(Self::Ring),
             _ => {
+                // planet0 is no gear (found by fuzzing: `n - 1` overflowed).
                 let n: usize = s.strip_prefix("planet")?.parse().ok()?;
-                (n >= 1).then_some(Self::Planet(n - 1))
+                n.checked_sub(1).map(Self::Planet)
             }
         }
     }

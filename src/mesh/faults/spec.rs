@@ -134,6 +134,7 @@ mod tests {
             ("dent@sun#1", "unknown fault kind `dent`"),
             ("break@moon#1,size=1", "unknown gear `moon`"),
             ("break@planet4#1,size=1", "planet4 does not exist"),
+            ("break@planet0#1,size=0.5", "unknown gear `planet0`"),
             ("break@sun#28,size=1", "1..=27"),
             ("break@sun#1,size=1.5", "size = 1.5 is outside [0, 1]"),
             ("break@sun#1,size=1,foo=2", "unknown key `foo`"),

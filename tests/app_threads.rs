@@ -1,0 +1,99 @@
+//! The explorer survives its threads: a panic in the simulation or the analysis thread
+//! becomes a banner with the message and the run's settings, the window keeps drawing,
+//! and Reset starts a fresh thread; a diverging run says where it stopped.
+#![cfg(feature = "gui")]
+
+mod common;
+
+use std::time::{Duration, Instant};
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use gearscope::app::Explorer;
+use gearscope::app::failure::Thread;
+use gearscope::app::settings::Settings;
+use gearscope::app::worker::Halt;
+
+/// Pumps `e` until `done` (or 30 s pass).
+fn pump_until(e: &mut Explorer, mut done: impl FnMut(&Explorer) -> bool) {
+    let start = Instant::now();
+    while !done(e) {
+        assert!(start.elapsed() < Duration::from_secs(30), "timed out");
+        e.pump();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+#[test]
+fn a_panicking_thread_is_reported_and_reset_restarts_it() {
+    let settings = Settings {
+        set_speed_rpm: 197.0,
+        ..Settings::default()
+    };
+    let mut e = Explorer::new(settings, true, || {}).unwrap();
+    pump_until(&mut e, |e| e.simulated_s() > 0.002);
+    e.inject_panic(Thread::Simulation, "injected failure 42");
+    pump_until(&mut e, |e| !e.thread_failures().is_empty());
+    let f = e.thread_failures()[0].clone();
+    assert_eq!(f.thread, Thread::Simulation);
+    assert_eq!(f.message, "injected failure 42");
+    assert!(f.settings.contains("197 rpm"), "{}", f.settings);
+    let stopped_at = e.simulated_s();
+
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_ui_state(|ui, e: &mut Explorer| e.ui(ui), e);
+    h.run_steps(2);
+    // The banner, with the message and the run; the rest of the window is there and
+    // answers (the controls and the toolbar draw, the plots too).
+    h.get_by_label_contains("The simulation thread failed: injected failure 42");
+    h.get_by_label_contains("preset yang2017, 197 rpm");
+    h.get_by_label("Reset");
+    h.get_by_label_contains("shown t =");
+    // Reset: a fresh simulation thread, which runs from t = 0 again.
+    h.get_by_label("Reset").click();
+    h.run_steps(1);
+    let e = h.state_mut();
+    assert!(e.thread_failures().is_empty());
+    assert!(
+        e.simulated_s() < stopped_at,
+        "the history starts again from t = 0"
+    );
+    e.set_running(true);
+    pump_until(e, |e| e.simulated_s() > 0.002);
+
+    // The analysis thread: the same.
+    e.inject_panic(Thread::Analysis, "analysis broke");
+    pump_until(e, |e| !e.thread_failures().is_empty());
+    assert_eq!(e.thread_failures()[0].thread, Thread::Analysis);
+    h.run_steps(2);
+    h.get_by_label_contains("The analysis thread failed: analysis broke");
+    h.get_by_label("Reset").click();
+    h.run_steps(1);
+    assert!(h.state().thread_failures().is_empty());
+}
+
+/// A run that overflows stops with the time and step, as the CLI says it.
+#[test]
+fn a_diverging_run_shows_where_it_stopped() {
+    let dir = tempfile::tempdir().unwrap();
+    let wild = common::diverging_preset(dir.path());
+    let settings = Settings {
+        preset: wild.to_str().unwrap().into(),
+        ..Settings::default()
+    };
+    let mut e = Explorer::new(settings, true, || {}).unwrap();
+    let halt = e.wait_for_halt(Duration::from_secs(30));
+    let Some(Halt::Failed(why)) = halt else {
+        panic!("expected a failed run, got {halt:?}");
+    };
+    assert!(
+        why.contains("diverged (NaN/Inf) at t = ") && why.contains(", step "),
+        "{why}"
+    );
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_ui_state(|ui, e: &mut Explorer| e.ui(ui), e);
+    h.run_steps(2);
+    h.get_by_label_contains("stopped: the simulation diverged (NaN/Inf) at t = ");
+}
