@@ -115,22 +115,29 @@ impl Explorer {
     /// Starts fresh threads in place of failed ones (Reset does this); the error, if a
     /// thread cannot be started, is shown.
     pub(super) fn restart_failed_threads(&mut self, setup: &RunSetup) {
-        if self.failures.is_empty() {
-            return;
-        }
-        let started = Worker::spawn(setup.clone(), (self.notify)())
-            .and_then(|w| analysis::AnalysisWorker::spawn((self.notify)()).map(|a| (w, a)));
-        match started {
-            Ok((w, a)) => {
-                if self.failures.iter().any(|f| f.thread == Thread::Simulation) {
-                    self.worker = w;
+        let failed = |t| self.failures.iter().any(|f| f.thread == t);
+        let (sim, analysis) = (failed(Thread::Simulation), failed(Thread::Analysis));
+        // Only the failed ones: a fresh simulation thread computes the stage's stability
+        // before anything else, and a spare one would be joined (waited for) on drop.
+        if sim {
+            match Worker::spawn(setup.clone(), (self.notify)()) {
+                Ok(w) => self.worker = w,
+                Err(e) => {
+                    self.error = Some(format!("cannot start a fresh simulation thread: {e}"));
+                    return;
                 }
-                if self.failures.iter().any(|f| f.thread == Thread::Analysis) {
-                    self.analysis = a;
-                }
-                self.failures.clear();
             }
-            Err(e) => self.error = Some(format!("cannot start a fresh thread: {e}")),
+            self.failures.retain(|f| f.thread != Thread::Simulation);
+        }
+        if analysis {
+            match analysis::AnalysisWorker::spawn((self.notify)()) {
+                Ok(a) => self.analysis = a,
+                Err(e) => {
+                    self.error = Some(format!("cannot start a fresh analysis thread: {e}"));
+                    return;
+                }
+            }
+            self.failures.retain(|f| f.thread != Thread::Analysis);
         }
     }
 

@@ -121,11 +121,6 @@ impl Worker {
         super::failure::take_finished(&mut self.handle)
     }
 
-    /// Whether the thread is still there to take commands.
-    pub fn alive(&self) -> bool {
-        self.handle.as_ref().is_some_and(|h| !h.is_finished())
-    }
-
     /// Waits up to `timeout` for one batch (tests and headless use).
     pub fn receive_timeout(&self, timeout: Duration) -> Option<Batch> {
         self.batches.recv_timeout(timeout).ok()

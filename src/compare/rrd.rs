@@ -104,6 +104,8 @@ pub fn read(path: &Path) -> Result<Table, CompareError> {
         };
         read_query(&engine, query, None, &name, &mut table);
     }
+    // A column with no logged row at all is not a series.
+    table.series.retain(|_, s| s.rows() > 0);
     read_run_documents(&mut table);
     Ok(table)
 }
@@ -231,8 +233,6 @@ fn read_query(
         }
         rows += out.num_rows;
     }
-    // A column with no logged row at all is not a series.
-    table.series.retain(|_, s| s.rows() > 0);
     rows
 }
 
