@@ -35,3 +35,9 @@ fi
 "$RERUN_VENV/bin/rerun" --version
 command -v cargo >/dev/null || { echo "setup.sh: cargo (Rust 1.95) not found; install it with rustup" >&2; exit 1; }
 cargo --version
+# AFL++ on stable Rust for the fuzzers (scripts/fuzz.sh, README "Fuzzing"): cargo-afl
+# builds AFL++ 4.40c while it installs (≈ 1 min on 2 cores).
+if ! cargo afl --version 2>/dev/null | grep -q "cargo-afl 0\.18\.2"; then
+  cargo install --locked cargo-afl --version 0.18.2
+fi
+cargo afl --version

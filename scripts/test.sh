@@ -6,9 +6,11 @@
 # paper (`gearscope reproduce --quick`, figures and report under target/reproduce-quick),
 # and the recording baselines (scripts/baselines.sh: rrd verify, deterministic recordings,
 # `gearscope compare` with tests/baselines/), and the Slurm test (scripts/slurm-test.sh:
-# a single-node cluster runs the README's job array and merge; needs root). The fuzzers
-# (scripts/fuzz.sh) are not run here yet: their instrumented cold build would take CI
-# past its 90 minutes (README "Fuzzing"); `cargo test` replays their corpus.
+# a single-node cluster runs the README's job array and merge; needs root), and every
+# fuzz target for 60 s (scripts/fuzz.sh: AFL++, an instrumented build of the core without
+# the gui and record features, in its own target directory). `cargo test` also replays
+# the fuzzers' corpus and past crashes. The headless run has neither the explorer nor
+# Rerun (`--no-default-features`); the recording tests run in the default one.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # winit and Mesa want a private runtime directory (mode 700); without one they warn.
@@ -27,3 +29,4 @@ out="$target/reproduce-quick"
 grep -q "Verdicts:" "$out/report.md"
 GEARSCOPE="$target/debug/gearscope" OUT_DIR="$target/baselines" bash scripts/baselines.sh
 GEARSCOPE="$target/debug/gearscope" bash scripts/slurm-test.sh
+bash scripts/fuzz.sh

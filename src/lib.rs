@@ -4,7 +4,7 @@
 //! Data flows one way: [`gearset`] → [`mesh`] and [`dynamics`] (the stepper streams
 //! [`dynamics::Sample`]s) → [`signal`] analysis → outputs. None of these modules
 //! depends on a GUI; the desktop explorer ([`app`], drawn by [`render`]) is behind the
-//! `gui` feature.
+//! `gui` feature, the Rerun recorder ([`record`]) behind the `record` feature.
 
 #[cfg(feature = "gui")]
 pub mod app;
@@ -14,6 +14,7 @@ pub mod fuzz;
 pub mod gearset;
 pub mod io;
 pub mod mesh;
+#[cfg(feature = "record")]
 pub mod record;
 #[cfg(feature = "gui")]
 pub mod render;

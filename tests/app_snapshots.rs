@@ -169,7 +169,7 @@ fn gear_view_snapshot(
     let fit = View::fit(scene.extent_m, [480.0, 480.0]);
     let mut options = GearViewOptions {
         view: Some(View {
-            centre_m: centre(&frame),
+            centre_m: centre(&frame).into(),
             points_per_m: fit.points_per_m * zoom,
         }),
         ..GearViewOptions::default()

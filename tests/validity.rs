@@ -249,7 +249,11 @@ fn every_command_runs_at_50_ms_with_its_defaults() {
         ],
         &["analyze", "--input", &csv],
     ];
-    for args in runs {
+    // `record` exists only with the `record` feature (Rerun).
+    for args in runs
+        .iter()
+        .filter(|a| cfg!(feature = "record") || a[0] != "record")
+    {
         let o = gearscope(args);
         assert!(o.status.success(), "{args:?}: {}", stderr(&o));
     }
@@ -259,6 +263,7 @@ fn every_command_runs_at_50_ms_with_its_defaults() {
     assert!(stderr(&o).contains("first 20 %"), "{}", stderr(&o));
 }
 
+#[cfg(feature = "record")]
 #[test]
 fn record_accepts_a_short_run_with_its_default_window() {
     let dir = tempfile::tempdir().unwrap();

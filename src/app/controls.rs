@@ -288,14 +288,16 @@ pub fn show(
 fn optional(ui: &mut egui::Ui, name: &str, value: &mut Option<f64>, default: f64, help: &str) {
     ui.horizontal(|ui| {
         let mut set = value.is_some();
-        ui.checkbox(&mut set, name).on_hover_text(help);
+        let label = ui.checkbox(&mut set, name).on_hover_text(help).id;
         match (set, value.as_mut()) {
             (true, Some(v)) => {
+                // Named by its checkbox for screen readers (and kittest's check).
                 ui.add(
                     DragValue::new(v)
                         .range(0.0..=f64::MAX)
                         .speed((default * 0.01).max(1e-12)),
-                );
+                )
+                .labelled_by(label);
             }
             (true, None) => *value = Some(default),
             (false, _) => *value = None,

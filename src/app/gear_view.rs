@@ -4,8 +4,15 @@
 use std::sync::Arc;
 
 use egui::{Align2, Color32, FontId, Pos2, Sense, Vec2};
+use glam::{DAffine2, DVec2};
 
+use crate::render::pass::body_transform;
 use crate::render::{Frame, GearPaint, Globals, Scene, View};
+
+/// A screen point (egui points) of a transformed world point.
+fn pos(p: DVec2) -> Pos2 {
+    Pos2::new(p.x as f32, p.y as f32)
+}
 
 /// How the pane shows the scene.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -110,24 +117,22 @@ pub struct SensorMark {
 impl SensorMark {
     /// Draws the window as an arc band, shaded by the path gain of the planets in it,
     /// the sensor as a square, and each planet's gain as a ring around it.
-    fn draw(&self, painter: &egui::Painter, frame: &Frame, to_screen: &impl Fn(f64, f64) -> Pos2) {
+    fn draw(&self, painter: &egui::Painter, frame: &Frame, screen: &DAffine2) {
         let s = &self.sensor;
         let planets = &frame.bodies[3..];
         let gain = |b: &[f64; 3]| s.path_gain(b[1].atan2(b[0]));
         let hearing = planets.iter().map(gain).fold(0.0, f64::max);
         let (r0, r1) = (self.housing_radius_m * 0.97, self.housing_radius_m * 1.05);
         let steps = 48;
-        let mut band = Vec::with_capacity(2 * steps + 2);
-        for i in 0..=steps {
+        let at = |r: f64, i: usize| {
             let a =
                 s.angle_rad - s.half_width_rad + 2.0 * s.half_width_rad * i as f64 / steps as f64;
-            band.push(to_screen(r1 * a.cos(), r1 * a.sin()));
-        }
-        for i in (0..=steps).rev() {
-            let a =
-                s.angle_rad - s.half_width_rad + 2.0 * s.half_width_rad * i as f64 / steps as f64;
-            band.push(to_screen(r0 * a.cos(), r0 * a.sin()));
-        }
+            pos(screen.transform_point2(r * DVec2::from_angle(a)))
+        };
+        let band: Vec<Pos2> = (0..=steps)
+            .map(|i| at(r1, i))
+            .chain((0..=steps).rev().map(|i| at(r0, i)))
+            .collect();
         let alpha = (40.0 + 160.0 * hearing) as u8;
         // The band is not convex: drawn as quads (outer edge i..i+1, inner edge back).
         for i in 0..steps {
@@ -144,7 +149,7 @@ impl SensorMark {
             ));
         }
         let rs = self.housing_radius_m * 1.01;
-        let c = to_screen(rs * s.angle_rad.cos(), rs * s.angle_rad.sin());
+        let c = pos(screen.transform_point2(rs * DVec2::from_angle(s.angle_rad)));
         painter.rect_filled(
             egui::Rect::from_center_size(c, egui::vec2(10.0, 10.0)),
             1.0,
@@ -154,7 +159,7 @@ impl SensorMark {
             let g = gain(b);
             if g > 0.0 {
                 painter.circle_stroke(
-                    to_screen(b[0], b[1]),
+                    pos(screen.transform_point2(DVec2::new(b[0], b[1]))),
                     14.0,
                     egui::Stroke::new(1.0 + 3.0 * g as f32, Color32::from_rgb(255, 190, 60)),
                 );
@@ -181,8 +186,10 @@ pub fn show(
         let mut changed = false;
         let drag = response.drag_delta();
         if drag != Vec2::ZERO {
-            view.centre_m[0] -= f64::from(drag.x) / view.points_per_m;
-            view.centre_m[1] += f64::from(drag.y) / view.points_per_m;
+            // A drag moves the world with the pointer: the screen delta back in metres.
+            let to_world = view.to_screen(DVec2::ZERO).inverse();
+            view.centre_m -=
+                to_world.transform_vector2(DVec2::new(f64::from(drag.x), f64::from(drag.y)));
             changed = true;
         }
         if response.hovered() {
@@ -194,9 +201,7 @@ pub fn show(
                     let before = to_world(&view, rect, p);
                     view.points_per_m = (view.points_per_m * factor)
                         .clamp(fit.points_per_m * 0.2, fit.points_per_m * 200.0);
-                    let after = to_world(&view, rect, p);
-                    view.centre_m[0] += before[0] - after[0];
-                    view.centre_m[1] += before[1] - after[1];
+                    view.centre_m += before - to_world(&view, rect, p);
                     changed = true;
                 }
             }
@@ -214,20 +219,16 @@ pub fn show(
         },
     ));
     let painter = ui.painter_at(rect);
-    let to_screen = |x: f64, y: f64| {
-        Pos2::new(
-            rect.center().x + ((x - view.centre_m[0]) * view.points_per_m) as f32,
-            rect.center().y - ((y - view.centre_m[1]) * view.points_per_m) as f32,
-        )
-    };
+    let screen = view.to_screen(pane_centre(rect));
+    let to_screen = |p: DVec2| pos(screen.transform_point2(p));
     let text = Color32::from_gray(230);
     if let Some(m) = &input.sensor {
-        m.draw(&painter, input.frame, &to_screen);
+        m.draw(&painter, input.frame, &screen);
     }
     if options.labels {
         for (i, b) in input.frame.bodies.iter().enumerate().skip(3) {
             painter.text(
-                to_screen(b[0], b[1]),
+                to_screen(DVec2::new(b[0], b[1])),
                 Align2::CENTER_CENTER,
                 format!("P{}", i - 2),
                 FontId::proportional(13.0),
@@ -236,17 +237,16 @@ pub fn show(
         }
         let s = input.frame.bodies[2];
         painter.text(
-            to_screen(s[0], s[1]),
+            to_screen(DVec2::new(s[0], s[1])),
             Align2::CENTER_CENTER,
             "sun",
             FontId::proportional(12.0),
             text,
         );
         for f in &input.faults {
-            let b = input.frame.bodies[f.body];
-            let a = b[2] + f.angle_rad;
-            let r = f.radius_m;
-            let at = to_screen(b[0] + r * a.cos(), b[1] + r * a.sin());
+            // The label's place in the body's frame, carried with the body.
+            let local = f.radius_m * DVec2::from_angle(f.angle_rad);
+            let at = to_screen(body_transform(&input.frame.bodies[f.body]).transform_point2(local));
             painter.text(
                 at,
                 Align2::CENTER_CENTER,
@@ -266,9 +266,13 @@ pub fn show(
     response
 }
 
-fn to_world(view: &View, rect: egui::Rect, p: Pos2) -> [f64; 2] {
-    [
-        view.centre_m[0] + f64::from(p.x - rect.center().x) / view.points_per_m,
-        view.centre_m[1] - f64::from(p.y - rect.center().y) / view.points_per_m,
-    ]
+fn pane_centre(rect: egui::Rect) -> DVec2 {
+    DVec2::new(f64::from(rect.center().x), f64::from(rect.center().y))
+}
+
+/// The world point (m) under screen point `p` of the pane `rect`.
+fn to_world(view: &View, rect: egui::Rect, p: Pos2) -> DVec2 {
+    view.to_screen(pane_centre(rect))
+        .inverse()
+        .transform_point2(DVec2::new(f64::from(p.x), f64::from(p.y)))
 }

@@ -38,8 +38,6 @@ use crate::render::{Frame, Scene};
 
 pub use window::{AppError, AppOptions, run};
 
-/// MSAA samples of the window (the gear pass is built to match).
-pub const MSAA_SAMPLES: u32 = 4;
 /// Wall seconds between sliding-window analyses.
 const ANALYSIS_EVERY_S: f64 = 0.25;
 
@@ -119,6 +117,8 @@ pub struct Explorer {
     view: GearViewOptions,
     live: LiveOptions,
     stats: FrameStats,
+    /// When the explorer was made: frame start times are counted from it.
+    opened: Instant,
     last_frame: Option<Instant>,
     /// Background threads that failed (their banners), until Reset restarts them.
     failures: Vec<ThreadFailure>,
@@ -176,6 +176,7 @@ impl Explorer {
             view: GearViewOptions::default(),
             live: LiveOptions::default(),
             stats: FrameStats::default(),
+            opened: Instant::now(),
             last_frame: None,
             failures: Vec::new(),
             notify,
@@ -419,7 +420,11 @@ impl Explorer {
                 egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
             });
         egui::CentralPanel::default().show(ui, |ui| self.central(ui, span));
-        if self.playback.playing || self.playback.live || self.running {
+        // Only a playhead that moves by itself needs the next frame at once; new batches
+        // and analyses (and the threads' failures) ask for one through `notify`, input
+        // through egui: live and paused, or following the newest sample, nothing is drawn
+        // while nothing changes.
+        if self.playback.playing && !self.playback.live {
             ui.ctx().request_repaint();
         }
         // Thread CPU time where the platform has it, else wall time.
@@ -427,7 +432,11 @@ impl Explorer {
             (Some(a), Some(b)) => (b - a) * 1e3,
             _ => start.elapsed().as_secs_f64() * 1e3,
         };
-        self.stats.frame(cpu_ms);
+        self.stats.frame(
+            cpu_ms,
+            start.elapsed().as_secs_f64() * 1e3,
+            (start - self.opened).as_secs_f64(),
+        );
     }
 
     fn controls(&mut self, ui: &mut egui::Ui) {
@@ -549,11 +558,13 @@ impl Explorer {
                 .show(ui.ctx(), |ui| {
                     egui::Frame::popup(ui.style()).show(ui, |ui| {
                         ui.monospace(format!(
-                            "UI CPU/frame: {:.2} ms mean, {:.2} p95, {:.2} max ({} frames)\nanalysis: {}\nhistory: {} samples, {} poses",
+                            "UI CPU/frame: {:.2} ms mean, {:.2} p95, {:.2} max ({} frames)\nframes/s: {:.1} mean, {:.1} p5\nanalysis: {}\nhistory: {} samples, {} poses",
                             r.cpu_ms_mean,
                             r.cpu_ms_p95,
                             r.cpu_ms_max,
                             r.frames,
+                            r.fps_mean,
+                            r.fps_p5,
                             self.latest_analysis.as_ref().map_or("—".into(), |o| format!("{:.1} ms per window", o.took_s * 1e3)),
                             self.history.times_s.len(),
                             self.history.poses.len(),

@@ -1,4 +1,5 @@
-//! The native window: eframe with the wgpu renderer (MSAA ×4), the gear pipeline
+//! The native window: eframe with the wgpu renderer (MSAA from the adapter: off on a CPU
+//! adapter, 4× on a GPU, or `--msaa`), the gear pipeline
 //! registered once at start-up, and the scripted extras a headless box needs: exit after
 //! a time, a screenshot of the window as PNG, and the session's frame statistics as JSON.
 
@@ -6,9 +7,9 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
-use super::{Explorer, MSAA_SAMPLES};
+use super::Explorer;
 use crate::app::settings::Settings;
-use crate::render::GearPipeline;
+use crate::render::{AdapterChoice, GearPipeline, Msaa, adapter};
 
 /// How the window starts.
 #[derive(Debug, Clone, Default)]
@@ -24,6 +25,8 @@ pub struct AppOptions {
     pub stats_out: Option<PathBuf>,
     /// Initial window size, points.
     pub size: [f32; 2],
+    /// Multisample anti-aliasing (auto: from the adapter).
+    pub msaa: Msaa,
 }
 
 /// Why the window, or what it was asked to write, failed.
@@ -33,6 +36,8 @@ pub enum AppError {
     Window(#[from] eframe::Error),
     #[error("{0}")]
     Output(String),
+    #[error("{0}")]
+    Adapter(String),
 }
 
 /// What the session wrote, in order: the screenshot's outcome (pushed by its callback),
@@ -49,6 +54,7 @@ struct Window {
     started: Instant,
     screenshot_requested: bool,
     outcomes: Outcomes,
+    adapter: AdapterChoice,
 }
 
 impl Window {
@@ -66,10 +72,14 @@ impl eframe::App for Window {
         let Some(after) = self.options.exit_after_s else {
             return;
         };
-        ui.ctx().request_repaint();
-        if self.started.elapsed().as_secs_f64() < after {
+        let left_s = after - self.started.elapsed().as_secs_f64();
+        if left_s > 0.0 {
+            // Wake up to close even when nothing else asks for a frame.
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_secs_f64(left_s));
             return;
         }
+        ui.ctx().request_repaint();
         match (&self.options.screenshot, self.screenshot_requested) {
             (Some(path), false) => {
                 self.screenshot_requested = true;
@@ -101,8 +111,18 @@ impl eframe::App for Window {
             let json = serde_json::json!({
                 "frames": s.frames,
                 "ui_cpu_ms_per_frame": { "mean": s.cpu_ms_mean, "p95": s.cpu_ms_p95, "max": s.cpu_ms_max },
+                "fps_mean": s.fps_mean,
+                "fps_p5": s.fps_p5,
+                "frame_interval_ms_max_after_1s": s.interval_ms_max_after_1s,
+                "ui_wall_ms_max_after_1s": s.ui_wall_ms_max_after_1s,
                 "sim_speed_x_real_time_mean": s.sim_speed_x_mean,
                 "simulated_s": self.explorer.simulated_s(),
+                "adapter": {
+                    "name": self.adapter.name,
+                    "kind": self.adapter.kind(),
+                    "backend": format!("{:?}", self.adapter.backend),
+                },
+                "msaa_samples": self.adapter.msaa_samples,
                 "wall_s": self.started.elapsed().as_secs_f64(),
             });
             let written = std::fs::write(path, format!("{json:#}\n"))
@@ -128,6 +148,8 @@ fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), Stri
 /// Opens the explorer window and runs it until closed; fails if the window could not
 /// start or a requested screenshot or statistics file was not written.
 pub fn run(options: AppOptions) -> Result<(), AppError> {
+    let choice = adapter::choose(options.msaa).map_err(AppError::Adapter)?;
+    let samples = choice.msaa_samples;
     let outcomes: Outcomes = Arc::default();
     let written = Arc::clone(&outcomes);
     let size = if options.size[0] > 0.0 {
@@ -139,7 +161,7 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size(size)
             .with_title("gearscope — planetary gear with a broken tooth"),
-        multisampling: MSAA_SAMPLES as u16,
+        multisampling: samples as u16,
         renderer: eframe::Renderer::Wgpu,
         ..Default::default()
     };
@@ -150,7 +172,7 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
             let Some(rs) = cc.wgpu_render_state.as_ref() else {
                 return Err("the wgpu renderer did not start (no adapter: install mesa-vulkan-drivers, see scripts/setup.sh)".into());
             };
-            GearPipeline::register(rs, MSAA_SAMPLES);
+            GearPipeline::register(rs, samples);
             let ctx = cc.egui_ctx.clone();
             let explorer = Explorer::new(options.settings.clone(), options.run, move || {
                 ctx.request_repaint()
@@ -161,6 +183,7 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
                 started: Instant::now(),
                 screenshot_requested: false,
                 outcomes: written,
+                adapter: choice,
             }))
         }),
     )?;

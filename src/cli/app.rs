@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use gearscope::app::settings::Settings;
 use gearscope::app::{AppError, AppOptions, run as run_window};
+use gearscope::render::Msaa;
 use gearscope::signal::BandChoice;
 
 use super::args::{
@@ -75,6 +76,11 @@ pub struct Args {
     /// Window size `WxH` in points.
     #[arg(long, default_value = "1280x800")]
     pub size: String,
+    /// Multisample anti-aliasing: auto (off on a CPU adapter such as Mesa's lavapipe,
+    /// where every sample costs the simulation's cores; 4 on a GPU), or 1 (off), 2, 4, 8
+    /// samples per pixel (2 and 8 where the adapter supports them).
+    #[arg(long, default_value = "auto")]
+    pub msaa: Msaa,
 }
 
 impl Default for Args {
@@ -151,11 +157,12 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         screenshot: a.screenshot,
         stats_out: a.stats_out,
         size: window_size(&a.size)?,
+        msaa: a.msaa,
     };
     run_window(options).map_err(|e| match e {
         AppError::Window(_) => anyhow::anyhow!(
             "{e} (on a headless box: scripts/setup.sh, then run under Xvfb as the README shows)"
         ),
-        AppError::Output(_) => anyhow::anyhow!(e),
+        AppError::Output(_) | AppError::Adapter(_) => anyhow::anyhow!(e),
     })
 }

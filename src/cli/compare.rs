@@ -38,11 +38,18 @@ fn is_rrd(p: &Path) -> bool {
 }
 
 fn read(p: &Path) -> Result<Table, CompareError> {
-    if is_rrd(p) {
-        compare::rrd::read(p)
-    } else {
-        compare::csv::read(p)
+    if !is_rrd(p) {
+        return compare::csv::read(p);
     }
+    #[cfg(feature = "record")]
+    return compare::rrd::read(p);
+    #[cfg(not(feature = "record"))]
+    Err(CompareError::Unreadable {
+        path: p.display().to_string(),
+        reason: "this gearscope was built without the `record` feature (Rerun), which \
+                 reads .rrd files: build it with the default features"
+            .into(),
+    })
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -62,6 +69,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "one is a recording (.rrd), the other a CSV".into(),
         ));
     }
+    #[cfg(feature = "record")]
     if is_rrd(&a.baseline) {
         // Before decoding: another version's file may not decode at all.
         let vb = compare::rrd::rerun_version(&a.baseline).map_err(usage)?;

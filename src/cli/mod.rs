@@ -16,6 +16,7 @@ mod interrupt;
 mod modes;
 mod parse;
 mod presets;
+#[cfg(feature = "record")]
 mod record;
 mod reproduce;
 mod simulate;
@@ -57,6 +58,7 @@ enum Command {
     /// Run the dynamic simulation and write the ring sensor signal (CSV or WAV).
     Simulate(simulate::Args),
     /// Run the simulation and log it to a Rerun recording (.rrd) or a running viewer.
+    #[cfg(feature = "record")]
     Record(record::Args),
     /// RMS, spectrum and envelope spectrum of a simulated or measured signal (WAV/CSV).
     Analyze(analyze::Args),
@@ -92,6 +94,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Modes(a) => modes::run(a),
         Command::Stiffness(a) => stiffness::run(a),
         Command::Simulate(a) => simulate::run(a),
+        #[cfg(feature = "record")]
         Command::Record(a) => record::run(a),
         Command::Analyze(a) => analyze::run(a),
         Command::Sweep(a) => sweep::run(a),

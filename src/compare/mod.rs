@@ -9,6 +9,7 @@
 //! equal.
 
 pub mod csv;
+#[cfg(feature = "record")]
 pub mod rrd;
 mod table;
 

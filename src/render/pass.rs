@@ -6,6 +6,7 @@ use std::sync::Arc;
 
 use bytemuck::{Pod, Zeroable};
 use egui_wgpu::wgpu;
+use glam::{DAffine2, DVec2, Vec4};
 use wgpu::util::DeviceExt;
 
 use super::scene::{Frame, MAX_BODIES, MAX_SLOTS, Scene, Vertex};
@@ -17,28 +18,28 @@ pub const SHADER_WGSL: &str = include_str!("../../shaders/gears.wgsl");
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct Globals {
-    /// Centre of the view (m) in 0..2, clip units per metre in 2..4.
-    pub view: [f32; 4],
-    /// 0: line-of-action opacity.
-    pub options: [f32; 4],
-    /// Per body: x, y (m), cos θ, sin θ.
-    pub bodies: [[f32; 4]; MAX_BODIES],
+    /// Centre of the view (m) in xy, clip units per metre in zw.
+    pub view: Vec4,
+    /// x: line-of-action opacity.
+    pub options: Vec4,
+    /// Per body: translation (m) in xy, cos θ and sin θ of its rotation in zw.
+    pub bodies: [Vec4; MAX_BODIES],
     /// Per body: premultiplied RGBA.
-    pub colors: [[f32; 4]; MAX_BODIES],
+    pub colors: [Vec4; MAX_BODIES],
     /// Tooth lights, four slots per entry.
-    pub lights: [[f32; 4]; MAX_SLOTS / 4],
+    pub lights: [Vec4; MAX_SLOTS / 4],
 }
 
 /// Body colours: carrier, ring, sun, planets.
-const CARRIER_RGBA: [f32; 4] = [0.62, 0.47, 0.16, 1.0];
-const RING_RGBA: [f32; 4] = [0.42, 0.43, 0.46, 1.0];
-const SUN_RGBA: [f32; 4] = [0.27, 0.43, 0.78, 1.0];
-const PLANET_RGBA: [f32; 4] = [0.24, 0.6, 0.36, 1.0];
+const CARRIER_RGBA: Vec4 = Vec4::new(0.62, 0.47, 0.16, 1.0);
+const RING_RGBA: Vec4 = Vec4::new(0.42, 0.43, 0.46, 1.0);
+const SUN_RGBA: Vec4 = Vec4::new(0.27, 0.43, 0.78, 1.0);
+const PLANET_RGBA: Vec4 = Vec4::new(0.24, 0.6, 0.36, 1.0);
 
 /// The view of the gear pane: centre (m) and scale.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct View {
-    pub centre_m: [f64; 2],
+    pub centre_m: DVec2,
     /// Scale, egui points per metre.
     pub points_per_m: f64,
 }
@@ -48,28 +49,36 @@ impl View {
     pub fn fit(extent_m: f64, size_points: [f32; 2]) -> Self {
         let side = f64::from(size_points[0].min(size_points[1])).max(1.0);
         Self {
-            centre_m: [0.0, 0.0],
+            centre_m: DVec2::ZERO,
             points_per_m: side / (2.0 * extent_m * 1.04),
         }
     }
+
+    /// World (m, y up) to screen points (y down) in a pane centred at `pane_centre`.
+    pub fn to_screen(&self, pane_centre: DVec2) -> DAffine2 {
+        DAffine2::from_translation(pane_centre)
+            * DAffine2::from_scale(DVec2::new(self.points_per_m, -self.points_per_m))
+            * DAffine2::from_translation(-self.centre_m)
+    }
+}
+
+/// The rigid transform (body frame to world, m) of a body pose: x, y (m), angle (rad).
+pub fn body_transform(pose: &[f64; 3]) -> DAffine2 {
+    DAffine2::from_angle_translation(pose[2], DVec2::new(pose[0], pose[1]))
 }
 
 impl Globals {
     /// Uniforms for one frame of `scene` in a pane of `size_points`.
     pub fn new(frame: &Frame, view: &View, size_points: [f32; 2], line_of_action: bool) -> Self {
         let mut g = Self::zeroed();
-        let sx = 2.0 * view.points_per_m / f64::from(size_points[0].max(1.0));
-        let sy = 2.0 * view.points_per_m / f64::from(size_points[1].max(1.0));
-        g.view = [
-            view.centre_m[0] as f32,
-            view.centre_m[1] as f32,
-            sx as f32,
-            sy as f32,
-        ];
-        g.options = [if line_of_action { 0.9 } else { 0.0 }, 0.0, 0.0, 0.0];
+        let size = DVec2::from(size_points.map(f64::from)).max(DVec2::ONE);
+        let clip_per_m = 2.0 * view.points_per_m / size;
+        g.view = Vec4::from((view.centre_m.as_vec2(), clip_per_m.as_vec2()));
+        g.options = Vec4::new(if line_of_action { 0.9 } else { 0.0 }, 0.0, 0.0, 0.0);
         for (i, b) in frame.bodies.iter().take(MAX_BODIES).enumerate() {
-            let (s, c) = b[2].sin_cos();
-            g.bodies[i] = [b[0] as f32, b[1] as f32, c as f32, s as f32];
+            let t = body_transform(b);
+            // The rotation's first column is (cos θ, sin θ).
+            g.bodies[i] = Vec4::from((t.translation.as_vec2(), t.matrix2.x_axis.as_vec2()));
             g.colors[i] = match i {
                 0 => CARRIER_RGBA,
                 1 => RING_RGBA,

@@ -10,6 +10,7 @@ use std::f64::consts::{PI, TAU};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use bytemuck::{Pod, Zeroable};
+use glam::DVec2;
 
 use crate::dynamics::Pose;
 use crate::gearset::GearSet;
@@ -83,10 +84,10 @@ struct Builder {
 }
 
 impl Builder {
-    fn tri(&mut self, pts: [[f64; 2]; 3], part: Part) {
+    fn tri(&mut self, pts: [DVec2; 3], part: Part) {
         for p in pts {
             self.v.push(Vertex {
-                pos_m: [p[0] as f32, p[1] as f32],
+                pos_m: p.as_vec2().to_array(),
                 body: part.body,
                 slot: part.slot,
                 flags: part.flags,
@@ -94,35 +95,25 @@ impl Builder {
         }
     }
 
-    fn quad(&mut self, [a, b, c, d]: [[f64; 2]; 4], part: Part) {
+    fn quad(&mut self, [a, b, c, d]: [DVec2; 4], part: Part) {
         self.tri([a, b, c], part);
         self.tri([a, c, d], part);
     }
 
-    fn disk(&mut self, centre: [f64; 2], r: f64, part: Part) {
+    fn disk(&mut self, centre: DVec2, r: f64, part: Part) {
         let n = 48;
         for i in 0..n {
             let a0 = TAU * f64::from(i) / f64::from(n);
             let a1 = TAU * f64::from(i + 1) / f64::from(n);
-            let p = |a: f64| [centre[0] + r * a.cos(), centre[1] + r * a.sin()];
+            let p = |a: f64| centre + r * DVec2::from_angle(a);
             self.tri([centre, p(a0), p(a1)], part);
         }
     }
 
     /// A segment of width `w` from `a` to `b`.
-    fn bar(&mut self, a: [f64; 2], b: [f64; 2], w: f64, part: Part) {
-        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let len = dx.hypot(dy).max(f64::MIN_POSITIVE);
-        let (nx, ny) = (-dy / len * w / 2.0, dx / len * w / 2.0);
-        self.quad(
-            [
-                [a[0] + nx, a[1] + ny],
-                [b[0] + nx, b[1] + ny],
-                [b[0] - nx, b[1] - ny],
-                [a[0] - nx, a[1] - ny],
-            ],
-            part,
-        );
+    fn bar(&mut self, a: DVec2, b: DVec2, w: f64, part: Part) {
+        let n = (b - a).perp().normalize_or_zero() * (w / 2.0);
+        self.quad([a + n, b + n, b - n, a - n], part);
     }
 
     /// A gear: teeth between outline and root circle (slot per tooth), body between root
@@ -137,10 +128,10 @@ impl Builder {
     ) -> u32 {
         let (root, _) = g.root_tip_radii_m();
         let first_slot = self.next_slot;
-        let polar = |p: [f64; 2]| p[1].atan2(p[0]);
-        let at = |r: f64, a: f64| [r * a.cos(), r * a.sin()];
-        let mut previous: Option<[f64; 2]> = None;
-        let mut first: Option<[f64; 2]> = None;
+        // The point at radius r in the direction of p.
+        let at = |r: f64, p: DVec2| r * p.normalize_or_zero();
+        let mut previous: Option<DVec2> = None;
+        let mut first: Option<DVec2> = None;
         for k in 1..=g.teeth {
             let centre = first_tooth_rad + f64::from(k - 1) * TAU / f64::from(g.teeth);
             let fault = faulted.iter().find(|b| b.0 == k);
@@ -151,16 +142,16 @@ impl Builder {
                 slot: Scene::slot(first_slot, k) as u32,
                 flags,
             };
-            let pts = g.tooth(centre, cut);
+            let pts: Vec<DVec2> = g.tooth(centre, cut).into_iter().map(DVec2::from).collect();
             // The root land from the previous tooth to this one.
             if let (Some(p), Some(&q)) = (previous, pts.first()) {
                 self.land(p, q, inner_m, body);
             }
             for w in pts.windows(2) {
-                let (a0, a1) = (polar(w[0]), polar(w[1]));
-                self.quad([w[0], w[1], at(root, a1), at(root, a0)], tooth);
+                let (p, q) = (w[0], w[1]);
+                self.quad([p, q, at(root, q), at(root, p)], tooth);
                 self.quad(
-                    [at(root, a0), at(root, a1), at(inner_m, a1), at(inner_m, a0)],
+                    [at(root, p), at(root, q), at(inner_m, q), at(inner_m, p)],
                     Part::of(body),
                 );
             }
@@ -175,10 +166,9 @@ impl Builder {
     }
 
     /// The root land between two teeth, from the outline down to `inner_m`.
-    fn land(&mut self, p: [f64; 2], q: [f64; 2], inner_m: f64, body: u32) {
-        let (a0, a1) = (p[1].atan2(p[0]), q[1].atan2(q[0]));
-        let at = |a: f64| [inner_m * a.cos(), inner_m * a.sin()];
-        self.quad([p, q, at(a1), at(a0)], Part::of(body));
+    fn land(&mut self, p: DVec2, q: DVec2, inner_m: f64, body: u32) {
+        let at = |v: DVec2| inner_m * v.normalize_or_zero();
+        self.quad([p, q, at(q), at(p)], Part::of(body));
     }
 }
 
@@ -206,11 +196,11 @@ impl Scene {
         let rc = gs.carrier_radius_m;
         let (planet_root, _) = planet.root_tip_radii_m();
         // Carrier plate: hub and arms, under everything.
-        b.disk([0.0, 0.0], 0.45 * rc, Part::of(CARRIER));
+        b.disk(DVec2::ZERO, 0.45 * rc, Part::of(CARRIER));
         for &psi in &gs.planet_angles_rad {
             b.bar(
-                [0.0, 0.0],
-                [rc * psi.cos(), rc * psi.sin()],
+                DVec2::ZERO,
+                rc * DVec2::from_angle(psi),
                 0.5 * planet_root,
                 Part::of(CARRIER),
             );
@@ -246,8 +236,8 @@ impl Scene {
             };
             for w in mark.points_m.windows(2) {
                 b.bar(
-                    w[0],
-                    w[1],
+                    DVec2::from(w[0]),
+                    DVec2::from(w[1]),
                     0.15 * planet_root / f64::from(gs.teeth.planet),
                     part,
                 );
@@ -256,7 +246,7 @@ impl Scene {
         // Pins on top of the planets, then the lines of action (carrier frame).
         for &psi in &gs.planet_angles_rad {
             b.disk(
-                [rc * psi.cos(), rc * psi.sin()],
+                rc * DVec2::from_angle(psi),
                 0.22 * planet_root,
                 Part {
                     flags: FLAG_SHADE,
@@ -305,15 +295,9 @@ impl Scene {
         let [z_ring, z_sun, z_planet] = self.teeth.map(f64::from);
         for (i, pl) in pose.planets.iter().enumerate() {
             let orbit = gs.planet_angles_rad[i] + th_c;
-            let nominal = [
-                gs.carrier_radius_m * orbit.cos(),
-                gs.carrier_radius_m * orbit.sin(),
-            ];
-            f.bodies[3 + i] = [
-                nominal[0] + (pl[0] - nominal[0]) * exaggeration,
-                nominal[1] + (pl[1] - nominal[1]) * exaggeration,
-                pl[2],
-            ];
+            let nominal = gs.carrier_radius_m * DVec2::from_angle(orbit);
+            let at = nominal + (DVec2::new(pl[0], pl[1]) - nominal) * exaggeration;
+            f.bodies[3 + i] = [at.x, at.y, pl[2]];
             let spin = pl[2] - th_c;
             for kind in [MeshKind::Sun, MeshKind::Ring] {
                 let pairs = mesh.contacts(kind, i, spin);
@@ -357,7 +341,7 @@ pub struct Frame {
 /// (crossed for the sun mesh, uncrossed for the ring mesh) on the loaded flanks
 /// (`flank_sign`). Where the base radii do not fit the centre distance (Table 1's radii
 /// reading), the pressure angle is used instead of the operating one.
-pub fn lines_of_action(gs: &GearSet) -> Vec<([f64; 2], [f64; 2])> {
+pub fn lines_of_action(gs: &GearSet) -> Vec<(DVec2, DVec2)> {
     let a = gs.carrier_radius_m;
     let (rs, rp, rr) = (
         gs.sun_base_radius_m,
@@ -374,18 +358,11 @@ pub fn lines_of_action(gs: &GearSet) -> Vec<([f64; 2], [f64; 2])> {
     let s = if gs.flank_sign < 0.0 { -1.0 } else { 1.0 };
     let mut out = Vec::new();
     for &psi in &gs.planet_angles_rad {
-        let centre = [a * psi.cos(), a * psi.sin()];
-        let u = |d: f64| [(psi + d).cos(), (psi + d).sin()];
-        let us = u(-s * angle((rs + rp) / a));
-        out.push((
-            [rs * us[0], rs * us[1]],
-            [centre[0] - rp * us[0], centre[1] - rp * us[1]],
-        ));
-        let ur = u(s * angle((rr - rp) / a));
-        out.push((
-            [rr * ur[0], rr * ur[1]],
-            [centre[0] + rp * ur[0], centre[1] + rp * ur[1]],
-        ));
+        let centre = a * DVec2::from_angle(psi);
+        let us = DVec2::from_angle(psi - s * angle((rs + rp) / a));
+        out.push((rs * us, centre - rp * us));
+        let ur = DVec2::from_angle(psi + s * angle((rr - rp) / a));
+        out.push((rr * ur, centre + rp * ur));
     }
     out
 }

@@ -3,6 +3,8 @@
 // Each test crate that includes this module uses only some of the helpers.
 #![allow(dead_code)]
 
+pub mod display;
+
 use std::process::{Command, Output};
 
 /// Runs the `gearscope` binary with `args`.
