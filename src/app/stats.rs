@@ -133,10 +133,12 @@ impl FrameStats {
     fn make(&self, frames: &[Frame]) -> Summary {
         let cpu: Vec<f64> = frames.iter().map(|f| f.cpu_ms).collect();
         let (mean, p95, max) = summary(&cpu);
-        let intervals_ms: Vec<f64> = frames
+        // Each interval between frame starts, ms, with the start of its first frame, s.
+        let intervals: Vec<(f64, f64)> = frames
             .windows(2)
-            .map(|w| (w[1].at_s - w[0].at_s) * 1e3)
+            .map(|w| (w[0].at_s, (w[1].at_s - w[0].at_s) * 1e3))
             .collect();
+        let intervals_ms: Vec<f64> = intervals.iter().map(|i| i.1).collect();
         let (_, interval_p95, _) = summary(&intervals_ms);
         let span_s = match (frames.first(), frames.last()) {
             (Some(a), Some(b)) => b.at_s - a.at_s,
@@ -158,10 +160,10 @@ impl FrameStats {
             } else {
                 0.0
             },
-            interval_ms_max_after_1s: frames
-                .windows(2)
-                .filter(|w| w[0].at_s >= 1.0)
-                .map(|w| (w[1].at_s - w[0].at_s) * 1e3)
+            interval_ms_max_after_1s: intervals
+                .iter()
+                .filter(|i| i.0 >= 1.0)
+                .map(|i| i.1)
                 .fold(0.0, f64::max),
             ui_wall_ms_max_after_1s: frames
                 .iter()
