@@ -24,6 +24,15 @@ pub struct History {
     pub healthy_signal_m_per_s2: VecDeque<f32>,
     pub healthy_stiffness_n_per_m: Vec<VecDeque<f32>>,
     pub poses: VecDeque<Pose>,
+    /// Changes whenever the series do (a new history, each [`Self::extend`]); unique
+    /// across histories, so that a decimated copy can tell it is stale.
+    generation: u64,
+}
+
+/// The next history generation (process-wide, never repeated).
+fn next_generation() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 impl History {
@@ -53,7 +62,13 @@ impl History {
             healthy_signal_m_per_s2: VecDeque::new(),
             healthy_stiffness_n_per_m: vec![VecDeque::new(); meshes],
             poses: VecDeque::with_capacity(pose_capacity),
+            generation: next_generation(),
         }
+    }
+
+    /// Which state of the series this is (see the field).
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
 
     /// Samples held at most.
@@ -71,6 +86,7 @@ impl History {
         sensor: SensorModel,
     ) {
         let cap = self.sample_capacity;
+        self.generation = next_generation();
         fn push<T>(q: &mut VecDeque<T>, v: T, cap: usize) {
             if q.len() == cap {
                 q.pop_front();

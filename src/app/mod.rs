@@ -12,6 +12,7 @@ pub mod failure;
 pub mod gear_view;
 pub mod history;
 pub mod playback;
+pub mod plot_cache;
 pub mod plots;
 pub mod settings;
 pub mod spectrogram;
@@ -27,6 +28,7 @@ use failure::ThreadFailure;
 use gear_view::GearViewOptions;
 use history::History;
 use playback::Playback;
+use plot_cache::PlotCache;
 use settings::Settings;
 use stats::FrameStats;
 use worker::{Command, Halt, RunSetup, Worker};
@@ -104,6 +106,8 @@ pub struct Explorer {
     spectrogram_stale: bool,
     last_analysis_at: Option<Instant>,
     history: History,
+    /// The time plots' decimated series (see [`plot_cache`]).
+    plot_cache: PlotCache,
     run: u64,
     /// The user wants the simulation running.
     running: bool,
@@ -166,6 +170,7 @@ impl Explorer {
             spectrogram_stale: false,
             last_analysis_at: None,
             history,
+            plot_cache: PlotCache::default(),
             run: 0,
             running: autorun,
             halt: None,
@@ -385,6 +390,11 @@ impl Explorer {
     }
 
     /// The session's frame statistics.
+    /// How many times a time-plot series was decimated (the rest came from the cache).
+    pub fn plot_decimations(&self) -> u64 {
+        self.plot_cache.decimations()
+    }
+
     pub fn stats(&self) -> &FrameStats {
         &self.stats
     }
@@ -558,7 +568,7 @@ impl Explorer {
                 .show(ui.ctx(), |ui| {
                     egui::Frame::popup(ui.style()).show(ui, |ui| {
                         ui.monospace(format!(
-                            "UI CPU/frame: {:.2} ms mean, {:.2} p95, {:.2} max ({} frames)\nframes/s: {:.1} mean, {:.1} p5\nanalysis: {}\nhistory: {} samples, {} poses",
+                            "UI CPU/frame: {:.2} ms mean, {:.2} p95, {:.2} max ({} frames)\nframes/s: {:.1} mean, {:.1} p5\nanalysis: {}\nhistory: {} samples, {} poses, {} decimations",
                             r.cpu_ms_mean,
                             r.cpu_ms_p95,
                             r.cpu_ms_max,
@@ -568,6 +578,7 @@ impl Explorer {
                             self.latest_analysis.as_ref().map_or("—".into(), |o| format!("{:.1} ms per window", o.took_s * 1e3)),
                             self.history.times_s.len(),
                             self.history.poses.len(),
+                            self.plot_cache.decimations(),
                         ));
                     });
                 });
@@ -638,7 +649,7 @@ impl Explorer {
             .collect();
         let a = plots::stiffness(
             ui,
-            &self.history,
+            (&self.history, &mut self.plot_cache),
             window,
             shown,
             faulty.filter(|_| compare),
@@ -646,7 +657,14 @@ impl Explorer {
             h,
         );
         ui.label("Ring sensor (Fig. 7)");
-        let b = plots::waveform(ui, &self.history, window, shown, compare, h);
+        let b = plots::waveform(
+            ui,
+            (&self.history, &mut self.plot_cache),
+            window,
+            shown,
+            compare,
+            h,
+        );
         self.hover_s = a.hover_s.or(b.hover_s);
         if let Some(t) = a.clicked_s.or(b.clicked_s) {
             let pose_span = self.history.pose_span_s();

@@ -1,12 +1,14 @@
 //! The live plots (egui_plot): mesh stiffness (Fig. 3) and sensor waveform (Fig. 7) over
 //! a time window with the playhead, and the amplitude and envelope spectra of the sliding
 //! window (Figs. 8–9) with the characteristic-frequency cursors. Every series is
-//! min/max-decimated to the plot's width before it is handed to egui.
+//! min/max-decimated to the plot's width before it is handed to egui (the time series
+//! once per batch, through [`PlotCache`]).
 
 use egui::Color32;
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points, Text, VLine};
 
-use super::history::{History, decimate, decimate_series};
+use super::history::{History, decimate};
+use super::plot_cache::{PlotCache, Series};
 use crate::signal::{Cursor, Peak, Spectrum};
 
 /// Colours of planets 1, 2, 3, … (cycled).
@@ -73,7 +75,7 @@ fn pointer(r: &egui_plot::PlotResponse<Option<f64>>) -> TimePointer {
 /// meshes of that planet in grey.
 pub fn stiffness(
     ui: &mut egui::Ui,
-    h: &History,
+    (h, cache): (&History, &mut PlotCache),
     window: (f64, f64),
     playhead_s: f64,
     healthy_planet: Option<usize>,
@@ -98,37 +100,40 @@ pub fn stiffness(
         }
     };
     let b = buckets(ui);
+    // 10⁸ N/m.
     let scale = 1e-8;
-    let series = |values: &std::collections::VecDeque<f32>| {
-        let mut pts = decimate_series(&h.times_s, values, range.clone(), b);
-        pts.iter_mut().for_each(|p| p[1] *= scale);
-        pts
-    };
+    let twin = healthy_planet.filter(|_| {
+        h.healthy_stiffness_n_per_m
+            .first()
+            .is_some_and(|q| !q.is_empty())
+    });
+    let twin_meshes = twin.map(|p| [p, n + p]);
+    for mesh in twin_meshes.into_iter().flatten() {
+        cache.prepare(h, Series::HealthyStiffness(mesh), range.clone(), b, scale);
+    }
+    for mesh in 0..2 * n {
+        cache.prepare(h, Series::Stiffness(mesh), range.clone(), b, scale);
+    }
+    let cache = &*cache;
     let r = time_plot("stiffness", height)
         .y_axis_label("k (10⁸ N/m)")
         .show(ui, |plot| {
-            if let Some(p) = healthy_planet
-                && h.healthy_stiffness_n_per_m
-                    .first()
-                    .is_some_and(|q| !q.is_empty())
-            {
-                for mesh in [p, n + p] {
-                    plot.line(
-                        Line::new(
-                            "healthy twin",
-                            PlotPoints::new(series(&h.healthy_stiffness_n_per_m[mesh])),
-                        )
-                        .color(HEALTHY)
-                        .width(2.0),
-                    );
-                }
+            for mesh in twin_meshes.into_iter().flatten() {
+                plot.line(
+                    Line::new(
+                        "healthy twin",
+                        PlotPoints::Borrowed(cache.points(Series::HealthyStiffness(mesh))),
+                    )
+                    .color(HEALTHY)
+                    .width(2.0),
+                );
             }
             for p in 0..n {
                 let c = PLANET_COLORS[p % PLANET_COLORS.len()];
                 plot.line(
                     Line::new(
                         format!("sun–planet {}{}", p + 1, tag(p)),
-                        PlotPoints::new(series(&h.stiffness_n_per_m[p])),
+                        PlotPoints::Borrowed(cache.points(Series::Stiffness(p))),
                     )
                     .color(c)
                     .width(width(p)),
@@ -136,7 +141,7 @@ pub fn stiffness(
                 plot.line(
                     Line::new(
                         format!("ring–planet {}{}", p + 1, tag(n + p)),
-                        PlotPoints::new(series(&h.stiffness_n_per_m[n + p])),
+                        PlotPoints::Borrowed(cache.points(Series::Stiffness(n + p))),
                     )
                     .color(c)
                     .width(width(n + p))
@@ -151,7 +156,7 @@ pub fn stiffness(
 /// The sensor signal (Eq. 18) over `window`, with the healthy twin's in grey.
 pub fn waveform(
     ui: &mut egui::Ui,
-    h: &History,
+    (h, cache): (&History, &mut PlotCache),
     window: (f64, f64),
     playhead_s: f64,
     compare: bool,
@@ -159,15 +164,21 @@ pub fn waveform(
 ) -> TimePointer {
     let range = h.range(window.0, window.1);
     let b = buckets(ui);
+    let twin = compare && !h.healthy_signal_m_per_s2.is_empty();
+    if twin {
+        cache.prepare(h, Series::HealthySignal, range.clone(), b, 1.0);
+    }
+    cache.prepare(h, Series::Signal, range, b, 1.0);
+    let cache = &*cache;
     let r = time_plot("waveform", height)
         .y_axis_label("s (m/s²)")
         .show(ui, |plot| {
-            if compare && !h.healthy_signal_m_per_s2.is_empty() {
-                let pts = decimate_series(&h.times_s, &h.healthy_signal_m_per_s2, range.clone(), b);
-                plot.line(Line::new("healthy twin", PlotPoints::new(pts)).color(HEALTHY));
+            if twin {
+                let pts = PlotPoints::Borrowed(cache.points(Series::HealthySignal));
+                plot.line(Line::new("healthy twin", pts).color(HEALTHY));
             }
-            let pts = decimate_series(&h.times_s, &h.signal_m_per_s2, range, b);
-            plot.line(Line::new("ring sensor", PlotPoints::new(pts)).color(PLANET_COLORS[0]));
+            let pts = PlotPoints::Borrowed(cache.points(Series::Signal));
+            plot.line(Line::new("ring sensor", pts).color(PLANET_COLORS[0]));
             time_axis(plot, window, playhead_s)
         });
     pointer(&r)

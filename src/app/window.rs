@@ -123,6 +123,7 @@ impl eframe::App for Window {
                     "backend": format!("{:?}", self.adapter.backend),
                 },
                 "msaa_samples": self.adapter.msaa_samples,
+                "plot_decimations": self.explorer.plot_decimations(),
                 "wall_s": self.started.elapsed().as_secs_f64(),
             });
             let written = std::fs::write(path, format!("{json:#}\n"))

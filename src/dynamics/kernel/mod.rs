@@ -7,7 +7,7 @@
 //! the matrix is a constant part A0 (mass, bearings, supports) plus M rank-one mesh terms
 //! c_k k_j w_j w_jᵀ, so the step uses the precomputed A0⁻¹, Z = A0⁻¹W and G = WᵀZ and a
 //! small Sherman–Morrison–Woodbury system (I + S G S) t = S Wᵀ A0⁻¹ b, S = √(c_k k),
-//! solved by LDLᵀ.
+//! solved by Gaussian elimination (symmetric positive definite: no pivoting).
 //!
 //! The contact law ([`ContactModel`]) acts on each mesh's compression c_j = −w_j·q̃
 //! (carrier frame, at the predictor; the model's mesh vectors are oriented so that the
@@ -21,75 +21,23 @@
 // than nested zips and compile to the same unrolled code.
 #![allow(clippy::needless_range_loop)]
 
+mod capacitance;
+mod contact;
+mod dispatch;
+mod layout;
+mod params;
+
 use nalgebra::DMatrix;
 
-use super::config::{RunConfig, SimError};
+use super::config::SimError;
 use super::model::{self, CENTRAL_TRANSLATIONS, Model};
-use super::profile::SpeedProfile;
-use super::sensor::{Sensors, StepState};
-use crate::gearset::{Contact, ContactModel, GearSet};
+use super::sensor::Sensors;
+use crate::gearset::ContactModel;
 use crate::mesh::{MeshModel, ToothMemo};
-
-/// Constants of the step that do not depend on the state.
-#[derive(Debug, Clone)]
-pub struct StepParams {
-    pub dt: f64,
-    pub alpha: f64,
-    pub beta: f64,
-    pub drive_torque_n_m: f64,
-    pub sun_load_n_m: f64,
-    pub omega_set: f64,
-    /// The mesh contact law and backlash widths.
-    pub contact: Contact,
-    /// The carrier speed the state's θ̇_c is measured from, rad/s: 0 in a run; Ω in the
-    /// Floquet analysis, whose states are perturbations of the steady rotation with the
-    /// load on from the start, so Eq. 16's load enters by its change, −2 T_s δθ̇_c / Ω.
-    pub reference_speed_rad_s: f64,
-    /// A time-varying set speed (None: `omega_set` and the torques are constant).
-    pub profile: Option<SpeedProfile>,
-    /// Eq. 15's drive torque per rpm and Eq. 16's ratio, for the profile.
-    pub drive_n_m_per_rpm: f64,
-    pub load_ratio: f64,
-}
-
-impl StepParams {
-    /// The step constants of a run of `gs` with `config`: Eq. 15's drive torque, Eq. 16's
-    /// sun load, the preset's damping and contact law.
-    pub fn for_run(gs: &GearSet, config: &RunConfig) -> Self {
-        let drive = gs.drive_torque_n_m_per_rpm * config.set_speed_rpm;
-        Self {
-            dt: config.dt_s,
-            alpha: gs.damping.alpha_per_s,
-            beta: gs.damping.beta_s,
-            drive_torque_n_m: drive,
-            sun_load_n_m: drive / gs.load_ratio,
-            omega_set: config.set_speed_rpm * std::f64::consts::TAU / 60.0,
-            contact: gs.mesh.contact,
-            reference_speed_rad_s: 0.0,
-            profile: config.speed_profile.clone(),
-            drive_n_m_per_rpm: gs.drive_torque_n_m_per_rpm,
-            load_ratio: gs.load_ratio,
-        }
-    }
-
-    /// (drive torque, sun load, Ω) at the start of the step at `t_s`: the constants, or
-    /// Eqs. 15–16 at the profile's set speed C(t).
-    #[inline(always)]
-    fn loads_at(&self, t_s: f64) -> (f64, f64, f64) {
-        match &self.profile {
-            None => (self.drive_torque_n_m, self.sun_load_n_m, self.omega_set),
-            Some(profile) => {
-                let rpm = profile.rpm_at(t_s);
-                let drive = self.drive_n_m_per_rpm * rpm;
-                (
-                    drive,
-                    drive / self.load_ratio,
-                    rpm * std::f64::consts::TAU / 60.0,
-                )
-            }
-        }
-    }
-}
+use capacitance::solve_capacitance;
+use dispatch::has_avx2;
+use layout::{Bearing, MeshVec, mesh_layout, rotate};
+pub use params::StepParams;
 
 /// What the simulation needs from a kernel, whatever its sizes.
 pub trait Kernel: std::fmt::Debug + Send {
@@ -133,50 +81,6 @@ struct Solved<const D: usize, const M: usize> {
     st: [f64; M],
 }
 
-/// The side of its contact law a mesh is on during a step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Engaged {
-    /// Drive flank in contact (always, for the linear law).
-    Front,
-    /// Teeth apart: no force.
-    Open,
-    /// Back flank in contact (backlash).
-    Back,
-}
-
-/// A spring with three entries (a planet bearing), constant stiffness.
-#[derive(Debug, Clone, Copy)]
-struct Spring3 {
-    idx: [usize; 3],
-    val: [f64; 3],
-    k: f64,
-}
-
-/// A mesh direction (seven entries), carrier frame.
-#[derive(Debug, Clone, Copy)]
-struct MeshVec {
-    idx: [usize; 7],
-    val: [f64; 7],
-}
-
-impl MeshVec {
-    #[inline(always)]
-    fn dot<const D: usize>(&self, x: &[f64; D]) -> f64 {
-        let mut s = 0.0;
-        for k in 0..7 {
-            s += self.val[k] * x[self.idx[k]];
-        }
-        s
-    }
-
-    #[inline(always)]
-    fn axpy<const D: usize>(&self, a: f64, y: &mut [f64; D]) {
-        for k in 0..7 {
-            y[self.idx[k]] += a * self.val[k];
-        }
-    }
-}
-
 /// The fixed-size kernel.
 #[derive(Debug, Clone)]
 pub struct Core<const D: usize, const M: usize> {
@@ -186,7 +90,8 @@ pub struct Core<const D: usize, const M: usize> {
     /// Off-diagonal mass entries (the consistent variant only).
     mass_off: Vec<(usize, usize, f64)>,
     diag_k: [f64; D],
-    springs: Vec<Spring3>,
+    /// The planet bearings' springs, in the model's order.
+    bearings: Vec<Bearing>,
     w: [MeshVec; M],
     /// A0⁻¹ by columns.
     a0_inv_cols: [[f64; D]; D],
@@ -211,6 +116,8 @@ pub struct Core<const D: usize, const M: usize> {
     sun_torque: f64,
     /// (sin, cos) of the last step's predicted carrier angle.
     rotation: (f64, f64),
+    /// Whether the step loop runs its AVX2 build (the CPU has AVX2; x86-64 only).
+    avx2: bool,
 }
 
 impl<const D: usize, const M: usize> Core<D, M> {
@@ -225,25 +132,32 @@ impl<const D: usize, const M: usize> Core<D, M> {
         let c_k = p.beta * dt / 2.0 + dt * dt / 4.0;
         let a_m = 1.0 + p.alpha * dt / 2.0;
         let mut diag_k = [0.0; D];
-        let mut springs = Vec::new();
+        let mut bearings = Vec::new();
         for s in &model.springs {
             match s.v.len {
                 1 => diag_k[s.v.idx[0]] += s.k * s.v.val[0] * s.v.val[0],
-                3 => springs.push(Spring3 {
-                    idx: [s.v.idx[0], s.v.idx[1], s.v.idx[2]],
-                    val: [s.v.val[0], s.v.val[1], s.v.val[2]],
-                    k: s.k,
-                }),
+                3 => {
+                    assert_eq!(
+                        s.v.idx[..2],
+                        [model::CARRIER, model::CARRIER + 1],
+                        "a three-entry spring is a planet bearing"
+                    );
+                    bearings.push(Bearing {
+                        planet_dof: s.v.idx[2],
+                        val: [s.v.val[0], s.v.val[1], s.v.val[2]],
+                        k: s.k,
+                    });
+                }
                 n => unreachable!("the model has no {n}-entry supports"),
             }
         }
-        let mut w = [MeshVec {
-            idx: [0; 7],
-            val: [0.0; 7],
-        }; M];
-        for (dst, v) in w.iter_mut().zip(&model.mesh_vectors) {
-            assert_eq!(v.len, 7, "mesh vectors have seven entries");
-            dst.idx.copy_from_slice(&v.idx[..7]);
+        let mut w = [MeshVec { val: [0.0; 7] }; M];
+        for (j, (dst, v)) in w.iter_mut().zip(&model.mesh_vectors).enumerate() {
+            assert_eq!(
+                (v.len, v.idx),
+                (7, mesh_layout(j, M)),
+                "mesh {j} has the model's layout"
+            );
             dst.val.copy_from_slice(&v.val[..7]);
         }
         let k_fixed = model.stiffness_carrier_frame(&[0.0; M]);
@@ -271,7 +185,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             mass_diag,
             mass_off,
             diag_k,
-            springs,
+            bearings,
             w,
             a0_inv_cols: std::array::from_fn(|j| std::array::from_fn(|i| a0_inv[(i, j)])),
             z_cols: std::array::from_fn(|j| std::array::from_fn(|i| z[(i, j)])),
@@ -297,6 +211,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             step: 0,
             sun_torque: 0.0,
             rotation: (0.0, 1.0),
+            avx2: has_avx2(),
         }
     }
 
@@ -307,8 +222,8 @@ impl<const D: usize, const M: usize> Core<D, M> {
         for b in CENTRAL_TRANSLATIONS {
             rotate(&mut qr, b, cs, sn);
         }
-        for (c, w) in out.iter_mut().zip(&self.w) {
-            *c = -w.dot(&qr);
+        for (j, (c, w)) in out.iter_mut().zip(&self.w).enumerate() {
+            *c = -w.dot(j, M, &qr);
         }
     }
 
@@ -320,80 +235,6 @@ impl<const D: usize, const M: usize> Core<D, M> {
         }
         mesh.all_stiffness(&spins[..n], &mut self.geometric_k, &mut self.tooth_memo);
         self.mesh_k = self.geometric_k;
-    }
-
-    /// Which side of the contact law a mesh of compression `c` (m) is on.
-    #[inline(always)]
-    fn engaged(&self, j: usize, c: f64) -> Engaged {
-        match self.contact {
-            ContactModel::Linear => Engaged::Front,
-            _ if c >= 0.0 => Engaged::Front,
-            ContactModel::Separation => Engaged::Open,
-            ContactModel::Backlash if c >= -self.backlash[j] => Engaged::Open,
-            ContactModel::Backlash => Engaged::Back,
-        }
-    }
-
-    /// The step's solve under `separation`/`backlash`: the contact state of each mesh
-    /// from the predictor's compression c_j = −w_j·q̃ (`qr`, carrier frame), then re-solved
-    /// while the corrector's compression puts a mesh on another side of its law (an
-    /// active-set iteration: switching on the predictor alone lets chattering contacts
-    /// gain energy). Each mesh changes state at most once per step, so the loop ends; a
-    /// mesh caught between two states keeps its second one. `base` is the right-hand side
-    /// without the meshes; the force of mesh j is −k_j w_j (w_j·u + offset_j), the back
-    /// flank's offset_j = −b_j.
-    fn solve_with_contact(
-        &mut self,
-        base: &[f64; D],
-        qr: &[f64; D],
-        u: &[f64; D],
-        dt: f64,
-    ) -> Result<[f64; D], SimError> {
-        let h4 = dt * dt / 4.0;
-        let mut state = [Engaged::Front; M];
-        let mut wq = [0.0; M];
-        for j in 0..M {
-            wq[j] = self.w[j].dot(qr);
-            state[j] = self.engaged(j, -wq[j]);
-        }
-        let mut changed = [false; M];
-        loop {
-            let mut offset = [0.0; M];
-            for j in 0..M {
-                self.mesh_k[j] = match state[j] {
-                    Engaged::Front => self.geometric_k[j],
-                    Engaged::Open => 0.0,
-                    Engaged::Back => {
-                        offset[j] = -self.backlash[j];
-                        self.geometric_k[j]
-                    }
-                };
-            }
-            let mut rhs = *base;
-            for j in 0..M {
-                let w = &self.w[j];
-                w.axpy(-self.mesh_k[j] * (w.dot(u) + offset[j]), &mut rhs);
-            }
-            let Solved { y, wy0, st } = self.solve_projected(&rhs, dt)?;
-            let mut again = false;
-            for j in 0..M {
-                // w_j·y = w_j·y₀ − (G (s∘t))_j.
-                let mut wy = wy0[j];
-                for k in 0..M {
-                    wy -= self.g[j][k] * st[k];
-                }
-                let c = -(wq[j] + h4 * wy);
-                let now = self.engaged(j, c);
-                if now != state[j] && !changed[j] {
-                    state[j] = now;
-                    changed[j] = true;
-                    again = true;
-                }
-            }
-            if !again {
-                return Ok(y);
-            }
-        }
     }
 
     /// y = (A0 + Σ c_k k_j w_j w_jᵀ)⁻¹ b with the current mesh stiffness (carrier frame).
@@ -413,16 +254,16 @@ impl<const D: usize, const M: usize> Core<D, M> {
                 y[i] += col[i] * bj;
             }
         }
-        // (I + S G S) t = S Wᵀ y, S = √(c_k k): LDLᵀ, no square roots on the chain.
+        // (I + S G S) t = S Wᵀ y, S = √(c_k k).
         let mut s = [0.0; M];
         let mut t = [0.0; M];
         let mut wy = [0.0; M];
         for j in 0..M {
             s[j] = (self.c_k * self.mesh_k[j]).sqrt();
-            wy[j] = self.w[j].dot(&y);
+            wy[j] = self.w[j].dot(j, M, &y);
             t[j] = s[j] * wy[j];
         }
-        if !ldlt_solve(&self.g, &s, &mut t) {
+        if !solve_capacitance(&self.g, &s, &mut t) {
             return Err(SimError::Singular {
                 time_s: (self.step + 1) as f64 * dt,
                 step: self.step + 1,
@@ -494,16 +335,17 @@ impl<const D: usize, const M: usize> Core<D, M> {
         for &(i, j, m) in &self.mass_off {
             rhs[i] -= p.alpha * m * vr[j];
         }
-        for s in &self.springs {
-            let f =
-                s.k * (s.val[0] * u[s.idx[0]] + s.val[1] * u[s.idx[1]] + s.val[2] * u[s.idx[2]]);
-            for k in 0..3 {
-                rhs[s.idx[k]] -= f * s.val[k];
-            }
+        let (cx, cy) = (model::CARRIER, model::CARRIER + 1);
+        for s in &self.bearings {
+            let i = s.planet_dof;
+            let f = s.k * (s.val[0] * u[cx] + s.val[1] * u[cy] + s.val[2] * u[i]);
+            rhs[cx] -= f * s.val[0];
+            rhs[cy] -= f * s.val[1];
+            rhs[i] -= f * s.val[2];
         }
         let mut y = if self.contact == ContactModel::Linear {
-            for (w, &k) in self.w.iter().zip(&self.mesh_k) {
-                w.axpy(-k * w.dot(&u), &mut rhs);
+            for (j, (w, &k)) in self.w.iter().zip(&self.mesh_k).enumerate() {
+                w.axpy(j, M, -k * w.dot(j, M, &u), &mut rhs);
             }
             self.solve(&rhs, dt)?
         } else {
@@ -529,10 +371,12 @@ impl<const D: usize, const M: usize> Core<D, M> {
 
 impl<const D: usize, const M: usize> Kernel for Core<D, M> {
     fn advance(&mut self, mesh: &MeshModel, steps: u64) -> Result<(), SimError> {
-        for _ in 0..steps {
-            self.step_once(mesh)?;
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only where the CPU reports AVX2 (see `Core::new`).
+            return unsafe { self.run_avx2(mesh, steps) };
         }
-        Ok(())
+        self.run(mesh, steps)
     }
 
     fn advance_sensed(
@@ -541,22 +385,12 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
         steps: u64,
         sensors: &mut Sensors,
     ) -> Result<(), SimError> {
-        let mut c = [0.0; M];
-        let compress = sensors.needs_compression();
-        for _ in 0..steps {
-            self.step_once(mesh)?;
-            if compress {
-                self.compressions_at(self.rotation, &mut c);
-            }
-            sensors.push(&StepState {
-                displacement: &self.q,
-                acceleration: &self.a,
-                mesh_stiffness_n_per_m: &self.mesh_k,
-                compression_m: &c,
-                sun_torque_n_m: self.sun_torque,
-            });
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: as in `advance`.
+            return unsafe { self.run_sensed_avx2(mesh, steps, sensors) };
         }
-        Ok(())
+        self.run_sensed(mesh, steps, sensors)
     }
 
     fn displacement(&self) -> &[f64] {
@@ -616,56 +450,6 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
     }
 }
 
-/// Solves (I + S G S) t = rhs in place by LDLᵀ (the matrix is symmetric positive
-/// definite: G is a Gram matrix and S ≥ 0). Returns false if a pivot is not positive.
-#[inline(always)]
-fn ldlt_solve<const M: usize>(g: &[[f64; M]; M], s: &[f64; M], t: &mut [f64; M]) -> bool {
-    let mut l = [[0.0; M]; M];
-    let mut d = [0.0; M];
-    let mut d_inv = [0.0; M];
-    for j in 0..M {
-        let mut dj = 1.0 + s[j] * g[j][j] * s[j];
-        for k in 0..j {
-            dj -= l[j][k] * l[j][k] * d[k];
-        }
-        if !(dj > 0.0 && dj.is_finite()) {
-            return false;
-        }
-        d[j] = dj;
-        d_inv[j] = 1.0 / dj;
-        for i in j + 1..M {
-            let mut x = s[i] * g[i][j] * s[j];
-            for k in 0..j {
-                x -= l[i][k] * l[j][k] * d[k];
-            }
-            l[i][j] = x * d_inv[j];
-        }
-    }
-    for i in 0..M {
-        for k in 0..i {
-            t[i] -= l[i][k] * t[k];
-        }
-    }
-    for i in 0..M {
-        t[i] *= d_inv[i];
-    }
-    for i in (0..M).rev() {
-        for k in i + 1..M {
-            t[i] -= l[k][i] * t[k];
-        }
-    }
-    true
-}
-
-/// Rotates the (x, y) pair at `b` by −Θ when s = sin Θ, c = cos Θ:
-/// x' = c x + s y, y' = −s x + c y.
-#[inline(always)]
-fn rotate<const D: usize>(x: &mut [f64; D], b: usize, c: f64, s: f64) {
-    let (px, py) = (x[b], x[b + 1]);
-    x[b] = c * px + s * py;
-    x[b + 1] = -s * px + c * py;
-}
-
 /// A kernel for a model with `planets` planets (3..=12).
 pub fn for_model(model: &Model, p: StepParams) -> Box<dyn Kernel> {
     macro_rules! dispatch {
@@ -677,21 +461,4 @@ pub fn for_model(model: &Model, p: StepParams) -> Box<dyn Kernel> {
         };
     }
     dispatch!(3, 4, 5, 6, 7, 8, 9, 10, 11, 12)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ldlt_solves_the_smw_system() {
-        // G = [[2, 1], [1, 3]], S = diag(1, 2): H = [[3, 2], [2, 13]]; H x = [5, 15] → x = [1, 1].
-        let g = [[2.0, 1.0], [1.0, 3.0]];
-        let mut t = [5.0, 15.0];
-        assert!(ldlt_solve(&g, &[1.0, 2.0], &mut t));
-        assert!(
-            (t[0] - 1.0).abs() < 1e-14 && (t[1] - 1.0).abs() < 1e-14,
-            "{t:?}"
-        );
-    }
 }
