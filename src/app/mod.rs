@@ -389,12 +389,12 @@ impl Explorer {
         self.plots(ui, height);
     }
 
-    /// The session's frame statistics.
     /// How many times a time-plot series was decimated (the rest came from the cache).
     pub fn plot_decimations(&self) -> u64 {
         self.plot_cache.decimations()
     }
 
+    /// The session's frame statistics.
     pub fn stats(&self) -> &FrameStats {
         &self.stats
     }

@@ -2,8 +2,9 @@
 //! to the plot's pixel columns again only when the history changed (a new batch of
 //! samples), the time window moved or the plot's width did. A frame without any of these
 //! (paused, hovering, a repaint for another panel) draws the kept points, so the cost of
-//! walking up to the whole 10-s history (80 000 samples a series at 8 kHz, a dozen series
-//! with the healthy twin) is paid once per batch, not once per frame.
+//! walking the window's samples (up to the whole 10-s history, 400 000 samples a series
+//! at the default 40 kHz; a dozen series with the healthy twin) is paid once per batch,
+//! not once per frame.
 //!
 //! The spectra are not cached: they are decimated from at most `max_hz / Δf` bins (a few
 //! thousand) per frame, two orders of magnitude less than the time series.

@@ -16,8 +16,8 @@ pub(super) struct Bearing {
 /// A mesh direction (seven entries, carrier frame) in the model's layout
 /// ([`model::Model::new`]): the central member's x, y, θ (the sun's for meshes 0..N, the
 /// ring's for N..2N), the carrier's θ, and the planet's ζ, η, φ. The indices follow from
-/// the mesh number, so the step's products read them from no table (the compiler sees
-/// every index in range: no bounds checks, no gathers through an index array).
+/// the mesh number, so the step's products read them from no index table (the dot
+/// products and updates went from ≈ 640 to ≈ 330 instructions a step, callgrind).
 #[derive(Debug, Clone, Copy)]
 pub(super) struct MeshVec {
     pub(super) val: [f64; 7],
