@@ -44,8 +44,17 @@ fn snap_options(size: [f32; 2]) -> SnapshotOptions {
 
 /// An explorer on `settings` that has run to its stop time (and finished there).
 fn run_to_its_end(settings: Settings) -> Explorer {
-    let mut e = Explorer::new(settings, true, || {}).unwrap();
-    // The first ui() frame would start it; `new(.., autorun = true)` already sent Run.
+    run_configured_to_its_end(settings, |_| {})
+}
+
+/// The same, its live options set by `configure` before it starts.
+fn run_configured_to_its_end(
+    settings: Settings,
+    configure: impl FnOnce(&mut Explorer),
+) -> Explorer {
+    let mut e = Explorer::new(settings, false, || {}).unwrap();
+    configure(&mut e);
+    e.set_running(true);
     let halt = loop {
         match e.wait_for_halt(Duration::from_secs(120)) {
             Some(Halt::Paused) | None => continue,
@@ -91,6 +100,35 @@ fn plots_at_a_fixed_instant() {
         .build_ui(move |ui| e.plots_ui(ui, 760.0));
     h.run_steps(4);
     h.snapshot_options("plots", &snap_options([700.0, 760.0]));
+}
+
+/// The orders and TSA views: 1.2 s (4.7 carrier revolutions) with the housing sensor and
+/// the healthy twin, the newest 3 revolutions order tracked; the order spectra, the TSA
+/// and the three planets' separated averages.
+#[test]
+fn plots_with_orders_and_tsa() {
+    let settings = Settings {
+        duration_s: 1.2,
+        analysis_window_s: 0.1,
+        compare_healthy: true,
+        sensor: Some(SensorModel::TransferPath),
+        sampling: Some(gearscope::gearset::Sampling::Antialiased),
+        ..Settings::default()
+    };
+    let mut e = run_configured_to_its_end(settings, |e| {
+        let live = e.live_options_mut();
+        live.orders = true;
+        live.tsa = true;
+        live.revolutions = 3.0;
+        live.debug_overlay = false;
+    });
+    e.seek(1.0);
+    let mut h = Harness::builder()
+        .with_size([700.0, 1100.0])
+        .renderer(renderer())
+        .build_ui(move |ui| e.plots_ui(ui, 1100.0));
+    h.run_steps(4);
+    h.snapshot_options("plots_orders_tsa", &snap_options([700.0, 1100.0]));
 }
 
 #[test]

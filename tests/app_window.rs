@@ -17,24 +17,39 @@ fn png_size(bytes: &[u8]) -> (u32, u32) {
     (be(16), be(20))
 }
 
+/// `gearscope app --run --size 1024x700 ARGS PATHS…` on `display`, to its end, with its
+/// runtime folder in `dir`.
+fn run_app(
+    display: &Display,
+    dir: &std::path::Path,
+    args: &[&str],
+    paths: &[(&str, &std::path::Path)],
+) -> std::process::Output {
+    let xdg = dir.join("xdg");
+    std::fs::create_dir(&xdg).unwrap();
+    let mut c = Command::new(env!("CARGO_BIN_EXE_gearscope"));
+    c.args(["app", "--run", "--size", "1024x700"]).args(args);
+    for (option, path) in paths {
+        c.arg(option).arg(path);
+    }
+    c.env("DISPLAY", &display.name)
+        .env("XDG_RUNTIME_DIR", &xdg)
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn the_window_runs_the_simulation_and_takes_a_screenshot() {
     let display = Display::get();
     let dir = tempfile::tempdir().unwrap();
     let shot = dir.path().join("window.png");
     let stats = dir.path().join("stats.json");
-    let xdg = dir.path().join("xdg");
-    std::fs::create_dir(&xdg).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_gearscope"))
-        .args(["app", "--run", "--exit-after", "4", "--size", "1024x700"])
-        .arg("--screenshot")
-        .arg(&shot)
-        .arg("--stats-out")
-        .arg(&stats)
-        .env("DISPLAY", &display.name)
-        .env("XDG_RUNTIME_DIR", &xdg)
-        .output()
-        .unwrap();
+    let out = run_app(
+        &display,
+        dir.path(),
+        &["--exit-after", "4"],
+        &[("--screenshot", &shot), ("--stats-out", &stats)],
+    );
     assert!(
         out.status.success(),
         "exit {:?}: {}",
@@ -69,6 +84,63 @@ fn bad_settings_are_refused_before_a_window_opens() {
     assert!(stderr(&o).contains("200..=8000"), "{}", stderr(&o));
     let o = gearscope(&["app", "--screenshot", "x.png"]);
     assert_eq!(o.status.code(), Some(2), "--screenshot needs --exit-after");
+    // A measured record is read before the window opens too.
+    let o = gearscope(&["app", "--fs", "1000"]);
+    assert_eq!(o.status.code(), Some(2), "--fs needs --input");
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("missing.csv");
+    let o = gearscope(&["app", "--input", missing.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--input"), "{}", stderr(&o));
+    let no_time = dir.path().join("x.csv");
+    std::fs::write(&no_time, "x\n1\n2\n").unwrap();
+    let o = gearscope(&[
+        "app",
+        "--input",
+        no_time.to_str().unwrap(),
+        "--speed",
+        "100",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--fs"), "{}", stderr(&o));
+    let o = gearscope(&["app", "--input", no_time.to_str().unwrap(), "--fs", "100"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--speed RPM"), "{}", stderr(&o));
+}
+
+/// `app --input F` opens the window with the record beside a simulation at the record's
+/// speed (a 2-s CSV at 150 rpm with a speed column, as `simulate` writes one).
+#[test]
+fn a_measured_record_opens_beside_a_run_at_its_speed() {
+    let display = Display::get();
+    let dir = tempfile::tempdir().unwrap();
+    let record = dir.path().join("record.csv");
+    let mut text = String::from("time_s,signal_m_per_s2,carrier_speed_rpm\n");
+    for i in 0..20_000 {
+        let t = f64::from(i) / 10_000.0;
+        text += &format!("{t},{},150\n", (std::f64::consts::TAU * 240.0 * t).sin());
+    }
+    std::fs::write(&record, text).unwrap();
+    let stats = dir.path().join("stats.json");
+    let out = run_app(
+        &display,
+        dir.path(),
+        &["--exit-after", "3"],
+        &[("--input", &record), ("--stats-out", &stats)],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+    // The speed column's 150 rpm, integrated and averaged: to rounding.
+    assert!(
+        (s["set_speed_rpm"].as_f64().unwrap() - 150.0).abs() < 1e-6,
+        "{s}"
+    );
+    assert_eq!(
+        s["measured"], "record.csv (column `signal_m_per_s2`)",
+        "{s}"
+    );
+    assert!(s["simulated_s"].as_f64().unwrap() > 0.0, "{s}");
 }
 
 #[test]

@@ -121,6 +121,59 @@ fn fm4_of_gaussian_noise() {
     assert!((ind.na4 - 3.0).abs() <= 0.2, "NA4 {}", ind.na4);
 }
 
+/// NA4 over a run history (`na4_records`): a mesh tone plus an impulse once a revolution
+/// whose amplitude grows with time (0.2 + t, 600 rpm, 42 revolutions in 4 records of 10).
+/// Each record's kurtosis stays about the same; NA4 normalises by the variance averaged
+/// over the records so far, so it grows with the fault: with variances ∝ a² = 0.49, 2.9,
+/// 7.3, 13.7 the fourth record reads ≈ 13.7² / 6.1² ≈ 5× the first. Asked for more records
+/// than 3-revolution ones fit, it is an error naming the allowed count.
+#[test]
+fn na4_grows_over_a_run_history() {
+    let (fs, rpm) = (10_000.0, 600.0);
+    let n = (4.2 * fs) as usize;
+    let angle = CarrierAngle::constant(rpm, n, fs).unwrap();
+    let w = noise(n, 0.01, 7);
+    let x: Vec<f64> = angle
+        .revs
+        .iter()
+        .zip(&w)
+        .enumerate()
+        .map(|(i, (&r, e))| {
+            let a = 0.2 + i as f64 / fs;
+            (TAU * 96.0 * r).sin() + a * (-((r.fract() - 0.25) / 0.005).powi(2)).exp() + e
+        })
+        .collect();
+    let o = DiagnosticsOptions {
+        na4_records: 4,
+        ..options(1000)
+    };
+    let run = |o: &DiagnosticsOptions| {
+        diagnose(
+            &mut Analyzer::default(),
+            &OrderResampler::default(),
+            &x,
+            &angle,
+            o,
+        )
+    };
+    let d = run(&o).unwrap();
+    println!(
+        "NA4 over 4 records of {} revolutions: {:?}",
+        d.revolutions_per_record, d.na4_run
+    );
+    assert_eq!(d.na4_run.len(), 4);
+    assert_eq!(d.revolutions_per_record, d.revolutions / 4);
+    assert!(d.na4_run.windows(2).all(|p| p[1] > p[0]), "{:?}", d.na4_run);
+    let growth = d.na4_run[3] / d.na4_run[0];
+    assert!((3.0..8.0).contains(&growth), "NA4 grew {growth:.2}×");
+    let too_many = DiagnosticsOptions {
+        na4_records: d.revolutions,
+        ..o
+    };
+    let e = run(&too_many).unwrap_err();
+    assert!(e.to_string().contains("allowed 1..="), "{e}");
+}
+
 /// Three planets, a sensor at 90°; each planet's ring mesh is a tone at the mesh order
 /// heard through a Hann path around the sensor, and planet 2 alone has an impulse once
 /// per planet revolution; white noise (σ = 0.05) is added everywhere. Separated, planet
@@ -236,10 +289,23 @@ fn broken_planet_is_named() {
             "--sensor-angle",
             "90",
             "--indicators",
+            "--na4-records",
+            "3",
             "--tsa-out",
             tsa.to_str().unwrap(),
         ],
     );
+    // The run history: 15 whole revolutions in 3 records of 5, each NA4 a number (the
+    // steady run's records are alike, so none is far from the others: within 2×).
+    let run = v["indicators"]["na4_run"].as_array().unwrap();
+    assert_eq!(run.len(), 3);
+    let na4: Vec<f64> = run.iter().map(|r| r["na4"].as_f64().unwrap()).collect();
+    assert!(run.iter().all(|r| r["revolutions"] == 5), "{run:?}");
+    let (lo, hi) = (
+        na4.iter().copied().fold(f64::MAX, f64::min),
+        na4.iter().copied().fold(0.0, f64::max),
+    );
+    assert!(lo > 0.0 && hi < 2.0 * lo, "{na4:?}");
     let planets = v["indicators"]["planets"].as_array().unwrap();
     assert_eq!(planets.len(), 3);
     for key in ["na4", "er"] {

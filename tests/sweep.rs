@@ -3,7 +3,7 @@
 mod common;
 
 use common::{gearscope, stderr};
-use gearscope::gearset::GearSet;
+use gearscope::gearset::{GearSet, Sampling, SensorModel};
 use gearscope::signal::BandChoice;
 use gearscope::sweep::{Grid, Shard, SweepSettings, run_sweep};
 
@@ -308,6 +308,36 @@ fn reproduce_quick_writes_every_figure_and_verdict() {
     assert!(out.join("sweep.csv").exists());
 }
 
+/// p = 0 and 1 at 237 rpm for 1.6 s (1.3 s analysed, 5 revolutions), with indicators.
+fn indicator_sweep(gs: &GearSet) -> gearscope::sweep::SweepOutcome {
+    let grid = Grid::new(vec![0.0, 1.0], vec![237.0]).unwrap();
+    let settings = SweepSettings {
+        duration_s: 1.6,
+        indicators: true,
+        ..short()
+    };
+    run_sweep(gs, &grid, &settings, Shard::all(), 2, &|_| {}).unwrap()
+}
+
+/// `rows` written as a sweep CSV and read back: the file's text and what was read.
+fn round_trip(rows: &[gearscope::sweep::SweepRow]) -> (String, gearscope::sweep::SweepFile) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.csv");
+    let file = gearscope::sweep::SweepFile {
+        version: gearscope::sweep::FORMAT_VERSION,
+        settings: "indicators=true".into(),
+        grid: "g".into(),
+        shard: "0/1".into(),
+        rows: rows.to_vec(),
+        failures: Vec::new(),
+    };
+    gearscope::sweep::write_csv(&path, &file).unwrap();
+    (
+        std::fs::read_to_string(&path).unwrap(),
+        gearscope::sweep::read_csv(&path).unwrap(),
+    )
+}
+
 /// `indicators`: every row gets the TSA's condition indicators. At 237 rpm over 1.3 s
 /// (5 revolutions) the broken tooth raises NA4 (the residual's kurtosis) above the healthy
 /// gear's; the CSV round-trips them (11 `tsa_*` columns before `fault`); a window of
@@ -316,12 +346,7 @@ fn reproduce_quick_writes_every_figure_and_verdict() {
 fn sweep_indicators() {
     let gs = GearSet::load("yang2017").unwrap();
     let grid = Grid::new(vec![0.0, 1.0], vec![237.0]).unwrap();
-    let settings = SweepSettings {
-        duration_s: 1.6,
-        indicators: true,
-        ..short()
-    };
-    let out = run_sweep(&gs, &grid, &settings, Shard::all(), 2, &|_| {}).unwrap();
+    let out = indicator_sweep(&gs);
     let na4: Vec<f64> = out.rows.iter().map(|r| r.indicators.unwrap().na4).collect();
     assert!(na4.iter().all(|v| v.is_finite()), "{na4:?}");
     assert!(
@@ -330,18 +355,7 @@ fn sweep_indicators() {
         na4[0],
         na4[1]
     );
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("s.csv");
-    let file = gearscope::sweep::SweepFile {
-        version: gearscope::sweep::FORMAT_VERSION,
-        settings: "indicators=true".into(),
-        grid: "g".into(),
-        shard: "0/1".into(),
-        rows: out.rows.clone(),
-        failures: Vec::new(),
-    };
-    gearscope::sweep::write_csv(&path, &file).unwrap();
-    let back = gearscope::sweep::read_csv(&path).unwrap();
+    let (text, back) = round_trip(&out.rows);
     assert_eq!(back.rows.len(), 2);
     for (a, b) in back.rows.iter().zip(&out.rows) {
         let (ia, ib) = (
@@ -354,7 +368,6 @@ fn sweep_indicators() {
                 .all(|(x, y)| (x - y).abs() <= 1e-12 * y.abs())
         );
     }
-    let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains(",tsa_rms,tsa_peak,"), "{text}");
     let short_run = SweepSettings {
         indicators: true,
@@ -369,4 +382,40 @@ fn sweep_indicators() {
         "{:?}",
         out.warnings
     );
+}
+
+/// With the housing sensor (`transfer-path`) the sweep's indicators separate the planets
+/// (McFadden at the preset's sensor angle, as `analyze --planet-separation`): 11 columns a
+/// planet after the TSA's, planet 1's NA4 raised by its broken tooth above the healthy
+/// run's planet 1 (5.6 against 2.3–2.5 in the README's 5-s acceptance run), and the CSV
+/// round-trips them to the digits written (1e-12 relative).
+#[test]
+fn sweep_planet_indicators() {
+    let mut gs = GearSet::load("yang2017").unwrap();
+    gs.sensor.model = SensorModel::TransferPath;
+    gs.sensor.sampling = Sampling::Antialiased;
+    let out = indicator_sweep(&gs);
+    for r in &out.rows {
+        assert_eq!(r.planet_indicators.len(), 3);
+        assert!(r.planet_indicators.iter().all(|i| i.na4.is_finite()));
+    }
+    let na4 = |row: usize| out.rows[row].planet_indicators[0].na4;
+    println!("planet 1 NA4: healthy {:.3}, broken {:.3}", na4(0), na4(1));
+    assert!(
+        na4(1) > na4(0),
+        "planet 1 NA4 healthy {} vs broken {}",
+        na4(0),
+        na4(1)
+    );
+    let (text, back) = round_trip(&out.rows);
+    assert!(text.contains(",tsa_slf,planet1_rms,"), "{text}");
+    assert!(text.contains(",planet3_slf,fault"), "{text}");
+    for (a, b) in back.rows.iter().zip(&out.rows) {
+        assert_eq!(a.planet_indicators.len(), 3);
+        for (pa, pb) in a.planet_indicators.iter().zip(&b.planet_indicators) {
+            for (x, y) in pa.values().iter().zip(pb.values()) {
+                assert!((x - y).abs() <= 1e-12 * y.abs(), "{x} vs {y}");
+            }
+        }
+    }
 }

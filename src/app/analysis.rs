@@ -1,34 +1,104 @@
 //! The sliding-window analysis off the UI thread: spectrum, band and envelope spectrum
-//! of the newest window (and of the healthy twin's), and the spectrogram panel's STFT,
-//! on a named thread with one request
-//! in flight at a time.
+//! of the newest window of the run (and of the healthy twin's and of a measured record's,
+//! when shown), their angle-domain diagnostics when the orders or TSA views are on, and
+//! the spectrogram panel's STFT, on a named thread with one request in flight at a time.
 
 use std::sync::mpsc::{self, Receiver, SyncSender};
 use std::thread::{self, JoinHandle};
 
 use super::spectrogram;
+use crate::signal::angle::CarrierAngle;
+use crate::signal::diagnose::{Diagnostics, DiagnosticsOptions, diagnose};
+use crate::signal::orders::OrderResampler;
 use crate::signal::{Analysis, AnalysisOptions, Analyzer};
 
-/// One window to analyse.
+/// One signal to analyse.
+#[derive(Debug, Clone)]
+pub struct Trace {
+    /// The newest analysis window (Hz spectra).
+    pub signal_m_per_s2: Vec<f64>,
+    pub fs_hz: f64,
+    /// The newest carrier revolutions and their angle, for the diagnostics.
+    pub revolutions: Option<(Vec<f64>, CarrierAngle)>,
+}
+
+/// One request: the run, and what is shown beside it.
 #[derive(Debug, Clone)]
 pub struct Request {
-    pub signal_m_per_s2: Vec<f64>,
-    pub healthy_m_per_s2: Option<Vec<f64>>,
-    pub fs_hz: f64,
+    pub run: Trace,
+    pub healthy: Option<Trace>,
+    pub measured: Option<Trace>,
     pub options: AnalysisOptions,
+    /// Order spectra, TSA (and planet separation) of each trace's revolutions.
+    pub diagnostics: Option<DiagnosticsOptions>,
     /// The newest seconds for the spectrogram panel, when it is shown.
     pub spectrogram: Option<spectrogram::Input>,
 }
 
-/// Its result.
+/// What one trace gave.
+#[derive(Debug, Clone)]
+pub struct TraceOutcome {
+    pub analysis: Result<Analysis, String>,
+    /// When asked for (and the trace had revolutions to give).
+    pub diagnostics: Option<Result<Diagnostics, String>>,
+}
+
+/// A request's result.
 #[derive(Debug, Clone)]
 pub struct Outcome {
-    pub analysis: Result<Analysis, String>,
-    pub healthy: Option<Analysis>,
+    pub run: TraceOutcome,
+    pub healthy: Option<TraceOutcome>,
+    pub measured: Option<TraceOutcome>,
     /// The spectrogram panel's frames, when asked for.
     pub spectrogram: Option<spectrogram::Frames>,
     /// Wall time the analysis took, s.
     pub took_s: f64,
+}
+
+/// The analysis thread's tools, kept between requests (FFT plans, the sinc table).
+#[derive(Default)]
+struct Tools {
+    analyzer: Analyzer,
+    resampler: OrderResampler,
+}
+
+impl Tools {
+    fn trace(&mut self, t: &Trace, r: &Request) -> TraceOutcome {
+        let analysis = self
+            .analyzer
+            .analyze(&t.signal_m_per_s2, t.fs_hz, &r.options)
+            .map_err(|e| e.to_string());
+        let diagnostics =
+            r.diagnostics
+                .as_ref()
+                .zip(t.revolutions.as_ref())
+                .map(|(o, (x, angle))| {
+                    diagnose(&mut self.analyzer, &self.resampler, x, angle, o)
+                        .map_err(|e| e.to_string())
+                });
+        TraceOutcome {
+            analysis,
+            diagnostics,
+        }
+    }
+
+    fn outcome(&mut self, r: &Request) -> Outcome {
+        let start = std::time::Instant::now();
+        let run = self.trace(&r.run, r);
+        let healthy = r.healthy.as_ref().map(|t| self.trace(t, r));
+        let measured = r.measured.as_ref().map(|t| self.trace(t, r));
+        let frames = r
+            .spectrogram
+            .as_ref()
+            .and_then(|input| spectrogram::compute(input, r.run.fs_hz));
+        Outcome {
+            run,
+            healthy,
+            measured,
+            spectrogram: frames,
+            took_s: start.elapsed().as_secs_f64(),
+        }
+    }
 }
 
 /// What the thread is asked to do.
@@ -54,33 +124,13 @@ impl AnalysisWorker {
         let handle = thread::Builder::new()
             .name("gearscope-analysis".into())
             .spawn(move || {
-                let mut analyzer = Analyzer::default();
+                let mut tools = Tools::default();
                 for job in request_rx {
                     let r = match job {
                         Job::Analyse(r) => r,
                         Job::Panic(message) => panic!("{message}"),
                     };
-                    let start = std::time::Instant::now();
-                    let analysis = analyzer
-                        .analyze(&r.signal_m_per_s2, r.fs_hz, &r.options)
-                        .map_err(|e| e.to_string());
-                    let healthy = r
-                        .healthy_m_per_s2
-                        .and_then(|h| analyzer.analyze(&h, r.fs_hz, &r.options).ok());
-                    let frames = r
-                        .spectrogram
-                        .as_ref()
-                        .and_then(|input| spectrogram::compute(input, r.fs_hz));
-                    let took_s = start.elapsed().as_secs_f64();
-                    if outcome_tx
-                        .send(Outcome {
-                            analysis,
-                            healthy,
-                            spectrogram: frames,
-                            took_s,
-                        })
-                        .is_err()
-                    {
+                    if outcome_tx.send(tools.outcome(&r)).is_err() {
                         return;
                     }
                     notify();

@@ -9,10 +9,14 @@ use super::settings::{PAPER_SPEEDS_RPM, Settings};
 use crate::gearset::{BUILTIN, MassMatrixVariant, Sampling, SensorModel, StiffnessModel};
 
 /// What the panel asks of the app.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct ControlAction {
     /// Apply the run settings and restart from t = 0.
     pub apply: bool,
+    /// Open this file as the measured record.
+    pub open_measured: Option<String>,
+    /// Close the measured record.
+    pub close_measured: bool,
 }
 
 /// Analysis and view options that apply immediately.
@@ -27,6 +31,12 @@ pub struct LiveOptions {
     pub debug_overlay: bool,
     /// Show the spectrogram panel (switched on by a run-up).
     pub spectrogram: bool,
+    /// The spectra in carrier orders (order-tracked).
+    pub orders: bool,
+    /// The TSA plot (and the planets' averages when separated).
+    pub tsa: bool,
+    /// Carrier revolutions the orders and TSA views take, newest first.
+    pub revolutions: f64,
 }
 
 impl Default for LiveOptions {
@@ -37,6 +47,9 @@ impl Default for LiveOptions {
             envelope_max_hz: 100.0,
             debug_overlay: true,
             spectrogram: false,
+            orders: false,
+            tsa: false,
+            revolutions: super::diagnostics::DEFAULT_REVOLUTIONS,
         }
     }
 }
@@ -91,6 +104,7 @@ pub fn show(
     view: &mut GearViewOptions,
     facts: GearSetFacts,
     dirty: bool,
+    measured: Option<&str>,
 ) -> ControlAction {
     let GearSetFacts {
         planets,
@@ -263,6 +277,9 @@ pub fn show(
     .on_hover_text("Width of the stiffness and waveform plots.");
     ui.checkbox(&mut live.spectrogram, "spectrogram")
         .on_hover_text("The short-time spectrum of the newest 4 s (0–4 kHz, dB), scrolling with the simulation; against carrier speed, with the mesh orders, during a run-up.");
+    angle_controls(ui, live);
+
+    measured_controls(ui, measured, &mut action);
 
     ui.separator();
     ui.heading("View");
@@ -338,4 +355,51 @@ fn sensor_controls(ui: &mut egui::Ui, s: &mut Settings) {
     })
     .response
     .on_hover_text("Where the transfer-path sensor sits on the housing, degrees in [0, 360) counter-clockwise from +x. Unset: the preset's.");
+}
+
+/// The orders and TSA views and the revolutions they take.
+fn angle_controls(ui: &mut egui::Ui, live: &mut LiveOptions) {
+    ui.checkbox(&mut live.orders, "orders")
+        .on_hover_text("The spectrum and envelope spectrum in carrier orders: the newest revolutions resampled at constant carrier angle (order tracking, as analyze --orders), so that a speed change does not smear the lines. Cursors in orders.");
+    ui.checkbox(&mut live.tsa, "TSA")
+        .on_hover_text("The time-synchronous average over the newest whole carrier revolutions, with FM4, NA4 and ER; with the transfer-path sensor also each planet's separated average (McFadden), as analyze --tsa --planet-separation --indicators.");
+    if live.orders || live.tsa {
+        ui.add(
+            Slider::new(
+                &mut live.revolutions,
+                super::diagnostics::MIN_REVOLUTIONS..=100.0,
+            )
+            .logarithmic(true)
+            .fixed_decimals(0)
+            .text("revolutions"),
+        )
+        .on_hover_text("Carrier revolutions the orders and TSA views take (at most what the history holds; the TSA needs 3 whole ones).");
+    }
+}
+
+/// The measured record: what is open, a path to open, close.
+fn measured_controls(ui: &mut egui::Ui, measured: Option<&str>, action: &mut ControlAction) {
+    ui.separator();
+    ui.heading("Measured record");
+    match measured {
+        Some(about) => {
+            ui.label(about);
+            if ui.button("Close record").clicked() {
+                action.close_measured = true;
+            }
+        }
+        None => {
+            ui.label("None: drop a WAV or CSV on the window, or give a path.");
+        }
+    }
+    let id = ui.scope_id().with("measured path");
+    let mut draft: String = ui.data_mut(|d| d.get_temp(id)).unwrap_or_default();
+    ui.horizontal(|ui| {
+        ui.add(egui::TextEdit::singleline(&mut draft).hint_text("path/to/record.wav"))
+            .on_hover_text("A WAV (its own rate) or a CSV with a time column; its carrier speed from a carrier_speed_rpm column, else the set speed. Other rates, channels and tachs: gearscope app --input F --fs --tach ….");
+        if ui.button("Open").clicked() && !draft.trim().is_empty() {
+            action.open_measured = Some(draft.trim().to_string());
+        }
+    });
+    ui.data_mut(|d| d.insert_temp(id, draft));
 }

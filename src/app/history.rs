@@ -15,11 +15,18 @@ use crate::gearset::SensorModel;
 pub struct History {
     sample_capacity: usize,
     pose_capacity: usize,
+    sample_rate_hz: f64,
     pub times_s: VecDeque<f64>,
     pub signal_m_per_s2: VecDeque<f32>,
     /// Per mesh (sun–planet 1..N, ring–planet 1..N), N/m.
     pub stiffness_n_per_m: Vec<VecDeque<f32>>,
     pub carrier_rpm: VecDeque<f32>,
+    /// The carrier angle at each sample, revolutions from the run's first sample: the
+    /// carrier speed integrated by the trapezoid rule as `analyze` integrates a simulated
+    /// CSV's `carrier_speed_rpm` (in f64, over the whole run, not only what is kept).
+    pub carrier_revs: VecDeque<f64>,
+    /// The newest sample's carrier speed (rpm) and angle (rev), for the integration.
+    last_carrier: Option<(f64, f64)>,
     /// The healthy twin's signal and stiffness (empty when not compared).
     pub healthy_signal_m_per_s2: VecDeque<f32>,
     pub healthy_stiffness_n_per_m: Vec<VecDeque<f32>>,
@@ -55,10 +62,13 @@ impl History {
         Self {
             sample_capacity,
             pose_capacity,
+            sample_rate_hz,
             times_s: VecDeque::with_capacity(sample_capacity),
             signal_m_per_s2: VecDeque::with_capacity(sample_capacity),
             stiffness_n_per_m: vec![VecDeque::with_capacity(sample_capacity); meshes],
             carrier_rpm: VecDeque::with_capacity(sample_capacity),
+            carrier_revs: VecDeque::with_capacity(sample_capacity),
+            last_carrier: None,
             healthy_signal_m_per_s2: VecDeque::new(),
             healthy_stiffness_n_per_m: vec![VecDeque::new(); meshes],
             poses: VecDeque::with_capacity(pose_capacity),
@@ -69,6 +79,11 @@ impl History {
     /// Which state of the series this is (see the field).
     pub fn generation(&self) -> u64 {
         self.generation
+    }
+
+    /// The samples' rate, Hz.
+    pub fn sample_rate_hz(&self) -> f64 {
+        self.sample_rate_hz
     }
 
     /// Samples held at most.
@@ -97,6 +112,12 @@ impl History {
             push(&mut self.times_s, s.time_s, cap);
             push(&mut self.signal_m_per_s2, s.analysed(sensor) as f32, cap);
             push(&mut self.carrier_rpm, s.carrier_speed_rpm as f32, cap);
+            let rpm = s.carrier_speed_rpm;
+            let revs = self.last_carrier.map_or(0.0, |(rpm0, revs0)| {
+                revs0 + (rpm0 + rpm) * (0.5 / self.sample_rate_hz / 60.0)
+            });
+            self.last_carrier = Some((rpm, revs));
+            push(&mut self.carrier_revs, revs, cap);
             for (q, &k) in self
                 .stiffness_n_per_m
                 .iter_mut()
@@ -265,6 +286,11 @@ mod tests {
         assert_eq!(h.last_signal(3), vec![247.0, 248.0, 249.0]);
         assert_eq!(h.range(2.0, 2.1), 50..61);
         assert_eq!(h.stiffness_n_per_m[1].len(), 100);
+        // The carrier angle counts from the run's first sample, not the oldest kept one:
+        // 237 rpm for 2.49 s (249 steps of 1/100 s) is 9.8355 revolutions.
+        let newest = *h.carrier_revs.back().unwrap();
+        assert!((newest - 237.0 / 60.0 * 2.49).abs() < 1e-12, "{newest}");
+        assert_eq!(h.carrier_revs.len(), 100);
     }
 
     #[test]

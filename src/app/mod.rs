@@ -7,16 +7,21 @@
 
 pub mod analysis;
 pub mod controls;
+pub mod diagnostics;
 mod facts;
 pub mod failure;
 pub mod gear_view;
 pub mod history;
+pub mod measured;
 pub mod playback;
 pub mod plot_cache;
+mod plot_panel;
 pub mod plots;
 pub mod settings;
 pub mod spectrogram;
 pub mod stats;
+mod submit;
+pub mod tsa_plot;
 mod window;
 pub mod worker;
 
@@ -35,8 +40,9 @@ use worker::{Command, Halt, RunSetup, Worker};
 
 use crate::dynamics::Validity;
 use crate::gearset::{GearSet, Kinematics};
-use crate::mesh::{MeshKind, MeshModel};
+use crate::mesh::MeshModel;
 use crate::render::{Frame, Scene};
+use crate::signal::diagnose::DiagnosticsOptions;
 
 pub use window::{AppError, AppOptions, run};
 
@@ -50,6 +56,8 @@ struct Loaded {
     scene: Arc<Scene>,
     faults: Vec<gear_view::FaultLabel>,
     sensor_mark: Option<gear_view::SensorMark>,
+    /// What the orders and TSA views compute for this gear set (cursors in orders).
+    diagnostics: DiagnosticsOptions,
 }
 
 impl Loaded {
@@ -71,12 +79,15 @@ impl Loaded {
                 sensor: gs.sensor,
                 housing_radius_m: crate::gearset::geometry::GearShapes::of(gs).housing_radius_m(),
             });
+        // At f_c = 1 Hz the kinematics' frequencies are carrier orders.
+        let diagnostics = diagnostics::options(gs, &model_kinematics(gs, &mesh, 60.0));
         Self {
             setup,
             mesh,
             scene,
             faults,
             sensor_mark,
+            diagnostics,
         }
     }
 
@@ -86,10 +97,16 @@ impl Loaded {
 
     /// Kinematics at `rpm` with the model's mesh rate (as the CLI labels simulated runs).
     fn kinematics(&self, rpm: f64) -> Kinematics {
-        Kinematics::new(self.gs(), rpm)
-            .at_model_mesh_rate(self.gs())
-            .with_faulty_central(crate::mesh::faults::faulty_central(&self.mesh.faults))
+        model_kinematics(self.gs(), &self.mesh, rpm)
     }
+}
+
+/// Kinematics of `gs` at `rpm` with the model's mesh rate and the central gears' faults of
+/// `mesh`.
+fn model_kinematics(gs: &GearSet, mesh: &MeshModel, rpm: f64) -> Kinematics {
+    Kinematics::new(gs, rpm)
+        .at_model_mesh_rate(gs)
+        .with_faulty_central(crate::mesh::faults::faulty_central(&mesh.faults))
 }
 
 /// The explorer's state; [`Explorer::ui`] draws one frame.
@@ -124,6 +141,8 @@ pub struct Explorer {
     /// When the explorer was made: frame start times are counted from it.
     opened: Instant,
     last_frame: Option<Instant>,
+    /// A measured record shown beside the run (`--input`, a dropped file).
+    measured: Option<measured::Measured>,
     /// Background threads that failed (their banners), until Reset restarts them.
     failures: Vec<ThreadFailure>,
     /// Makes the repaint callback a fresh thread gets.
@@ -183,6 +202,7 @@ impl Explorer {
             stats: FrameStats::default(),
             opened: Instant::now(),
             last_frame: None,
+            measured: None,
             failures: Vec::new(),
             notify,
         })
@@ -257,63 +277,6 @@ impl Explorer {
         self.submit_analysis();
     }
 
-    /// Sends the newest window to the analysis thread when one is due.
-    fn submit_analysis(&mut self) {
-        let due = self
-            .last_analysis_at
-            .is_none_or(|t| t.elapsed().as_secs_f64() >= ANALYSIS_EVERY_S);
-        if !due || self.analysis.busy() {
-            return;
-        }
-        let fs = self.applied.sample_rate_hz;
-        let n = (self.settings.analysis_window_s * fs) as usize;
-        let have = self.history.signal_m_per_s2.len();
-        // At least a tenth of the window. Paused runs are re-analysed too, so that a new
-        // band or window shows without new samples.
-        if have < (n / 10).max(256) {
-            return;
-        }
-        let rpm = self
-            .history
-            .mean_carrier_rpm(n)
-            .unwrap_or(self.applied.set_speed_rpm);
-        let options = crate::signal::AnalysisOptions {
-            band: self
-                .settings
-                .band()
-                .within(self.loaded.gs().sensor.pass_band_hz(fs)),
-            envelope_max_hz: self.live.envelope_max_hz,
-            kinematics: Some(self.loaded.kinematics(rpm)),
-            ..Default::default()
-        };
-        let healthy = (!self.history.healthy_signal_m_per_s2.is_empty())
-            .then(|| self.history.last_healthy_signal(n));
-        let spectrogram = self.live.spectrogram.then(|| {
-            let m = (spectrogram::SPAN_S * fs) as usize;
-            let h = &self.history;
-            let first = h.times_s.len().saturating_sub(m);
-            spectrogram::Input {
-                signal_m_per_s2: h.last_signal(m),
-                carrier_rpm: h
-                    .carrier_rpm
-                    .range(first..)
-                    .map(|&v| f64::from(v))
-                    .collect(),
-                t0_s: h.times_s.get(first).copied().unwrap_or(0.0),
-            }
-        });
-        let request = analysis::Request {
-            signal_m_per_s2: self.history.last_signal(n),
-            healthy_m_per_s2: healthy,
-            fs_hz: fs,
-            options,
-            spectrogram,
-        };
-        if self.analysis.submit(request) {
-            self.last_analysis_at = Some(Instant::now());
-        }
-    }
-
     /// Shown instant: the hovered time in a plot, else the playhead.
     fn shown_time_s(&self) -> f64 {
         self.hover_s.unwrap_or(self.playback.time_s)
@@ -346,6 +309,55 @@ impl Explorer {
         {
             self.running = on;
         }
+    }
+
+    /// Shows `m` beside the run (None: closes the record). The simulation is set to the
+    /// record's typical carrier speed (a comparison at the same speed) and, when it had no
+    /// stop time, to stop at the record's end, and restarted; its other settings stay.
+    pub fn set_measured(&mut self, m: Option<measured::Measured>) {
+        if let Some(m) = &m {
+            let rpm = m.typical_rpm();
+            // A run that would stop only when paused stops at the record's end, so that
+            // the record stays beside it in the time plots.
+            let stop = self.applied.duration_s == 0.0;
+            if (rpm - self.applied.set_speed_rpm).abs() > 1e-9 * rpm || stop {
+                self.settings.set_speed_rpm = rpm;
+                if stop {
+                    self.settings.duration_s = m.duration_s();
+                }
+                self.apply();
+            }
+        }
+        self.measured = m;
+        self.last_analysis_at = None;
+    }
+
+    /// Opens a dropped (or typed) file as the measured record: its own rate, its
+    /// `carrier_speed_rpm` column or else the set speed; an error is shown in the panel.
+    fn open_dropped(&mut self, path: std::path::PathBuf) {
+        let spec = measured::MeasuredSpec::dropped(path, self.applied.set_speed_rpm);
+        match measured::Measured::open(&spec) {
+            Ok(m) => {
+                self.error = None;
+                self.set_measured(Some(m));
+            }
+            Err(e) => self.error = Some(format!("measured record: {e}")),
+        }
+    }
+
+    /// The measured record's name, when one is open.
+    pub fn measured_name(&self) -> Option<&str> {
+        self.measured.as_ref().map(|m| m.name.as_str())
+    }
+
+    /// The applied set speed of the carrier, rpm.
+    pub fn set_speed_rpm(&self) -> f64 {
+        self.applied.set_speed_rpm
+    }
+
+    /// The newest analysis outcome (tests and scripts).
+    pub fn latest_outcome(&self) -> Option<&analysis::Outcome> {
+        self.latest_analysis.as_ref()
     }
 
     /// Lets a test or script move the playhead (paused) to `t`, s.
@@ -414,6 +426,16 @@ impl Explorer {
             .min(0.1);
         self.last_frame = Some(start);
         self.pump();
+        let dropped: Vec<std::path::PathBuf> = ui.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .collect()
+        });
+        if let Some(path) = dropped.into_iter().next() {
+            self.open_dropped(path);
+        }
         let span = self.history.pose_span_s();
         self.playback.advance(wall_dt, span);
         self.toolbar(ui, span);
@@ -460,6 +482,16 @@ impl Explorer {
             damping: (gs.damping.alpha_per_s, gs.damping.beta_s),
         };
         let dirty = run_settings_differ(&self.settings, &self.applied);
+        let about = self.measured.as_ref().map(|m| {
+            format!(
+                "{}: {:.2} s at {:.0} Hz, carrier angle from {}, typical {:.2} rpm",
+                m.name,
+                m.duration_s(),
+                m.fs_hz,
+                m.angle_from,
+                m.typical_rpm()
+            )
+        });
         let action = controls::show(
             ui,
             &mut self.settings,
@@ -467,9 +499,16 @@ impl Explorer {
             &mut self.view,
             facts,
             dirty,
+            about.as_deref(),
         );
         if action.apply {
             self.apply();
+        }
+        if action.close_measured {
+            self.measured = None;
+        }
+        if let Some(path) = action.open_measured {
+            self.open_dropped(path.into());
         }
         ui.separator();
         facts::frequency_help(ui, &self.loaded.kinematics(self.applied.set_speed_rpm));
@@ -559,7 +598,16 @@ impl Explorer {
                 ui.set_width(gear_side);
                 self.gear_pane(ui, gear_side, span);
             });
-            ui.vertical(|ui| self.plots(ui, avail.y));
+            ui.vertical(|ui| {
+                if self.live.tsa {
+                    // Six plots do not fit a laptop's height at a readable size: scroll.
+                    egui::ScrollArea::vertical()
+                        .id_salt("plots")
+                        .show(ui, |ui| self.plots(ui, avail.y));
+                } else {
+                    self.plots(ui, avail.y);
+                }
+            });
         });
         if self.live.debug_overlay {
             let r = self.stats.rolling();
@@ -616,124 +664,6 @@ impl Explorer {
         ui.label(
             "Teeth in contact are lit: bright amber carries the whole mesh, dark slate carries none (the lost arc of a broken tooth). Red: faulted teeth (a break truncated, a crack as a line from the root, a spall as a notch).",
         );
-    }
-
-    fn plots(&mut self, ui: &mut egui::Ui, height: f32) {
-        // Four plots (five with the spectrogram) and their captions (about 22 points
-        // each) share the height.
-        let plots = if self.live.spectrogram { 5.0 } else { 4.0 };
-        let h = ((height - plots * 22.0 - 24.0) / plots).max(80.0);
-        let span = self.live.time_span_s;
-        let newest = self.simulated_s();
-        let centre = self.playback.time_s;
-        let window = if self.playback.live {
-            (newest - span, newest)
-        } else {
-            (centre - span / 2.0, centre + span / 2.0)
-        };
-        let compare = self.applied.compare_healthy && !self.loaded.mesh.faults.is_empty();
-        // The healthy twin is drawn over the first planet whose meshes a fault changes.
-        let faulty = (0..self.loaded.gs().planet_count()).find(|&p| {
-            self.loaded.mesh.is_faulted(MeshKind::Sun, p)
-                || self.loaded.mesh.is_faulted(MeshKind::Ring, p)
-        });
-        let shown = self.shown_time_s();
-        ui.label(
-            "Mesh stiffness (Fig. 3): sun–planet solid, ring–planet dashed, faulted meshes thick",
-        );
-        let n = self.loaded.gs().planet_count();
-        let affected: Vec<bool> = [MeshKind::Sun, MeshKind::Ring]
-            .into_iter()
-            .flat_map(|k| (0..n).map(move |p| (k, p)))
-            .map(|(k, p)| self.loaded.mesh.is_faulted(k, p))
-            .collect();
-        let a = plots::stiffness(
-            ui,
-            (&self.history, &mut self.plot_cache),
-            window,
-            shown,
-            faulty.filter(|_| compare),
-            &affected,
-            h,
-        );
-        ui.label("Ring sensor (Fig. 7)");
-        let b = plots::waveform(
-            ui,
-            (&self.history, &mut self.plot_cache),
-            window,
-            shown,
-            compare,
-            h,
-        );
-        self.hover_s = a.hover_s.or(b.hover_s);
-        if let Some(t) = a.clicked_s.or(b.clicked_s) {
-            let pose_span = self.history.pose_span_s();
-            self.playback.seek(t, pose_span);
-        }
-        if self.live.spectrogram {
-            if self.spectrogram_stale {
-                if let Some(f) = self
-                    .latest_analysis
-                    .as_ref()
-                    .and_then(|o| o.spectrogram.as_ref())
-                {
-                    self.spectrogram.update(ui.ctx(), f, self.applied.run_up);
-                }
-                self.spectrogram_stale = false;
-            }
-            ui.label(if self.applied.run_up {
-                "Spectrogram of the newest 4 s against carrier speed, mesh orders k f_m (Campbell)"
-            } else {
-                "Spectrogram of the newest 4 s (dB re its largest cell)"
-            });
-            self.spectrogram.show(ui, h, self.loaded.gs().teeth.ring);
-        }
-        match self
-            .latest_analysis
-            .as_ref()
-            .map(|o| (&o.analysis, o.healthy.as_ref()))
-        {
-            Some((Ok(an), healthy)) => {
-                ui.label(format!(
-                    "Spectrum (Fig. 8) of the newest {:.2} s · RMS {:.3} m/s²",
-                    an.n_samples as f64 / an.fs_hz,
-                    an.stats.rms
-                ));
-                plots::SpectrumPlot {
-                    id: "spectrum",
-                    spectrum: &an.spectrum,
-                    healthy: healthy.map(|x| &x.spectrum),
-                    cursors: &an.cursors,
-                    peaks: &an.spectrum_peaks,
-                    max_hz: self.live.spectrum_max_hz,
-                    y_label: "|S| (m/s²)",
-                }
-                .show(ui, h);
-                ui.label(format!(
-                    "Envelope spectrum (Fig. 9), band {:.0}–{:.0} Hz",
-                    an.band_hz[0], an.band_hz[1]
-                ));
-                plots::SpectrumPlot {
-                    id: "envelope",
-                    spectrum: &an.envelope,
-                    healthy: healthy.map(|x| &x.envelope),
-                    cursors: &an.cursors,
-                    peaks: &an.envelope_peaks,
-                    max_hz: self.live.envelope_max_hz,
-                    y_label: "|E| (m/s²)",
-                }
-                .show(ui, h);
-            }
-            Some((Err(e), _)) => {
-                ui.colored_label(
-                    egui::Color32::from_rgb(255, 110, 110),
-                    format!("analysis: {e}"),
-                );
-            }
-            None => {
-                ui.label("Spectra appear once a tenth of the analysis window has been simulated.");
-            }
-        }
     }
 }
 

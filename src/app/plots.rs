@@ -8,11 +8,12 @@ use egui::Color32;
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points, Text, VLine};
 
 use super::history::{History, decimate};
+use super::measured::Measured;
 use super::plot_cache::{PlotCache, Series};
 use crate::signal::{Cursor, Peak, Spectrum};
 
 /// Colours of planets 1, 2, 3, … (cycled).
-const PLANET_COLORS: [Color32; 6] = [
+pub(super) const PLANET_COLORS: [Color32; 6] = [
     Color32::from_rgb(80, 170, 255),
     Color32::from_rgb(255, 160, 60),
     Color32::from_rgb(110, 210, 110),
@@ -20,8 +21,10 @@ const PLANET_COLORS: [Color32; 6] = [
     Color32::from_rgb(230, 220, 90),
     Color32::from_rgb(120, 220, 220),
 ];
-const HEALTHY: Color32 = Color32::from_gray(150);
+pub(super) const HEALTHY: Color32 = Color32::from_gray(150);
 const PLAYHEAD: Color32 = Color32::from_rgb(255, 80, 80);
+/// A measured record opened beside the run.
+pub(super) const MEASURED: Color32 = Color32::from_rgb(235, 235, 235);
 const CURSOR: Color32 = Color32::from_rgba_premultiplied(140, 120, 40, 120);
 
 /// Where the pointer is in a time plot.
@@ -153,13 +156,15 @@ pub fn stiffness(
     pointer(&r)
 }
 
-/// The sensor signal (Eq. 18) over `window`, with the healthy twin's in grey.
+/// The sensor signal (Eq. 18) over `window`, with the healthy twin's in grey and a
+/// measured record's (at its own sample times) in white.
 pub fn waveform(
     ui: &mut egui::Ui,
     (h, cache): (&History, &mut PlotCache),
     window: (f64, f64),
     playhead_s: f64,
     compare: bool,
+    measured: Option<&Measured>,
     height: f32,
 ) -> TimePointer {
     let range = h.range(window.0, window.1);
@@ -169,6 +174,18 @@ pub fn waveform(
         cache.prepare(h, Series::HealthySignal, range.clone(), b, 1.0);
     }
     cache.prepare(h, Series::Signal, range, b, 1.0);
+    // The record is decimated per frame: only its samples inside the (short) window are
+    // walked, and it does not change between frames.
+    let record = measured.map(|m| {
+        let x = &m.samples_m_per_s2;
+        let pts = decimate(
+            m.range(window.0, window.1),
+            b,
+            |i| i as f64 / m.fs_hz,
+            |i| x[i],
+        );
+        (format!("measured: {}", m.name), pts)
+    });
     let cache = &*cache;
     let r = time_plot("waveform", height)
         .y_axis_label("s (m/s²)")
@@ -177,6 +194,9 @@ pub fn waveform(
                 let pts = PlotPoints::Borrowed(cache.points(Series::HealthySignal));
                 plot.line(Line::new("healthy twin", pts).color(HEALTHY));
             }
+            if let Some((name, pts)) = record {
+                plot.line(Line::new(name, PlotPoints::new(pts)).color(MEASURED));
+            }
             let pts = PlotPoints::Borrowed(cache.points(Series::Signal));
             plot.line(Line::new("ring sensor", pts).color(PLANET_COLORS[0]));
             time_axis(plot, window, playhead_s)
@@ -184,15 +204,32 @@ pub fn waveform(
     pointer(&r)
 }
 
-/// A spectrum up to `max_hz` with the cursors and labelled peaks that fall in view.
+/// A spectrum up to `max_x` (Hz, or carrier orders for an order spectrum) with the
+/// cursors and labelled peaks that fall in view.
 pub struct SpectrumPlot<'a> {
     pub id: &'a str,
     pub spectrum: &'a Spectrum,
     pub healthy: Option<&'a Spectrum>,
+    /// A measured record's (its legend name, its spectrum).
+    pub measured: Option<(&'a str, &'a Spectrum)>,
+    /// In the spectrum's unit.
     pub cursors: &'a [Cursor],
-    pub peaks: &'a [Peak],
-    pub max_hz: f64,
+    /// The labelled peaks of the run, [x, amplitude].
+    pub marked: Vec<[f64; 2]>,
+    pub max_x: f64,
+    pub x_label: &'a str,
     pub y_label: &'a str,
+    /// The run's legend name.
+    pub run_label: &'a str,
+}
+
+/// The labelled ones of `peaks`, as points.
+pub fn labelled(peaks: &[Peak]) -> Vec<[f64; 2]> {
+    peaks
+        .iter()
+        .filter(|p| p.label.is_some())
+        .map(|p| [p.hz, p.amplitude])
+        .collect()
 }
 
 /// Most cursor lines drawn at once (the rest are off-screen or too dense to read).
@@ -202,7 +239,7 @@ impl SpectrumPlot<'_> {
     pub fn show(&self, ui: &mut egui::Ui, height: f32) {
         let b = buckets(ui);
         let line = |s: &Spectrum| {
-            let last = ((self.max_hz / s.resolution_hz).ceil() as usize + 1).min(s.amplitude.len());
+            let last = ((self.max_x / s.resolution_hz).ceil() as usize + 1).min(s.amplitude.len());
             PlotPoints::new(decimate(
                 0..last,
                 b,
@@ -213,9 +250,9 @@ impl SpectrumPlot<'_> {
         Plot::new(self.id.to_owned())
             .height(height)
             .legend(Legend::default())
-            .default_x_bounds(0.0, self.max_hz)
+            .default_x_bounds(0.0, self.max_x)
             .include_y(0.0)
-            .x_axis_label("f (Hz)")
+            .x_axis_label(self.x_label.to_owned())
             .y_axis_label(self.y_label.to_owned())
             .show(ui, |plot| {
                 let bounds = plot.plot_bounds();
@@ -223,18 +260,26 @@ impl SpectrumPlot<'_> {
                 if let Some(hs) = self.healthy {
                     plot.line(Line::new("healthy twin", line(hs)).color(HEALTHY));
                 }
-                plot.line(Line::new("faulty run", line(self.spectrum)).color(PLANET_COLORS[0]));
+                if let Some((name, ms)) = self.measured {
+                    plot.line(Line::new(format!("measured: {name}"), line(ms)).color(MEASURED));
+                }
+                plot.line(Line::new(self.run_label, line(self.spectrum)).color(PLANET_COLORS[0]));
                 // Labels hang from 15 % above the highest line in view (not from the plot's
                 // bounds, which would feed back into the auto-scaled y range).
                 let in_view = |sp: &Spectrum| {
                     let k0 = (lo.max(0.0) / sp.resolution_hz) as usize;
-                    let k1 = ((hi.min(self.max_hz) / sp.resolution_hz) as usize + 1)
+                    let k1 = ((hi.min(self.max_x) / sp.resolution_hz) as usize + 1)
                         .min(sp.amplitude.len());
                     sp.amplitude
                         .get(k0..k1.max(k0))
                         .map_or(0.0, |a| a.iter().copied().fold(0.0, f64::max))
                 };
-                let top = in_view(self.spectrum).max(self.healthy.map_or(0.0, in_view)) * 1.15;
+                let top = [self.healthy, self.measured.map(|m| m.1)]
+                    .into_iter()
+                    .flatten()
+                    .map(in_view)
+                    .fold(in_view(self.spectrum), f64::max)
+                    * 1.15;
                 // Cursors in view, at least 1/10 of the width apart so labels stay legible;
                 // first the mesh and fault lines (k f_m, k f_p), then the fault sidebands
                 // (k f_p ± n f_c), the carrier and sun harmonics, the mesh sidebands.
@@ -281,12 +326,7 @@ impl SpectrumPlot<'_> {
                         .anchor(egui::Align2::CENTER_TOP),
                     );
                 }
-                let marked: Vec<[f64; 2]> = self
-                    .peaks
-                    .iter()
-                    .filter(|p| p.label.is_some())
-                    .map(|p| [p.hz, p.amplitude])
-                    .collect();
+                let marked = self.marked.clone();
                 plot.add(
                     Points::new("labelled peaks", PlotPoints::new(marked))
                         .radius(3.0)

@@ -12,7 +12,7 @@ use crate::app::settings::Settings;
 use crate::render::{AdapterChoice, GearPipeline, Msaa, adapter};
 
 /// How the window starts.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct AppOptions {
     pub settings: Settings,
     /// Start the simulation at once.
@@ -27,6 +27,13 @@ pub struct AppOptions {
     pub size: [f32; 2],
     /// Multisample anti-aliasing (auto: from the adapter).
     pub msaa: Msaa,
+    /// A measured record to show beside the run (its typical speed already applied to
+    /// `settings`).
+    pub measured: Option<super::measured::Measured>,
+    /// Start with the orders and TSA views, over this many revolutions.
+    pub orders: bool,
+    pub tsa: bool,
+    pub revolutions: f64,
 }
 
 /// Why the window, or what it was asked to write, failed.
@@ -117,6 +124,8 @@ impl eframe::App for Window {
                 "ui_wall_ms_max_after_1s": s.ui_wall_ms_max_after_1s,
                 "sim_speed_x_real_time_mean": s.sim_speed_x_mean,
                 "simulated_s": self.explorer.simulated_s(),
+                "set_speed_rpm": self.explorer.set_speed_rpm(),
+                "measured": self.explorer.measured_name(),
                 "adapter": {
                     "name": self.adapter.name,
                     "kind": self.adapter.kind(),
@@ -175,9 +184,14 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
             };
             GearPipeline::register(rs, samples);
             let ctx = cc.egui_ctx.clone();
-            let explorer = Explorer::new(options.settings.clone(), options.run, move || {
+            let mut explorer = Explorer::new(options.settings.clone(), options.run, move || {
                 ctx.request_repaint()
             })?;
+            explorer.set_measured(options.measured.clone());
+            let live = explorer.live_options_mut();
+            live.orders = options.orders;
+            live.tsa = options.tsa;
+            live.revolutions = options.revolutions;
             Ok(Box::new(Window {
                 explorer,
                 options,

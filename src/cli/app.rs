@@ -2,8 +2,10 @@
 
 use std::path::PathBuf;
 
+use gearscope::app::measured::{Measured, MeasuredSpec};
 use gearscope::app::settings::Settings;
 use gearscope::app::{AppError, AppOptions, run as run_window};
+use gearscope::io::{AngleSource, Selection};
 use gearscope::render::Msaa;
 use gearscope::signal::BandChoice;
 
@@ -20,9 +22,11 @@ use super::parse::band_choice;
 pub struct Args {
     #[command(flatten)]
     pub preset: PresetArgs,
-    /// Set speed C of the carrier, rpm.
-    #[arg(long, default_value_t = 237.0, value_parser = speed, allow_negative_numbers = true)]
-    pub speed: f64,
+    /// Set speed C of the carrier, rpm (default 237). With --input: the record's constant
+    /// speed when it has no tach or speed column; the simulation runs at the record's
+    /// typical (median) carrier speed either way.
+    #[arg(long, value_parser = speed, allow_negative_numbers = true)]
+    pub speed: Option<f64>,
     /// Breakage size p in [0, 1] (0 = healthy).
     #[arg(long, default_value_t = 1.0, value_parser = unit_interval, allow_negative_numbers = true)]
     pub breakage: f64,
@@ -76,6 +80,41 @@ pub struct Args {
     /// Window size `WxH` in points.
     #[arg(long, default_value = "1280x800")]
     pub size: String,
+    /// Start with the spectra in carrier orders (the *orders* view).
+    #[arg(long)]
+    pub orders: bool,
+    /// Start with the TSA view (and the planets' averages with the transfer-path sensor).
+    #[arg(long)]
+    pub tsa: bool,
+    /// Carrier revolutions the orders and TSA views take, at least 3.
+    #[arg(long, default_value_t = gearscope::app::diagnostics::DEFAULT_REVOLUTIONS, value_parser = revolutions, allow_negative_numbers = true)]
+    pub revolutions: f64,
+    /// A measured record (WAV or CSV) to show beside the simulation: its waveform,
+    /// spectra, orders and TSA in the same plots, the simulation at its typical
+    /// (median) carrier speed. Also: drop a file on the window. Read as `analyze` reads it.
+    #[arg(long, value_name = "F")]
+    pub input: Option<PathBuf>,
+    /// The record's sample rate, Hz (required for a CSV without a time column; overrides
+    /// the file's).
+    #[arg(long, requires = "input", value_parser = positive, allow_negative_numbers = true)]
+    pub fs: Option<f64>,
+    /// The record's WAV channel, 1-based.
+    #[arg(long, requires = "input")]
+    pub channel: Option<usize>,
+    /// The record's CSV column (default: signal_m_per_s2, else the first non-time column).
+    #[arg(long, requires = "input")]
+    pub column: Option<String>,
+    /// The record's tachometer: a WAV channel (1-based) or a CSV column (pulses as for
+    /// `analyze --tach`).
+    #[arg(long, requires = "input", value_name = "CHANNEL|COLUMN")]
+    pub tach: Option<String>,
+    /// Tach pulses per carrier revolution.
+    #[arg(long, requires = "tach", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub tach_ppr: u32,
+    /// The record's CSV column of carrier speed, rpm (default: carrier_speed_rpm when the
+    /// file has it).
+    #[arg(long, requires = "input", conflicts_with = "tach", value_name = "NAME")]
+    pub speed_column: Option<String>,
     /// Multisample anti-aliasing: auto (off on a CPU adapter such as Mesa's lavapipe,
     /// where every sample costs the simulation's cores; 4 on a GPU), or 1 (off), 2, 4, 8
     /// samples per pixel (2 and 8 where the adapter supports them).
@@ -112,6 +151,44 @@ fn window_size(s: &str) -> anyhow::Result<[f32; 2]> {
     Ok([w, h])
 }
 
+fn revolutions(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|_| format!("`{s}` is not a number"))?;
+    let min = gearscope::app::diagnostics::MIN_REVOLUTIONS;
+    if (min..=100_000.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("must be in [{min}, 100000] revolutions, got {v}"))
+    }
+}
+
+/// The explorer's default set speed, rpm (the paper's lowest-but-one, Fig. 7).
+const DEFAULT_SPEED_RPM: f64 = 237.0;
+
+fn path_of(a: &Args) -> String {
+    a.input
+        .as_ref()
+        .map_or_else(String::new, |p| p.display().to_string())
+}
+
+/// Opens `--input` as `analyze` reads it.
+fn measured(a: &Args, path: &std::path::Path) -> anyhow::Result<Measured> {
+    let spec = MeasuredSpec {
+        path: path.to_path_buf(),
+        selection: Selection {
+            channel: a.channel,
+            column: a.column.clone(),
+        },
+        fs_hz: a.fs,
+        angle: AngleSource::from_options(
+            a.tach.as_deref(),
+            a.tach_ppr,
+            a.speed_column.as_deref(),
+            a.speed,
+        ),
+    };
+    Measured::open(&spec).map_err(|e| usage(format!("--input: {e}")))
+}
+
 /// Opens the window; settings are checked before it opens.
 pub fn run(a: Args) -> anyhow::Result<()> {
     let settings = Settings {
@@ -121,7 +198,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         faulty_tooth: a.tooth,
         faults: a.faults.clone(),
         stiffness_model: a.preset.stiffness_model,
-        set_speed_rpm: a.speed,
+        set_speed_rpm: a.speed.unwrap_or(DEFAULT_SPEED_RPM),
         alpha_per_s: a.preset.alpha,
         beta_s: a.preset.beta,
         dt_us: a.dt * 1e6,
@@ -146,6 +223,22 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "--sensor-width is not an explorer option: set [sensor] width_deg in a preset file",
         ));
     }
+    let measured = a
+        .input
+        .as_ref()
+        .map(|path| measured(&a, path))
+        .transpose()?;
+    let mut settings = settings;
+    if let Some(m) = &measured {
+        let rpm = m.typical_rpm();
+        speed(&rpm.to_string()).map_err(|e| {
+            usage(format!(
+                "--input {}: its typical carrier speed cannot be simulated: {e}",
+                path_of(&a)
+            ))
+        })?;
+        settings.set_speed_rpm = rpm;
+    }
     settings.setup().map_err(usage)?;
     for p in [&a.screenshot, &a.stats_out].into_iter().flatten() {
         check_output_dir(p)?;
@@ -158,6 +251,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         stats_out: a.stats_out,
         size: window_size(&a.size)?,
         msaa: a.msaa,
+        measured,
+        orders: a.orders,
+        tsa: a.tsa,
+        revolutions: a.revolutions,
     };
     run_window(options).map_err(|e| match e {
         AppError::Window(_) => anyhow::anyhow!(

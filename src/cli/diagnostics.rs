@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use gearscope::gearset::{GearSet, Kinematics};
-use gearscope::io::{Selection, Signal, csv_columns, read_signal};
+use gearscope::io::{AngleError, AngleSource, Signal, csv_columns};
 use gearscope::signal::angle::CarrierAngle;
 use gearscope::signal::diagnose::{
     Diagnostics, DiagnosticsOptions, OrderPeak, SeparationOptions, diagnose,
@@ -82,6 +82,12 @@ pub struct DiagArgs {
     /// ER, SLF) of the TSA, and of each planet when separated.
     #[arg(long)]
     indicators: bool,
+    /// NA4 over a run history: cut the whole revolutions into M consecutive records (at
+    /// least 3 revolutions each) and give each record's NA4, its residual normalised by
+    /// the variance averaged over the records up to it (MATLAB's run ensemble). 1: the
+    /// one record's NA4 only.
+    #[arg(long, default_value_t = 1, requires = "indicators", value_name = "M", value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    na4_records: u32,
 }
 
 /// What the angle-domain options add to `analyze --json`.
@@ -130,6 +136,16 @@ struct PassJson {
 struct IndicatorsJson {
     tsa: Option<Indicators>,
     planets: Vec<PlanetIndicators>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    na4_run: Vec<Na4Record>,
+}
+
+#[derive(Serialize)]
+struct Na4Record {
+    /// 1-based, in time order.
+    record: usize,
+    revolutions: usize,
+    na4: f64,
 }
 
 #[derive(Serialize)]
@@ -186,81 +202,39 @@ impl DiagArgs {
 
     /// The carrier angle over the whole signal, and where it came from.
     pub fn carrier_angle(&self, c: &Context) -> anyhow::Result<(CarrierAngle, String)> {
-        let n = c.signal.samples.len();
-        let read = |sel: Selection| read_signal(c.input, &sel).map_err(usage);
-        if let Some(t) = &self.tach {
-            let wav = c
-                .input
-                .extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("wav"));
-            let sel = match (wav, t.parse::<usize>()) {
-                (true, Ok(ch)) => Selection {
-                    channel: Some(ch),
-                    column: None,
-                },
-                (true, Err(_)) => {
-                    return Err(usage(format!(
-                        "invalid value `{t}` for --tach: a WAV input takes a channel number, 1-based"
-                    )));
-                }
-                (false, _) => Selection {
-                    channel: None,
-                    column: Some(t.clone()),
-                },
-            };
-            let tach = read(sel)?;
-            let a = CarrierAngle::from_tach(&tach.samples, c.fs_hz, self.tach_ppr)
-                .map_err(|e| usage(format!("--tach {t} (--tach-ppr {}): {e}", self.tach_ppr)))?;
-            return Ok((a, format!("tach {t}, {} pulses/rev", self.tach_ppr)));
-        }
-        if let Some(col) = &self.speed_column {
-            let rpm = read(Selection {
-                channel: None,
-                column: Some(col.clone()),
-            })?;
-            let a = CarrierAngle::from_speed_rpm(&rpm.samples, c.fs_hz)
-                .map_err(|e| usage(format!("--speed-column {col}: {e}")))?;
-            return Ok((a, format!("speed column {col}")));
-        }
-        if let Some(rpm) = c.speed_rpm {
-            let a = CarrierAngle::constant(rpm, n, c.fs_hz).map_err(usage)?;
-            return Ok((a, format!("constant speed {rpm} rpm")));
-        }
-        if let Some(rpm) = &c.signal.carrier_speed_rpm {
-            let a = CarrierAngle::from_speed_rpm(rpm, c.fs_hz)
-                .map_err(|e| usage(format!("column carrier_speed_rpm: {e}")))?;
-            return Ok((a, "speed column carrier_speed_rpm".into()));
-        }
-        Err(usage(
-            "--orders, --tsa, --planet-separation and --indicators need the carrier angle: give --speed RPM, --speed-column NAME or --tach CHANNEL|COLUMN [--tach-ppr N]",
-        ))
+        let source = AngleSource::from_options(
+            self.tach.as_deref(),
+            self.tach_ppr,
+            self.speed_column.as_deref(),
+            c.speed_rpm,
+        );
+        source
+            .carrier_angle(c.input, c.signal, c.fs_hz)
+            .map_err(|e| match e {
+                AngleError::Missing => usage(
+                    "--orders, --tsa, --planet-separation and --indicators need the carrier angle: give --speed RPM, --speed-column NAME or --tach CHANNEL|COLUMN [--tach-ppr N]",
+                ),
+                e => usage(e),
+            })
     }
 
     /// Runs the diagnostics on the analysed range; writes --tsa-out.
     pub fn run(&self, c: &Context) -> anyhow::Result<DiagJson> {
         let (full, from) = self.carrier_angle(c)?;
         let [i0, i1] = c.range;
-        let angle = CarrierAngle {
-            revs: full.revs[i0..i1].to_vec(),
-            fs_hz: c.fs_hz,
-            valid: [
-                full.valid[0].max(i0) - i0,
-                full.valid[1].min(i1 - 1).saturating_sub(i0),
-            ],
-        };
+        let angle = full.slice(i0, i1);
         let gs = c.gear_set;
         let z = gs.teeth;
         let spr = self.samples_per_rev.map_or_else(
             || default_samples_per_rev(z.ring, self.mesh_harmonics),
             |s| s as usize,
         );
-        let [a0, a1] = angle.valid;
-        if a1 <= a0 {
+        let Some(mean_rpm) = angle.mean_rpm() else {
             return Err(usage(
                 "the tach's pulses do not span the analysed --window: no carrier angle inside it",
             ));
-        }
-        let mean_rev_s = (angle.revs[a1] - angle.revs[a0]) * c.fs_hz / (a1 - a0) as f64;
+        };
+        let mean_rev_s = mean_rpm / 60.0;
         let nyq = spr as f64 / 2.0;
         let order_band = match band_choice(&self.order_band)? {
             BandChoice::Fixed(lo, hi) if hi >= nyq => {
@@ -271,15 +245,15 @@ impl DiagArgs {
             other => other.within(gearscope::signal::orders::PASS_FRACTION * nyq),
         };
         let separation = self.planet_separation.then(|| SeparationOptions {
-            planet_angles_rad: gs.planet_angles_rad.clone(),
-            planet_teeth: z.planet,
-            sensor_angle_rad: gs.sensor.angle_rad,
             window: self.separation_window,
             width_rad: self.separation_width.map_or(
                 std::f64::consts::TAU / gs.planet_count() as f64,
                 f64::to_radians,
             ),
-            mesh_order: c.orders_kinematics.mesh_hz / c.orders_kinematics.carrier_hz,
+            ..SeparationOptions::of_gear_set(
+                gs,
+                c.orders_kinematics.mesh_hz / c.orders_kinematics.carrier_hz,
+            )
         });
         if let Some(w) = self.separation_width.filter(|w| *w > 360.0) {
             return Err(usage(format!(
@@ -302,6 +276,7 @@ impl DiagArgs {
             peaks: c.peaks,
             cursors: cursors(&c.orders_kinematics, nyq),
             separation,
+            na4_records: self.na4_records as usize,
         };
         let x = &c.signal.samples[i0..i1];
         let d = diagnose(
@@ -351,6 +326,16 @@ impl DiagArgs {
                             planet: p.planet,
                             indicators,
                         })
+                    })
+                    .collect(),
+                na4_run: d
+                    .na4_run
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &na4)| Na4Record {
+                        record: k + 1,
+                        revolutions: d.revolutions_per_record,
+                        na4,
                     })
                     .collect(),
             }),
@@ -456,14 +441,14 @@ pub fn print_summary(j: &DiagJson) {
     }
     if let Some(ind) = &j.indicators {
         out!("  condition indicators:");
-        let names = Indicators::NAMES.map(|n| format!("{n:>12}"));
+        let names = Indicators::NAMES.map(|n| format!("{n:>13}"));
         out!("    {:<10} {}", "", names.join(""));
         let row = |name: String, i: &Indicators| {
             let v = i.values().map(|v| {
                 if v.is_finite() {
-                    format!("{v:>12.4}")
+                    format!("{v:>13.4}")
                 } else {
-                    format!("{:>12}", "undefined")
+                    format!("{:>13}", "undefined")
                 }
             });
             out!("    {name:<10} {}", v.join(""));
@@ -473,6 +458,25 @@ pub fn print_summary(j: &DiagJson) {
         }
         for p in &ind.planets {
             row(format!("planet {}", p.planet), &p.indicators);
+        }
+        if let Some(first) = ind.na4_run.first() {
+            let v: Vec<String> = ind
+                .na4_run
+                .iter()
+                .map(|r| {
+                    if r.na4.is_finite() {
+                        format!("{:.4}", r.na4)
+                    } else {
+                        "undefined".into()
+                    }
+                })
+                .collect();
+            out!(
+                "  NA4 over {} records of {} revolutions (each normalised by the records up to it): {}",
+                ind.na4_run.len(),
+                first.revolutions,
+                v.join(" ")
+            );
         }
     }
 }

@@ -88,8 +88,9 @@ pub struct RunSweep {
     out: Option<PathBuf>,
     /// Add the condition indicators of each point's TSA (tsa_rms … tsa_slf columns before
     /// `fault`; the carrier angle from the run's carrier speed, 768 samples/rev for
-    /// yang2017). Needs at least 3 carrier revolutions in the analysed window, else the
-    /// point's indicators are NaN and a warning says why.
+    /// yang2017); with `--sensor transfer-path` also each planet's, separated at the
+    /// sensor angle (planet1_rms … planetN_slf). Needs at least 3 carrier revolutions in
+    /// the analysed window, else the point's indicators are NaN and a warning says why.
     #[arg(long)]
     indicators: bool,
 }
@@ -218,7 +219,16 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
             gs.sensor.model.name(),
             gs.sensor.sampling.name(),
             a.speed_profile.as_ref().map_or("none".into(), |p| p.text())
-        ) + if a.indicators { " indicators=true" } else { "" },
+        ) + &if gs.sensor.model.has_transfer_path() {
+            // Where the housing sensor sits changes its signal (and the planets' windows).
+            format!(
+                " sensor_angle_deg={} sensor_width_deg={}",
+                gs.sensor.angle_rad.to_degrees(),
+                gs.sensor.half_width_rad.to_degrees()
+            )
+        } else {
+            String::new()
+        } + if a.indicators { " indicators=true" } else { "" },
         grid: format!(
             "breakages={} speeds_rpm={}",
             join(&grid.breakages),

@@ -14,7 +14,6 @@ use crate::signal::angle::CarrierAngle;
 use crate::signal::diagnose::{DiagnosticsOptions, SeparationOptions, diagnose};
 use crate::signal::indicators::Indicators;
 use crate::signal::orders::{OrderResampler, PASS_FRACTION, default_samples_per_rev};
-use crate::signal::separation::SeparationWindow;
 use crate::signal::{Analyzer, cursors};
 
 /// One planet's result: its number, its average over one planet revolution (tooth,
@@ -60,14 +59,7 @@ pub fn run(duration_s: f64) -> Result<PlanetDiagnostics, String> {
     let z = gs.teeth;
     let spr = default_samples_per_rev(z.ring, 3);
     let o = DiagnosticsOptions {
-        separation: Some(SeparationOptions {
-            planet_angles_rad: gs.planet_angles_rad.clone(),
-            planet_teeth: z.planet,
-            sensor_angle_rad: gs.sensor.angle_rad,
-            window: SeparationWindow::Hann,
-            width_rad: std::f64::consts::TAU / gs.planet_count() as f64,
-            mesh_order: k.mesh_hz,
-        }),
+        separation: Some(SeparationOptions::of_gear_set(&gs, k.mesh_hz)),
         ..DiagnosticsOptions::all(spr, z.ring, cursors(&k, spr as f64 / 2.0))
     };
     let d = diagnose(

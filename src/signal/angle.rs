@@ -108,6 +108,33 @@ impl CarrierAngle {
         })
     }
 
+    /// The angle of samples `i0..i1` only, its valid span clipped to them
+    /// ([`Self::has_valid_span`] says whether any of it is left).
+    pub fn slice(&self, i0: usize, i1: usize) -> Self {
+        let i1 = i1.min(self.revs.len());
+        let i0 = i0.min(i1);
+        Self {
+            revs: self.revs[i0..i1].to_vec(),
+            fs_hz: self.fs_hz,
+            valid: [
+                self.valid[0].max(i0) - i0,
+                self.valid[1].min(i1.saturating_sub(1)).saturating_sub(i0),
+            ],
+        }
+    }
+
+    /// Whether the angle is known over more than one sample.
+    pub fn has_valid_span(&self) -> bool {
+        self.valid[1] > self.valid[0]
+    }
+
+    /// Mean carrier speed over the valid span, rpm (None without a valid span).
+    pub fn mean_rpm(&self) -> Option<f64> {
+        let [a, b] = self.valid;
+        self.has_valid_span()
+            .then(|| (self.revs[b] - self.revs[a]) * self.fs_hz / (b - a) as f64 * 60.0)
+    }
+
     /// Carrier speed at sample i, rev/s (central difference of the angle).
     pub fn speed_rev_s(&self, i: usize) -> f64 {
         let [a, b] = self.valid;
@@ -205,6 +232,24 @@ mod tests {
         assert!(worst < 1e-5, "worst angle error {worst} rev");
         // f_c(1.5 s) = 2.5 rev/s.
         assert!((a.speed_rev_s(30_000) - 2.5).abs() < 1e-4);
+    }
+
+    /// A slice keeps the angles of its samples and clips the valid span; its mean speed
+    /// is the slope over that span (60 rpm: 1 rev/s, exact to rounding).
+    #[test]
+    fn a_slice_clips_the_valid_span() {
+        let a = CarrierAngle {
+            revs: (0..100).map(|i| f64::from(i) / 10.0).collect(),
+            fs_hz: 10.0,
+            valid: [20, 80],
+        };
+        let s = a.slice(50, 100);
+        assert_eq!((s.revs.len(), s.valid), (50, [0, 30]));
+        assert_eq!(s.revs[0], 5.0);
+        assert!((s.mean_rpm().unwrap() - 60.0).abs() < 1e-9);
+        let before = a.slice(0, 10);
+        assert!(!before.has_valid_span());
+        assert_eq!(before.mean_rpm(), None);
     }
 
     #[test]

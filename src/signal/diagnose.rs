@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use super::angle::CarrierAngle;
-use super::indicators::Indicators;
+use super::indicators::{Indicators, na4_run};
 use super::orders::{AngleSignal, OrderResampler, PASS_FRACTION};
 pub use super::separation::SeparationOptions;
 use super::separation::separate;
@@ -38,6 +38,10 @@ pub struct DiagnosticsOptions {
     pub cursors: Vec<Cursor>,
     /// Planet separation, when asked for (the mesh grid is chosen by [`diagnose`]).
     pub separation: Option<SeparationOptions>,
+    /// NA4 over a run history: the whole revolutions cut into this many consecutive
+    /// records (each of ⌊revolutions / records⌋, at least 3), NA4 of each normalised by
+    /// the records up to it ([`na4_run`]); 1: none.
+    pub na4_records: usize,
 }
 
 impl DiagnosticsOptions {
@@ -59,6 +63,7 @@ impl DiagnosticsOptions {
             peaks: 10,
             cursors,
             separation: None,
+            na4_records: 1,
         }
     }
 }
@@ -104,8 +109,14 @@ pub struct Diagnostics {
     /// Envelope band used, orders.
     pub order_band: Option<[f64; 2]>,
     pub order_envelope_peaks: Vec<OrderPeak>,
+    /// Order envelope spectrum up to [`DiagnosticsOptions::envelope_max_order`].
+    pub order_envelope: Option<Spectrum>,
     pub tsa: Option<TsaParts>,
     pub tsa_indicators: Option<Indicators>,
+    /// NA4 of each record of the run history (see [`DiagnosticsOptions::na4_records`])
+    /// and the revolutions in each; empty for one record.
+    pub na4_run: Vec<f64>,
+    pub revolutions_per_record: usize,
     pub samples_per_mesh: usize,
     pub planets: Vec<PlanetDiagnostics>,
 }
@@ -128,8 +139,11 @@ pub fn diagnose(
         order_spectrum_peaks: Vec::new(),
         order_band: None,
         order_envelope_peaks: Vec::new(),
+        order_envelope: None,
         tsa: None,
         tsa_indicators: None,
+        na4_run: Vec::new(),
+        revolutions_per_record: 0,
         samples_per_mesh: 0,
         planets: Vec::new(),
     };
@@ -157,6 +171,7 @@ pub fn diagnose(
             .collect();
         d.order_band = Some(band);
         d.order_spectrum = Some(spectrum);
+        d.order_envelope = Some(env);
     }
     if o.tsa || o.indicators {
         let parts = TsaParts::of(average(whole, spr)?, o.tsa_orders);
@@ -164,6 +179,24 @@ pub fn diagnose(
             .indicators
             .then(|| Indicators::of(&parts, o.tsa_orders.mesh_bin));
         d.tsa = Some(parts);
+        if o.indicators && o.na4_records > 1 {
+            let per = revolutions / o.na4_records;
+            if per < 3 {
+                return Err(SignalError::Records {
+                    records: o.na4_records,
+                    revolutions,
+                    max: (revolutions / 3).max(1),
+                });
+            }
+            let residuals = whole
+                .chunks_exact(per * spr)
+                .take(o.na4_records)
+                .map(|record| Ok(TsaParts::of(average(record, spr)?, o.tsa_orders).residual))
+                .collect::<Result<Vec<_>, SignalError>>()?;
+            let records: Vec<&[f64]> = residuals.iter().map(Vec::as_slice).collect();
+            d.na4_run = na4_run(&records);
+            d.revolutions_per_record = per;
+        }
     }
     if let Some(s) = &o.separation {
         // The mesh grid keeps the carrier grid's resolution: the same samples per mesh

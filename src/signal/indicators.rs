@@ -10,7 +10,8 @@
 //! - M6A = N² Σ(d−d̄)⁶ / (Σ(d−d̄)²)³;
 //! - M8A = N³ Σ(d−d̄)⁸ / (Σ(d−d̄)²)⁴;
 //! - NA4 = N Σ(r−r̄)⁴ / ((1/M) Σ_m Σ(r_m−r̄_m)²)², the variance averaged over the M records
-//!   of a run history; for one record (M = 1, as here) the kurtosis of r;
+//!   of a run history up to the current one; for one record (M = 1, [`Indicators::of`])
+//!   the kurtosis of r, for a series of records [`na4_run`];
 //! - ER (energy ratio) = RMS(d) / RMS(y);
 //! - SLF (sideband level factor) = (A_{z−1} + A_{z+1}) / σ_x, the first-order sidebands of
 //!   the fundamental mesh order z over the standard deviation of x.
@@ -50,6 +51,31 @@ pub fn normalised_moment(v: &[f64], k: i32) -> f64 {
         mk += d.powi(k);
     }
     ratio(n.powi(k / 2 - 1) * mk, m2.powi(k / 2))
+}
+
+/// NA4 of each record of a run history, in order: record m's residual r_m normalised by
+/// the variance averaged over records 1..=m (MATLAB's `gearConditionMetrics` with records
+/// sorted chronologically): NA4_m = N Σ(r_m−r̄_m)⁴ / ((1/m) Σ_{j≤m} Σ(r_j−r̄_j)²)². Unlike
+/// the kurtosis, it grows when the residual's amplitude grows from record to record.
+/// Records of unequal length use each record's own N.
+pub fn na4_run(residuals: &[&[f64]]) -> Vec<f64> {
+    let mut variance_sum = 0.0;
+    residuals
+        .iter()
+        .enumerate()
+        .map(|(m, r)| {
+            let n = r.len() as f64;
+            let mean = r.iter().sum::<f64>() / n;
+            let (mut m2, mut m4) = (0.0, 0.0);
+            for &x in *r {
+                let d = x - mean;
+                m2 += d * d;
+                m4 += d.powi(4);
+            }
+            variance_sum += m2;
+            ratio(n * m4, (variance_sum / (m + 1) as f64).powi(2))
+        })
+        .collect()
 }
 
 fn ratio(num: f64, den: f64) -> f64 {
@@ -153,6 +179,27 @@ impl Indicators {
 mod tests {
     use super::*;
     use crate::signal::tsa::TsaOrders;
+
+    /// NA4 over a run history: equal records give the kurtosis every time (M = 1 and
+    /// M > 1 agree); a record twice as large as the one before reads 16 Σr⁴ over
+    /// ((1 + 4)/2 Σr²)², 16/6.25 = 2.56 × its kurtosis, where the kurtosis stays put.
+    #[test]
+    fn na4_grows_with_the_residual_over_a_run_history() {
+        let r: Vec<f64> = (0..64)
+            .map(|i| ((i * 7 % 11) as f64 - 5.0).powi(3))
+            .collect();
+        let k = normalised_moment(&r, 4);
+        let twice: Vec<f64> = r.iter().map(|x| 2.0 * x).collect();
+        let same = na4_run(&[&r, &r, &r]);
+        for v in &same {
+            assert!((v - k).abs() < 1e-12 * k, "{v} vs {k}");
+        }
+        let grown = na4_run(&[&r, &twice]);
+        assert!((grown[0] - k).abs() < 1e-12 * k);
+        assert!((grown[1] / k - 2.56).abs() < 1e-12, "{}", grown[1] / k);
+        assert!((normalised_moment(&twice, 4) - k).abs() < 1e-12 * k);
+        assert!(na4_run(&[&[1.0, 1.0]])[0].is_nan());
+    }
 
     /// A pure mesh tone: FM0 = 2A/A = 2, SLF = 0,
     /// crest factor √2, kurtosis 1.5, a difference signal of round-off only.

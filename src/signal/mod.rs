@@ -62,6 +62,14 @@ pub enum SignalError {
     #[error("{got} whole carrier revolutions in the window; need at least {need}")]
     Revolutions { got: usize, need: usize },
     #[error(
+        "{records} NA4 records of the {revolutions} whole carrier revolutions would hold fewer than 3 revolutions each; allowed 1..={max} records"
+    )]
+    Records {
+        records: usize,
+        revolutions: usize,
+        max: usize,
+    },
+    #[error(
         "planet {planet}: {uncovered} of its {len} record positions never came under its window: give more revolutions or a wider --separation-width"
     )]
     Separation {

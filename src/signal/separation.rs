@@ -64,6 +64,22 @@ pub struct SeparationOptions {
     pub mesh_order: f64,
 }
 
+impl SeparationOptions {
+    /// McFadden's default for `gs`: a Hann window 2π/N wide around the preset's sensor
+    /// angle (`[sensor] angle_deg`), planets at their angles ψ_p, `mesh_order` mesh
+    /// periods per carrier revolution.
+    pub fn of_gear_set(gs: &crate::gearset::GearSet, mesh_order: f64) -> Self {
+        Self {
+            planet_angles_rad: gs.planet_angles_rad.clone(),
+            planet_teeth: gs.teeth.planet,
+            sensor_angle_rad: gs.sensor.angle_rad,
+            window: SeparationWindow::Hann,
+            width_rad: std::f64::consts::TAU / gs.planet_count() as f64,
+            mesh_order,
+        }
+    }
+}
+
 /// One planet's averaged tooth-mesh signal.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanetAverage {

@@ -9,10 +9,10 @@ mod table;
 use serde::Serialize;
 
 use crate::dynamics::{RunConfig, Simulation, SpeedProfile, Validity, Verdict};
-use crate::gearset::{GearSet, Kinematics};
+use crate::gearset::{GearSet, Kinematics, SensorModel};
 use crate::mesh::{Fault, FaultError};
 use crate::signal::angle::CarrierAngle;
-use crate::signal::diagnose::{DiagnosticsOptions, diagnose};
+use crate::signal::diagnose::{DiagnosticsOptions, SeparationOptions, diagnose};
 use crate::signal::indicators::Indicators;
 use crate::signal::orders::{OrderResampler, default_samples_per_rev};
 use crate::signal::{Analyzer, BandChoice, Stats, Window, cursors, line_value};
@@ -279,6 +279,12 @@ pub struct SweepRow {
     /// not be computed: fewer than 3 revolutions; the reason is in the warnings).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub indicators: Option<Indicators>,
+    /// Each planet's indicators (planets 1..N in order), when the sweep asked for
+    /// indicators and the preset's sensor is `transfer-path`: McFadden's separation at
+    /// the preset's sensor angle, a Hann window 360°/N wide, as `analyze
+    /// --planet-separation` does (NaN where they could not be computed).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub planet_indicators: Vec<Indicators>,
 }
 
 /// A row and what it could not report (unresolved lines, the verdict's reasons).
@@ -393,15 +399,28 @@ pub fn run_point(
     let env_fp = line(fp, "f_p");
     let env_fp_minus_fc = line(fp - k.carrier_hz, "f_p-f_c");
     let env_fp_plus_fc = line(fp + k.carrier_hz, "f_p+f_c");
-    let indicators = settings.indicators.then(|| {
-        tsa_indicators(gs, &x, &carrier_rpm, fs).unwrap_or_else(|e| {
-            warnings.push(format!(
-                "point {} (p = {}, {} rpm): indicators not computed: {e}",
-                point.index, point.breakage, point.speed_rpm
-            ));
-            Indicators::from_values([f64::NAN; 11])
-        })
-    });
+    let separate = gs.sensor.model == SensorModel::TransferPath;
+    let (indicators, planet_indicators) = if settings.indicators {
+        let (tsa, planets) = tsa_indicators(gs, &x, &carrier_rpm, fs, separate.then_some(&k))
+            .unwrap_or_else(|e| {
+                warnings.push(format!(
+                    "point {} (p = {}, {} rpm): indicators not computed: {e}",
+                    point.index, point.breakage, point.speed_rpm
+                ));
+                let nan = Indicators::from_values([f64::NAN; 11]);
+                (
+                    nan,
+                    if separate {
+                        vec![nan; gs.planet_count()]
+                    } else {
+                        Vec::new()
+                    },
+                )
+            });
+        (Some(tsa), planets)
+    } else {
+        (None, Vec::new())
+    };
     let row = SweepRow {
         index: point.index,
         breakage: point.breakage,
@@ -424,6 +443,7 @@ pub fn run_point(
             .collect::<Vec<_>>()
             .join("; "),
         indicators,
+        planet_indicators,
     };
     warnings.extend(validity.reasons.iter().map(|r| {
         format!(
@@ -438,17 +458,20 @@ pub fn run_point(
 }
 
 /// The condition indicators of the TSA of `x` (sampled at `fs_hz`, carrier speed `rpm`
-/// per sample), order tracked at z_r ⌈7.5⌉ samples per revolution.
+/// per sample), order tracked at z_r ⌈7.5⌉ samples per revolution; with `separate` (the
+/// kinematics giving the model's mesh order), each planet's too.
 fn tsa_indicators(
     gs: &GearSet,
     x: &[f64],
     rpm: &[f64],
     fs_hz: f64,
-) -> Result<Indicators, crate::signal::SignalError> {
+    separate: Option<&Kinematics>,
+) -> Result<(Indicators, Vec<Indicators>), crate::signal::SignalError> {
     let angle = CarrierAngle::from_speed_rpm(rpm, fs_hz)?;
     let spr = default_samples_per_rev(gs.teeth.ring, 3);
     let opts = DiagnosticsOptions {
         orders: false,
+        separation: separate.map(|k| SeparationOptions::of_gear_set(gs, k.mesh_hz / k.carrier_hz)),
         ..DiagnosticsOptions::all(spr, gs.teeth.ring, Vec::new())
     };
     let d = diagnose(
@@ -458,7 +481,15 @@ fn tsa_indicators(
         &angle,
         &opts,
     )?;
-    Ok(d.tsa_indicators.expect("indicators were asked for"))
+    let planets = d
+        .planets
+        .iter()
+        .map(|p| p.indicators.expect("indicators were asked for"))
+        .collect();
+    Ok((
+        d.tsa_indicators.expect("indicators were asked for"),
+        planets,
+    ))
 }
 
 /// What a sweep produced: rows in grid order, the failed points, and the warnings

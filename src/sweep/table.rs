@@ -27,7 +27,8 @@ const VERDICT_COLUMN: usize = 11;
 
 /// The CSV columns: [`SweepRow::values`] with `verdict` inserted at [`VERDICT_COLUMN`],
 /// then the fault spec. A sweep with indicators has the 11 columns `tsa_rms` … `tsa_slf`
-/// ([`Indicators::NAMES`]) before `fault` ([`columns`]).
+/// ([`Indicators::NAMES`]) before `fault`, and with separated planets 11 more per planet,
+/// `planet1_rms` … `planetN_slf` ([`columns`]).
 pub const COLUMNS: [&str; 15] = [
     "index",
     "breakage",
@@ -46,15 +47,28 @@ pub const COLUMNS: [&str; 15] = [
     "fault",
 ];
 
-/// The header's columns, with or without the indicator columns.
-pub fn columns(with_indicators: bool) -> Vec<String> {
+/// The header's columns, with or without the indicator columns, and with those of
+/// `planets` separated planets.
+pub fn columns(with_indicators: bool, planets: usize) -> Vec<String> {
     let n = COLUMNS.len();
     let mut c: Vec<String> = COLUMNS[..n - 1].iter().map(|s| s.to_string()).collect();
     if with_indicators {
         c.extend(Indicators::NAMES.iter().map(|n| format!("tsa_{n}")));
+        for p in 1..=planets {
+            c.extend(Indicators::NAMES.iter().map(|n| format!("planet{p}_{n}")));
+        }
     }
     c.push(COLUMNS[n - 1].to_string());
     c
+}
+
+/// The indicator columns a header has: none, the TSA's, and how many planets' (None: not
+/// a header [`columns`] writes).
+fn header_layout(header: &str) -> Option<(bool, usize)> {
+    let planets = header.matches(",planet").count() / Indicators::NAMES.len();
+    [(false, 0), (true, planets)]
+        .into_iter()
+        .find(|&(with, p)| header == columns(with, p).join(","))
 }
 
 /// A sweep's results with what identifies the sweep.
@@ -135,6 +149,7 @@ impl SweepRow {
             size: v[12],
             fault,
             indicators: None,
+            planet_indicators: Vec::new(),
         }
     }
 }
@@ -154,7 +169,13 @@ pub fn write_csv(path: &Path, file: &SweepFile) -> Result<(), TableError> {
     out.push_str(&format!("# grid: {}\n", file.grid));
     out.push_str(&format!("# shard: {}\n", file.shard));
     let with_indicators = file.rows.iter().any(|r| r.indicators.is_some());
-    out.push_str(&columns(with_indicators).join(","));
+    let planets = file
+        .rows
+        .iter()
+        .map(|r| r.planet_indicators.len())
+        .max()
+        .unwrap_or(0);
+    out.push_str(&columns(with_indicators, planets).join(","));
     out.push('\n');
     for r in &file.rows {
         let v = r.values();
@@ -166,8 +187,12 @@ pub fn write_csv(path: &Path, file: &SweepFile) -> Result<(), TableError> {
             .collect();
         cells.insert(VERDICT_COLUMN, r.verdict.name().to_string());
         if with_indicators {
-            let v = r.indicators.map_or([f64::NAN; 11], |i| i.values());
-            cells.extend(v.iter().map(|x| format!("{x:e}")));
+            let nan = [f64::NAN; 11];
+            let tsa = r.indicators.map_or(nan, |i| i.values());
+            let planet = |p: usize| r.planet_indicators.get(p).map_or(nan, Indicators::values);
+            for v in std::iter::once(tsa).chain((0..planets).map(planet)) {
+                cells.extend(v.iter().map(|x| format!("{x:e}")));
+            }
         }
         cells.push(format!("\"{}\"", r.fault.replace('"', "")));
         out.push_str(&cells.join(","));
@@ -225,14 +250,9 @@ pub fn read_csv(path: &Path) -> Result<SweepFile, TableError> {
     let grid = header("# grid:")?;
     let shard = header("# shard:")?;
     let header_columns = header("")?;
-    let with_indicators = if header_columns == columns(false).join(",") {
-        false
-    } else if header_columns == columns(true).join(",") {
-        true
-    } else {
-        return Err(fmt(5, format!("unexpected columns `{header_columns}`")));
-    };
-    let names = columns(with_indicators);
+    let (with_indicators, planets) = header_layout(&header_columns)
+        .ok_or_else(|| fmt(5, format!("unexpected columns `{header_columns}`")))?;
+    let names = columns(with_indicators, planets);
     let mut rows = Vec::new();
     let mut failures = Vec::new();
     for (i, l) in lines {
@@ -261,7 +281,7 @@ pub fn read_csv(path: &Path) -> Result<SweepFile, TableError> {
                 ));
             }
         };
-        let mut v = [0.0; 24];
+        let mut v = vec![0.0; names.len() - 2];
         let numbers = cells[..names.len() - 1]
             .iter()
             .enumerate()
@@ -278,7 +298,10 @@ pub fn read_csv(path: &Path) -> Result<SweepFile, TableError> {
         let base: [f64; 13] = std::array::from_fn(|k| v[k]);
         let mut row = SweepRow::from_values(base, verdict, fault);
         if with_indicators {
-            row.indicators = Some(Indicators::from_values(std::array::from_fn(|k| v[13 + k])));
+            let block =
+                |b: usize| Indicators::from_values(std::array::from_fn(|k| v[13 + 11 * b + k]));
+            row.indicators = Some(block(0));
+            row.planet_indicators = (1..=planets).map(block).collect();
         }
         rows.push(row);
     }

@@ -1,0 +1,289 @@
+//! The plot column of the explorer: mesh stiffness and sensor waveform over the time
+//! window, the spectrogram, the spectrum and envelope spectrum (in Hz, or in carrier
+//! orders with the *orders* view), and the TSA views.
+
+use super::analysis::TraceOutcome;
+use super::{Explorer, plots, tsa_plot};
+use crate::mesh::MeshKind;
+use crate::signal::diagnose::Diagnostics;
+use crate::signal::{Analysis, Spectrum};
+
+const ERROR: egui::Color32 = egui::Color32::from_rgb(255, 110, 110);
+
+/// The diagnostics of a trace, when they were computed and succeeded.
+fn diag(t: Option<&TraceOutcome>) -> Option<&Diagnostics> {
+    t?.diagnostics.as_ref()?.as_ref().ok()
+}
+
+impl Explorer {
+    pub(super) fn plots(&mut self, ui: &mut egui::Ui, height: f32) {
+        // Four plots (five with the spectrogram) and their captions (about 22 points
+        // each) share the height.
+        let tsa_plots = if !self.live.tsa {
+            0.0
+        } else if self.loaded.diagnostics.separation.is_some() {
+            2.0
+        } else {
+            1.0
+        };
+        let plots = if self.live.spectrogram { 5.0 } else { 4.0 } + tsa_plots;
+        // With the TSA views the column scrolls (see `central`): plots stay readable.
+        let min_h = if self.live.tsa { 130.0 } else { 80.0 };
+        let h = ((height - plots * 22.0 - 24.0) / plots).max(min_h);
+        let span = self.live.time_span_s;
+        let newest = self.simulated_s();
+        let centre = self.playback.time_s;
+        let window = if self.playback.live {
+            (newest - span, newest)
+        } else {
+            (centre - span / 2.0, centre + span / 2.0)
+        };
+        let compare = self.applied.compare_healthy && !self.loaded.mesh.faults.is_empty();
+        // The healthy twin is drawn over the first planet whose meshes a fault changes.
+        let faulty = (0..self.loaded.gs().planet_count()).find(|&p| {
+            self.loaded.mesh.is_faulted(MeshKind::Sun, p)
+                || self.loaded.mesh.is_faulted(MeshKind::Ring, p)
+        });
+        let shown = self.shown_time_s();
+        ui.label(
+            "Mesh stiffness (Fig. 3): sun–planet solid, ring–planet dashed, faulted meshes thick",
+        );
+        let n = self.loaded.gs().planet_count();
+        let affected: Vec<bool> = [MeshKind::Sun, MeshKind::Ring]
+            .into_iter()
+            .flat_map(|k| (0..n).map(move |p| (k, p)))
+            .map(|(k, p)| self.loaded.mesh.is_faulted(k, p))
+            .collect();
+        let a = plots::stiffness(
+            ui,
+            (&self.history, &mut self.plot_cache),
+            window,
+            shown,
+            faulty.filter(|_| compare),
+            &affected,
+            h,
+        );
+        ui.label(
+            if self.loaded.gs().sensor.model == crate::gearset::SensorModel::TransferPath {
+                "Housing sensor (transfer path)"
+            } else {
+                "Ring sensor (Fig. 7)"
+            },
+        );
+        let b = plots::waveform(
+            ui,
+            (&self.history, &mut self.plot_cache),
+            window,
+            shown,
+            compare,
+            self.measured.as_ref(),
+            h,
+        );
+        self.hover_s = a.hover_s.or(b.hover_s);
+        if let Some(t) = a.clicked_s.or(b.clicked_s) {
+            let pose_span = self.history.pose_span_s();
+            self.playback.seek(t, pose_span);
+        }
+        if self.live.spectrogram {
+            if self.spectrogram_stale {
+                if let Some(f) = self
+                    .latest_analysis
+                    .as_ref()
+                    .and_then(|o| o.spectrogram.as_ref())
+                {
+                    self.spectrogram.update(ui.ctx(), f, self.applied.run_up);
+                }
+                self.spectrogram_stale = false;
+            }
+            ui.label(if self.applied.run_up {
+                "Spectrogram of the newest 4 s against carrier speed, mesh orders k f_m (Campbell)"
+            } else {
+                "Spectrogram of the newest 4 s (dB re its largest cell)"
+            });
+            self.spectrogram.show(ui, h, self.loaded.gs().teeth.ring);
+        }
+        self.spectra(ui, h);
+        if self.live.tsa {
+            self.tsa_views(ui, h);
+        }
+    }
+
+    /// The spectrum and envelope spectrum of the newest window, in Hz or (with the
+    /// orders view) in carrier orders.
+    fn spectra(&self, ui: &mut egui::Ui, h: f32) {
+        let Some(o) = self.latest_analysis.as_ref() else {
+            ui.label("Spectra appear once a tenth of the analysis window has been simulated.");
+            return;
+        };
+        let measured_name = self.measured.as_ref().map_or("", |m| m.name.as_str());
+        if self.live.orders {
+            return self.order_spectra(ui, o, measured_name, h);
+        }
+        let an = match &o.run.analysis {
+            Ok(an) => an,
+            Err(e) => {
+                ui.colored_label(ERROR, format!("analysis: {e}"));
+                return;
+            }
+        };
+        let healthy = o.healthy.as_ref().and_then(|t| t.analysis.as_ref().ok());
+        let measured = o.measured.as_ref().and_then(|t| t.analysis.as_ref().ok());
+        if let Some(Err(e)) = o.measured.as_ref().map(|t| &t.analysis) {
+            ui.colored_label(ERROR, format!("measured record: {e}"));
+        }
+        ui.label(format!(
+            "Spectrum (Fig. 8) of the newest {:.2} s · RMS {:.3} m/s²{}",
+            an.n_samples as f64 / an.fs_hz,
+            an.stats.rms,
+            measured.map_or_else(String::new, |m| format!(" (measured {:.3})", m.stats.rms))
+        ));
+        let plot =
+            |ui: &mut egui::Ui, id, pick: fn(&Analysis) -> &Spectrum, peaks, max_x, y_label| {
+                plots::SpectrumPlot {
+                    id,
+                    spectrum: pick(an),
+                    healthy: healthy.map(pick),
+                    measured: measured.map(|x| (measured_name, pick(x))),
+                    cursors: &an.cursors,
+                    marked: plots::labelled(peaks),
+                    max_x,
+                    x_label: "f (Hz)",
+                    y_label,
+                    run_label: self.run_label(),
+                }
+                .show(ui, h);
+            };
+        let spectrum: fn(&Analysis) -> &Spectrum = |a| &a.spectrum;
+        let envelope: fn(&Analysis) -> &Spectrum = |a| &a.envelope;
+        plot(
+            ui,
+            "spectrum",
+            spectrum,
+            &an.spectrum_peaks,
+            self.live.spectrum_max_hz,
+            "|S| (m/s²)",
+        );
+        ui.label(format!(
+            "Envelope spectrum (Fig. 9), band {:.0}–{:.0} Hz",
+            an.band_hz[0], an.band_hz[1]
+        ));
+        plot(
+            ui,
+            "envelope",
+            envelope,
+            &an.envelope_peaks,
+            self.live.envelope_max_hz,
+            "|E| (m/s²)",
+        );
+    }
+
+    /// The run's name in the spectra's legends.
+    fn run_label(&self) -> &'static str {
+        if self.loaded.mesh.faults.is_empty() {
+            "run"
+        } else {
+            "faulty run"
+        }
+    }
+
+    /// The order spectrum and order envelope spectrum of the newest revolutions.
+    fn order_spectra(&self, ui: &mut egui::Ui, o: &super::analysis::Outcome, name: &str, h: f32) {
+        let d = match &o.run.diagnostics {
+            Some(Ok(d)) => d,
+            Some(Err(e)) => {
+                ui.colored_label(ERROR, format!("orders: {e}"));
+                return;
+            }
+            None => {
+                ui.label("Order spectra appear with the next analysis.");
+                return;
+            }
+        };
+        let (Some(spectrum), Some(envelope)) = (&d.order_spectrum, &d.order_envelope) else {
+            return;
+        };
+        if let Some(Some(Err(e))) = o.measured.as_ref().map(|t| &t.diagnostics) {
+            ui.colored_label(ERROR, format!("measured record, orders: {e}"));
+        }
+        let healthy = diag(o.healthy.as_ref());
+        let measured = diag(o.measured.as_ref());
+        let rpm = self
+            .history
+            .mean_carrier_rpm(4000)
+            .unwrap_or(self.applied.set_speed_rpm);
+        let cursors = &self.loaded.diagnostics.cursors;
+        let marked = |p: &[crate::signal::diagnose::OrderPeak]| -> Vec<[f64; 2]> {
+            p.iter()
+                .filter(|p| p.label.is_some())
+                .map(|p| [p.order, p.amplitude])
+                .collect()
+        };
+        ui.label(format!(
+            "Order spectrum of the newest {} whole carrier revolutions (resolution 1/{} order; peaks searched to {:.0})",
+            d.revolutions,
+            d.revolutions,
+            crate::signal::orders::PASS_FRACTION * d.samples_per_rev as f64 / 2.0
+        ));
+        plots::SpectrumPlot {
+            id: "order spectrum",
+            spectrum,
+            healthy: healthy.and_then(|x| x.order_spectrum.as_ref()),
+            measured: measured.and_then(|x| Some((name, x.order_spectrum.as_ref()?))),
+            cursors,
+            marked: marked(&d.order_spectrum_peaks),
+            // At most the Nyquist order of the order-tracked signal.
+            max_x: (self.live.spectrum_max_hz / (rpm / 60.0)).min(d.samples_per_rev as f64 / 2.0),
+            x_label: "carrier order",
+            y_label: "|S| (m/s²)",
+            run_label: self.run_label(),
+        }
+        .show(ui, h);
+        let [lo, hi] = d.order_band.unwrap_or([0.0, 0.0]);
+        ui.label(format!(
+            "Order envelope spectrum, band {lo:.1}–{hi:.1} orders"
+        ));
+        plots::SpectrumPlot {
+            id: "order envelope",
+            spectrum: envelope,
+            healthy: healthy.and_then(|x| x.order_envelope.as_ref()),
+            measured: measured.and_then(|x| Some((name, x.order_envelope.as_ref()?))),
+            cursors,
+            marked: marked(&d.order_envelope_peaks),
+            max_x: d.order_envelope.as_ref().map_or(1.0, |e| {
+                e.resolution_hz * e.amplitude.len().saturating_sub(1) as f64
+            }),
+            x_label: "carrier order",
+            y_label: "|E| (m/s²)",
+            run_label: self.run_label(),
+        }
+        .show(ui, h);
+    }
+
+    /// The carrier TSA and, when separated, the planets' averages.
+    fn tsa_views(&self, ui: &mut egui::Ui, h: f32) {
+        let Some(o) = self.latest_analysis.as_ref() else {
+            return;
+        };
+        match &o.run.diagnostics {
+            Some(Ok(d)) => {
+                let name = self.measured.as_ref().map_or("", |m| m.name.as_str());
+                let t = tsa_plot::TsaTraces {
+                    run: d,
+                    healthy: diag(o.healthy.as_ref()),
+                    measured: diag(o.measured.as_ref()).map(|m| (name, m)),
+                };
+                if let Some(Some(Err(e))) = o.measured.as_ref().map(|t| &t.diagnostics) {
+                    ui.colored_label(ERROR, format!("measured record, TSA: {e}"));
+                }
+                tsa_plot::carrier(ui, t, h);
+                tsa_plot::planets(ui, t, h);
+            }
+            Some(Err(e)) => {
+                ui.colored_label(ERROR, format!("TSA: {e}"));
+            }
+            None => {
+                ui.label("The TSA appears with the next analysis.");
+            }
+        }
+    }
+}
