@@ -146,11 +146,16 @@ fn a_measured_record_is_analysed_beside_a_run_at_its_speed() {
         .unwrap();
     assert!((top.order - 96.0).abs() < 0.05, "{}", top.order);
     assert!((top.amplitude - 1.0).abs() < 0.02, "{}", top.amplitude);
+    println!(
+        "measured record: order {:.4} amplitude {:.5}",
+        top.order, top.amplitude
+    );
     let third = d
         .order_spectrum_peaks
         .iter()
         .find(|p| (p.order - 3.0).abs() < 0.05)
         .expect("order 3");
+    println!("order 3 amplitude {:.5}", third.amplitude);
     assert!((third.amplitude - 0.5).abs() < 0.01, "{}", third.amplitude);
     // Its TSA: one revolution holding 96 periods of the unit sine; RMS √(1/2 + 1/8).
     let rms = d.tsa_indicators.unwrap().rms;
