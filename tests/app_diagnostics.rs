@@ -4,7 +4,12 @@
 //! tracked and averaged alike, and the simulation follows its speed.
 #![cfg(feature = "gui")]
 
-use std::time::Duration;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
 
 use gearscope::app::Explorer;
 use gearscope::app::measured::{Measured, MeasuredSpec};
@@ -160,5 +165,68 @@ fn a_measured_record_is_analysed_beside_a_run_at_its_speed() {
     // Its TSA: one revolution holding 96 periods of the unit sine; RMS √(1/2 + 1/8).
     let rms = d.tsa_indicators.unwrap().rms;
     assert!((rms - (0.625f64).sqrt()).abs() < 0.01, "{rms}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A file dropped on the window (what winit hands eframe).
+#[derive(Debug)]
+struct Dropped(PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+/// Runs `h` frame by frame (the analysis thread answers in its own time) until a label
+/// containing `text` is shown, for at most 60 s.
+fn until_shown(h: &mut Harness<'_>, text: &str) {
+    let start = Instant::now();
+    while h.query_all_by_label_contains(text).next().is_none() {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "`{text}` never appeared"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+        h.run_steps(1);
+    }
+}
+
+/// Through the window as a user works it: a finished run, then the *orders* and *TSA*
+/// checkboxes clicked in the controls (the spectra become order spectra, the TSA plot
+/// appears), then a record dropped on the window (named in the controls, analysed
+/// beside the run).
+#[test]
+fn the_checkboxes_and_a_dropped_record_reach_the_plots() {
+    let mut e = explorer_with_angle_views(1.2);
+    let live = e.live_options_mut();
+    live.orders = false;
+    live.tsa = false;
+    live.debug_overlay = false;
+    e.set_running(true);
+    finish(&mut e);
+    let dir = std::env::temp_dir().join(format!("gearscope-app-drop-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("dropped.csv");
+    write_record(&path);
+    // Tall enough that the controls need no scrolling.
+    let mut h = Harness::builder()
+        .with_size([1280.0, 1600.0])
+        .build_ui(move |ui| e.ui(ui));
+    h.run_steps(2);
+    h.get_by_label_contains("Spectrum (Fig. 8)");
+    assert!(h.query_by_label_contains("Order spectrum").is_none());
+    h.get_by_label("orders").click();
+    h.get_by_label("TSA").click();
+    until_shown(&mut h, "Order spectrum of the newest");
+    until_shown(&mut h, "TSA of the newest");
+    until_shown(&mut h, "Planet separation");
+    h.input_mut().dropped_files.push(Arc::new(Dropped(path)));
+    h.run_steps(1);
+    until_shown(&mut h, "dropped.csv (column `accel`)");
     std::fs::remove_dir_all(&dir).unwrap();
 }
