@@ -126,3 +126,29 @@ fn drop_joins_a_running_thread_that_nobody_reads() {
     rx.recv_timeout(Duration::from_secs(10))
         .expect("drop did not return within 10 s");
 }
+
+/// `Command::Pace`: held to 0.25× real time, the thread simulates at most a quarter of
+/// the wall time that passed, plus the one batch (15 ms of stepping, under 0.05 s
+/// simulated even at 3× real time) it runs before it finds itself ahead; and it does
+/// go on (the pace sleeps, it does not stop).
+#[test]
+fn the_pace_holds_the_simulation_to_a_multiple_of_real_time() {
+    let mut s = setup(237.0, None);
+    s.with_healthy = false;
+    let w = Worker::spawn(s, || {}).unwrap();
+    assert!(w.send(Command::Pace(Some(0.25))));
+    let start = Instant::now();
+    assert!(w.send(Command::Run));
+    let batches = collect(&w, |_| start.elapsed() >= Duration::from_secs(2));
+    let wall_s = start.elapsed().as_secs_f64();
+    let simulated_s = samples(&batches) as f64 / FS;
+    println!("paced at 0.25×: {simulated_s:.3} s simulated in {wall_s:.3} s");
+    assert!(
+        simulated_s <= 0.25 * wall_s + 0.05,
+        "{simulated_s} s simulated in {wall_s} s"
+    );
+    assert!(
+        simulated_s > 0.05,
+        "{simulated_s} s simulated in {wall_s} s"
+    );
+}

@@ -37,6 +37,8 @@ pub struct LiveOptions {
     pub tsa: bool,
     /// Carrier revolutions the orders and TSA views take, newest first.
     pub revolutions: f64,
+    /// The simulation held to at most this many × real time (None: as fast as it goes).
+    pub pace_x: Option<f64>,
 }
 
 impl Default for LiveOptions {
@@ -50,6 +52,7 @@ impl Default for LiveOptions {
             orders: false,
             tsa: false,
             revolutions: super::diagnostics::DEFAULT_REVOLUTIONS,
+            pace_x: None,
         }
     }
 }
@@ -298,6 +301,7 @@ pub fn show(
     {
         view.view = None;
     }
+    pace_control(ui, &mut live.pace_x);
     ui.checkbox(&mut live.debug_overlay, "frame-time overlay");
     action
 }
@@ -402,4 +406,26 @@ fn measured_controls(ui: &mut egui::Ui, measured: Option<&str>, action: &mut Con
         }
     });
     ui.data_mut(|d| d.insert_temp(id, draft));
+}
+
+/// The simulation's pace: off, or at most a multiple of real time.
+fn pace_control(ui: &mut egui::Ui, pace_x: &mut Option<f64>) {
+    ui.horizontal(|ui| {
+        let mut on = pace_x.is_some();
+        let label = ui
+            .checkbox(&mut on, "pace ≤")
+            .on_hover_text("Hold the simulation to at most this many × real time, so that a machine without a GPU has cores left to draw with (gearscope app --pace; auto: 1.5× on a CPU adapter).")
+            .id;
+        let mut x = pace_x.unwrap_or(super::pace::CPU_ADAPTER_PACE_X);
+        if on {
+            ui.add(
+                DragValue::new(&mut x)
+                    .range(super::pace::PACE_RANGE_X)
+                    .speed(0.05)
+                    .suffix(" × real time"),
+            )
+            .labelled_by(label);
+        }
+        *pace_x = on.then_some(x);
+    });
 }

@@ -121,7 +121,11 @@ impl Explorer {
         // before anything else, and a spare one would be joined (waited for) on drop.
         if sim {
             match Worker::spawn(setup.clone(), (self.notify)()) {
-                Ok(w) => self.worker = w,
+                Ok(w) => {
+                    self.worker = w;
+                    // The fresh thread runs unpaced until told.
+                    self.sent_pace = None;
+                }
                 Err(e) => {
                     self.error = Some(format!("cannot start a fresh simulation thread: {e}"));
                     return;

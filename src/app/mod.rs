@@ -13,6 +13,7 @@ pub mod failure;
 pub mod gear_view;
 pub mod history;
 pub mod measured;
+pub mod pace;
 pub mod playback;
 pub mod plot_cache;
 mod plot_panel;
@@ -143,6 +144,8 @@ pub struct Explorer {
     last_frame: Option<Instant>,
     /// A measured record shown beside the run (`--input`, a dropped file).
     measured: Option<measured::Measured>,
+    /// The pace the simulation thread was last told (None: not told yet).
+    sent_pace: Option<Option<f64>>,
     /// Background threads that failed (their banners), until Reset restarts them.
     failures: Vec<ThreadFailure>,
     /// Makes the repaint callback a fresh thread gets.
@@ -203,6 +206,7 @@ impl Explorer {
             opened: Instant::now(),
             last_frame: None,
             measured: None,
+            sent_pace: None,
             failures: Vec::new(),
             notify,
         })
@@ -247,6 +251,10 @@ impl Explorer {
     /// Takes what the threads have sent, and notes a thread that failed.
     pub fn pump(&mut self) {
         self.note_failed_threads();
+        let pace = self.live.pace_x;
+        if self.sent_pace != Some(pace) && self.worker.send(Command::Pace(pace)) {
+            self.sent_pace = Some(pace);
+        }
         for b in self.worker.receive() {
             if b.run != self.run {
                 continue;
@@ -343,6 +351,11 @@ impl Explorer {
             }
             Err(e) => self.error = Some(format!("measured record: {e}")),
         }
+    }
+
+    /// The pace the simulation is held to, × real time (None: as fast as it goes).
+    pub fn pace_x(&self) -> Option<f64> {
+        self.live.pace_x
     }
 
     /// The measured record's name, when one is open.

@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use super::Explorer;
 use crate::app::settings::Settings;
-use crate::render::{AdapterChoice, GearPipeline, Msaa, adapter};
+use crate::render::{AdapterChoice, Feathering, GearPipeline, Msaa, adapter};
 
 /// How the window starts.
 #[derive(Debug, Clone)]
@@ -27,6 +27,10 @@ pub struct AppOptions {
     pub size: [f32; 2],
     /// Multisample anti-aliasing (auto: from the adapter).
     pub msaa: Msaa,
+    /// egui's shape anti-aliasing (auto: from the adapter).
+    pub feathering: Feathering,
+    /// The simulation's pace (auto: from the adapter).
+    pub pace: super::pace::PaceChoice,
     /// A measured record to show beside the run (its typical speed already applied to
     /// `settings`).
     pub measured: Option<super::measured::Measured>,
@@ -62,6 +66,9 @@ struct Window {
     screenshot_requested: bool,
     outcomes: Outcomes,
     adapter: AdapterChoice,
+    feathering: bool,
+    /// The panels' fill of the dark and the light theme, painted as the clear colour.
+    panel_fill: [egui::Color32; 2],
 }
 
 impl Window {
@@ -74,6 +81,11 @@ impl Window {
 }
 
 impl eframe::App for Window {
+    /// The panels' own colour: the panels are drawn without a fill (see [`run`]).
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        self.panel_fill[usize::from(!visuals.dark_mode)].to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.explorer.ui(ui);
         let Some(after) = self.options.exit_after_s else {
@@ -132,6 +144,8 @@ impl eframe::App for Window {
                     "backend": format!("{:?}", self.adapter.backend),
                 },
                 "msaa_samples": self.adapter.msaa_samples,
+                "feathering": self.feathering,
+                "pace_x_real_time": self.explorer.pace_x(),
                 "plot_decimations": self.explorer.plot_decimations(),
                 "wall_s": self.started.elapsed().as_secs_f64(),
             });
@@ -160,6 +174,8 @@ fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), Stri
 pub fn run(options: AppOptions) -> Result<(), AppError> {
     let choice = adapter::choose(options.msaa).map_err(AppError::Adapter)?;
     let samples = choice.msaa_samples;
+    let feathering = options.feathering.on(choice.device_type);
+    let pace_x = options.pace.limit_x(choice.kind() == "CPU");
     let outcomes: Outcomes = Arc::default();
     let written = Arc::clone(&outcomes);
     let size = if options.size[0] > 0.0 {
@@ -183,12 +199,22 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
                 return Err("the wgpu renderer did not start (no adapter: install mesa-vulkan-drivers, see scripts/setup.sh)".into());
             };
             GearPipeline::register(rs, samples);
+            // The panels tile the window: their fill is painted by clearing it instead of
+            // as quads over it (on a CPU adapter each full-window layer costs as much as
+            // the plots: 6.8 → 10.1 frames/s at 1280×800 under lavapipe).
+            let panel_fill = [egui::Theme::Dark, egui::Theme::Light]
+                .map(|t| cc.egui_ctx.style_of(t).visuals.panel_fill);
+            cc.egui_ctx
+                .all_styles_mut(|s| s.visuals.panel_fill = egui::Color32::TRANSPARENT);
+            cc.egui_ctx
+                .tessellation_options_mut(|t| t.feathering = feathering);
             let ctx = cc.egui_ctx.clone();
             let mut explorer = Explorer::new(options.settings.clone(), options.run, move || {
                 ctx.request_repaint()
             })?;
             explorer.set_measured(options.measured.clone());
             let live = explorer.live_options_mut();
+            live.pace_x = pace_x;
             live.orders = options.orders;
             live.tsa = options.tsa;
             live.revolutions = options.revolutions;
@@ -199,6 +225,8 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
                 screenshot_requested: false,
                 outcomes: written,
                 adapter: choice,
+                feathering,
+                panel_fill,
             }))
         }),
     )?;

@@ -7,6 +7,7 @@ use std::sync::mpsc::{self, Receiver, RecvTimeoutError, SyncSender, TryRecvError
 use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
 
+use super::pace::Pace;
 use crate::dynamics::{Pose, RunConfig, Sample, SimError, Simulation, Validity, stability};
 use crate::gearset::GearSet;
 
@@ -16,6 +17,8 @@ pub const MAX_PENDING_S: f64 = 0.5;
 const BATCHES_IN_FLIGHT: usize = 4;
 /// Wall time between batches, s (about one per displayed frame).
 const BATCH_WALL_S: f64 = 0.015;
+/// Longest sleep of the pace at a time (commands are taken meanwhile).
+const MAX_PACE_WAIT: Duration = Duration::from_millis(50);
 /// The validity verdict judges the run from this time on, s (the CLI's default for runs
 /// of 2 s or more).
 pub const JUDGE_FROM_S: f64 = 1.0;
@@ -45,6 +48,8 @@ pub enum Command {
         run: u64,
         setup: Box<RunSetup>,
     },
+    /// Hold the simulation to at most this many × real time (None: as fast as it goes).
+    Pace(Option<f64>),
     Shutdown,
     /// Makes the thread panic with this message: the failure path the explorer reports
     /// and recovers from (a test-only command; nothing in the window sends it).
@@ -207,6 +212,10 @@ struct Thread {
     batches: SyncSender<Batch>,
     notify: Box<dyn Fn() + Send>,
     pending: Batch,
+    pace: Pace,
+    /// Wall instant and simulated time of the last batch sent while running: the speed
+    /// a batch reports is over the wall time since (sleeps of the pace included).
+    last_sent: Option<(Instant, f64)>,
 }
 
 impl Thread {
@@ -231,6 +240,8 @@ impl Thread {
             batches,
             notify,
             pending,
+            pace: Pace::default(),
+            last_sent: None,
         }
     }
 
@@ -241,8 +252,11 @@ impl Thread {
                 if !self.run.finished() {
                     self.running = true;
                     self.pending.halt = None;
+                    self.pace.restart();
+                    self.last_sent = None;
                 }
             }
+            Command::Pace(limit_x) => self.pace.set(limit_x),
             Command::Pause => {
                 self.running = false;
                 self.pending.halt = Some(Halt::Paused);
@@ -330,8 +344,16 @@ impl Thread {
                 }
                 continue;
             }
+            // Ahead of the pace: wait (taking commands) before stepping on.
+            let ahead = self.pace.wait_at(Instant::now(), self.run.sim.time_s());
+            if !ahead.is_zero() {
+                if let Err(RecvTimeoutError::Disconnected) = self.wait(ahead.min(MAX_PACE_WAIT)) {
+                    return;
+                }
+                continue;
+            }
             let start = Instant::now();
-            let t0 = self.run.sim.time_s();
+            let (since, t0) = *self.last_sent.get_or_insert((start, self.run.sim.time_s()));
             while start.elapsed().as_secs_f64() < BATCH_WALL_S {
                 for _ in 0..40 {
                     if let Err(e) = self.run.step(&mut self.pending) {
@@ -349,8 +371,12 @@ impl Thread {
                     break;
                 }
             }
-            let speed = (self.run.sim.time_s() - t0) / start.elapsed().as_secs_f64().max(1e-9);
-            self.flush(speed);
+            let now = Instant::now();
+            let sim_s = self.run.sim.time_s();
+            let speed = (sim_s - t0) / now.duration_since(since).as_secs_f64().max(1e-9);
+            if self.flush(speed) {
+                self.last_sent = Some((now, sim_s));
+            }
         }
     }
 

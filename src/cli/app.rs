@@ -3,10 +3,11 @@
 use std::path::PathBuf;
 
 use gearscope::app::measured::{Measured, MeasuredSpec};
+use gearscope::app::pace::PaceChoice;
 use gearscope::app::settings::Settings;
 use gearscope::app::{AppError, AppOptions, run as run_window};
 use gearscope::io::{AngleSource, Selection};
-use gearscope::render::Msaa;
+use gearscope::render::{Feathering, Msaa};
 use gearscope::signal::BandChoice;
 
 use super::args::{
@@ -120,6 +121,16 @@ pub struct Args {
     /// samples per pixel (2 and 8 where the adapter supports them).
     #[arg(long, default_value = "auto")]
     pub msaa: Msaa,
+    /// egui's anti-aliasing of lines and shapes (a blended one-pixel rim): auto (off on a
+    /// CPU adapter, where the rims of the dense plot traces cost a third of the frame;
+    /// on on a GPU), on, or off.
+    #[arg(long, default_value = "auto")]
+    pub feathering: Feathering,
+    /// Hold the simulation to at most this many × real time: auto (1.5 on a CPU adapter,
+    /// where the stepper and the software rasteriser share the cores; unlimited on a
+    /// GPU), off, or a multiple in [0.1, 1000]. Also a control in the window.
+    #[arg(long, default_value = "auto")]
+    pub pace: PaceChoice,
 }
 
 impl Default for Args {
@@ -251,6 +262,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         stats_out: a.stats_out,
         size: window_size(&a.size)?,
         msaa: a.msaa,
+        feathering: a.feathering,
+        pace: a.pace,
         measured,
         orders: a.orders,
         tsa: a.tsa,

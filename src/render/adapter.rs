@@ -5,7 +5,10 @@
 //! adapter (Mesa's lavapipe or llvmpipe) every MSAA sample is rasterised by the cores the
 //! simulation runs on, so *auto* turns MSAA off there and uses 4× on a GPU, where it is
 //! nearly free. 4× is the one count besides 1 that every wgpu adapter supports; 2× and 8×
-//! are checked against the adapter's features for the window's colour formats.
+//! are checked against the adapter's features for the window's colour formats. egui's own
+//! anti-aliasing of shapes (feathering: a one-pixel blended rim around every line and
+//! fill) is chosen the same way: off on a CPU adapter, where the rims of a dense plot
+//! trace are most of what it rasterises, on a GPU.
 
 use egui_wgpu::wgpu;
 
@@ -31,6 +34,42 @@ impl std::str::FromStr for Msaa {
                     "invalid MSAA `{s}`: expected auto, 1 (off), 2, 4 or 8"
                 )),
             },
+        }
+    }
+}
+
+/// egui's feathering (`gearscope app --feathering`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Feathering {
+    /// Off on a CPU adapter, on on a GPU.
+    #[default]
+    Auto,
+    On,
+    Off,
+}
+
+impl std::str::FromStr for Feathering {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim() {
+            "auto" => Ok(Self::Auto),
+            "on" => Ok(Self::On),
+            "off" => Ok(Self::Off),
+            _ => Err(format!(
+                "invalid feathering `{s}`: expected auto, on or off"
+            )),
+        }
+    }
+}
+
+impl Feathering {
+    /// Whether to feather on an adapter of `device_type`.
+    pub fn on(self, device_type: wgpu::DeviceType) -> bool {
+        match self {
+            Self::Auto => device_type != wgpu::DeviceType::Cpu,
+            Self::On => true,
+            Self::Off => false,
         }
     }
 }
@@ -138,6 +177,22 @@ mod tests {
             "3".parse::<Msaa>()
                 .unwrap_err()
                 .contains("auto, 1 (off), 2, 4 or 8")
+        );
+    }
+
+    #[test]
+    fn feathering_is_off_on_a_cpu_unless_asked_for() {
+        let (cpu, gpu) = (wgpu::DeviceType::Cpu, wgpu::DeviceType::IntegratedGpu);
+        assert!(!Feathering::Auto.on(cpu));
+        assert!(Feathering::Auto.on(gpu));
+        assert!(Feathering::On.on(cpu));
+        assert!(!Feathering::Off.on(gpu));
+        assert_eq!("off".parse(), Ok(Feathering::Off));
+        assert!(
+            "maybe"
+                .parse::<Feathering>()
+                .unwrap_err()
+                .contains("auto, on or off")
         );
     }
 
