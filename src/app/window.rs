@@ -175,7 +175,9 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
     let choice = adapter::choose(options.msaa).map_err(AppError::Adapter)?;
     let samples = choice.msaa_samples;
     let feathering = options.feathering.on(choice.device_type);
-    let pace_x = options.pace.limit_x(choice.kind() == "CPU");
+    let pace_x = options
+        .pace
+        .limit_x(choice.device_type == egui_wgpu::wgpu::DeviceType::Cpu);
     let outcomes: Outcomes = Arc::default();
     let written = Arc::clone(&outcomes);
     let size = if options.size[0] > 0.0 {
