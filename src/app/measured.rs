@@ -7,6 +7,7 @@
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
+use super::settings::Settings;
 use crate::io::{AngleError, AngleSource, ReadError, Selection, read_signal};
 use crate::signal::angle::CarrierAngle;
 
@@ -25,17 +26,11 @@ impl MeasuredSpec {
     /// A dropped file: its own sample rate, and its own speed column when it has one
     /// (a simulated CSV), else the constant `fallback_rpm` (the simulation's set speed).
     pub fn dropped(path: PathBuf, fallback_rpm: f64) -> Self {
-        let has_speed =
-            crate::io::csv_columns(&path).is_ok_and(|c| c.iter().any(|n| n == "carrier_speed_rpm"));
         Self {
             path,
             selection: Selection::default(),
             fs_hz: None,
-            angle: if has_speed {
-                AngleSource::FileSpeed
-            } else {
-                AngleSource::Constant(fallback_rpm)
-            },
+            angle: AngleSource::FileSpeedOr(fallback_rpm),
         }
     }
 }
@@ -120,6 +115,18 @@ impl Measured {
         self.typical_rpm
     }
 
+    /// Sets `s` to run beside this record: at its typical carrier speed and, when `s`
+    /// would run until paused, to stop at the record's end (so that the record stays
+    /// beside the run in the time plots). True if that changed `s`.
+    pub fn fit(&self, s: &mut Settings) -> bool {
+        let before = (s.set_speed_rpm, s.duration_s);
+        s.set_speed_rpm = self.typical_rpm;
+        if s.duration_s == 0.0 {
+            s.duration_s = self.duration_s();
+        }
+        (s.set_speed_rpm, s.duration_s) != before
+    }
+
     /// Sample indices with t0 ≤ i/fs ≤ t1 (s), within the record.
     pub fn range(&self, t0_s: f64, t1_s: f64) -> Range<usize> {
         let n = self.samples_m_per_s2.len();
@@ -194,6 +201,23 @@ mod tests {
         assert!(angle.mean_rpm().unwrap() < 0.985 * 235.0);
     }
 
+    /// Fitting sets the speed and, for a run without a stop time, the record's length;
+    /// fitting again changes nothing; a stop time already set stays.
+    #[test]
+    fn settings_are_fitted_to_the_record_once() {
+        let m = record(2.0, 60.0, 1000.0);
+        let mut s = Settings::default();
+        assert!(m.fit(&mut s));
+        assert_eq!((s.set_speed_rpm, s.duration_s), (m.typical_rpm(), 2.0));
+        assert!(!m.fit(&mut s));
+        let mut stopped = Settings {
+            duration_s: 0.5,
+            ..Settings::default()
+        };
+        assert!(m.fit(&mut stopped));
+        assert_eq!(stopped.duration_s, 0.5);
+    }
+
     #[test]
     fn windows_follow_the_simulated_time_and_stop_at_the_end() {
         let m = record(2.0, 60.0, 1000.0);
@@ -229,7 +253,7 @@ mod tests {
         let path = dir.join("x.csv");
         std::fs::write(&path, "x\n1\n2\n3\n").unwrap();
         let spec = MeasuredSpec::dropped(path.clone(), 237.0);
-        assert_eq!(spec.angle, AngleSource::Constant(237.0));
+        assert_eq!(spec.angle, AngleSource::FileSpeedOr(237.0));
         let e = Measured::open(&spec).unwrap_err();
         assert!(e.to_string().contains("--fs"), "{e}");
         let e = Measured::open(&MeasuredSpec {

@@ -319,22 +319,12 @@ impl Explorer {
         }
     }
 
-    /// Shows `m` beside the run (None: closes the record). The simulation is set to the
-    /// record's typical carrier speed (a comparison at the same speed) and, when it had no
-    /// stop time, to stop at the record's end, and restarted; its other settings stay.
+    /// Shows `m` beside the run (None: closes the record). The settings are fitted to the
+    /// record ([`measured::Measured::fit`]: its typical speed, its end as the stop time
+    /// when there was none) and the run restarted if that changed them.
     pub fn set_measured(&mut self, m: Option<measured::Measured>) {
-        if let Some(m) = &m {
-            let rpm = m.typical_rpm();
-            // A run that would stop only when paused stops at the record's end, so that
-            // the record stays beside it in the time plots.
-            let stop = self.applied.duration_s == 0.0;
-            if (rpm - self.applied.set_speed_rpm).abs() > 1e-9 * rpm || stop {
-                self.settings.set_speed_rpm = rpm;
-                if stop {
-                    self.settings.duration_s = m.duration_s();
-                }
-                self.apply();
-            }
+        if m.as_ref().is_some_and(|m| m.fit(&mut self.settings)) {
+            self.apply();
         }
         self.measured = m;
         self.last_analysis_at = None;
@@ -518,7 +508,7 @@ impl Explorer {
             self.apply();
         }
         if action.close_measured {
-            self.measured = None;
+            self.set_measured(None);
         }
         if let Some(path) = action.open_measured {
             self.open_dropped(path.into());

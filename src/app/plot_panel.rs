@@ -17,8 +17,8 @@ fn diag(t: Option<&TraceOutcome>) -> Option<&Diagnostics> {
 
 impl Explorer {
     pub(super) fn plots(&mut self, ui: &mut egui::Ui, height: f32) {
-        // Four plots (five with the spectrogram) and their captions (about 22 points
-        // each) share the height.
+        // Four plots (five with the spectrogram, one or two more with the TSA views) and
+        // their captions (about 22 points each) share the height.
         let tsa_plots = if !self.live.tsa {
             0.0
         } else if self.loaded.diagnostics.separation.is_some() {
@@ -199,7 +199,9 @@ impl Explorer {
                 return;
             }
         };
+        // An outcome from before the view was switched on has none yet.
         let (Some(spectrum), Some(envelope)) = (&d.order_spectrum, &d.order_envelope) else {
+            ui.label("Order spectra appear with the next analysis.");
             return;
         };
         if let Some(Some(Err(e))) = o.measured.as_ref().map(|t| &t.diagnostics) {
@@ -249,9 +251,7 @@ impl Explorer {
             measured: measured.and_then(|x| Some((name, x.order_envelope.as_ref()?))),
             cursors,
             marked: marked(&d.order_envelope_peaks),
-            max_x: d.order_envelope.as_ref().map_or(1.0, |e| {
-                e.resolution_hz * e.amplitude.len().saturating_sub(1) as f64
-            }),
+            max_x: envelope.resolution_hz * envelope.amplitude.len().saturating_sub(1) as f64,
             x_label: "carrier order",
             y_label: "|E| (m/s²)",
             run_label: self.run_label(),
@@ -265,6 +265,10 @@ impl Explorer {
             return;
         };
         match &o.run.diagnostics {
+            // An outcome from before the view was switched on has no TSA yet.
+            Some(Ok(d)) if d.tsa.is_none() => {
+                ui.label("The TSA appears with the next analysis.");
+            }
             Some(Ok(d)) => {
                 let name = self.measured.as_ref().map_or("", |m| m.name.as_str());
                 let t = tsa_plot::TsaTraces {

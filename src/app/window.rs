@@ -31,8 +31,7 @@ pub struct AppOptions {
     pub feathering: Feathering,
     /// The simulation's pace (auto: from the adapter).
     pub pace: super::pace::PaceChoice,
-    /// A measured record to show beside the run (its typical speed already applied to
-    /// `settings`).
+    /// A measured record to show beside the run (`settings` already fitted to it).
     pub measured: Option<super::measured::Measured>,
     /// Start with the orders and TSA views, over this many revolutions.
     pub orders: bool,

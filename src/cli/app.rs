@@ -241,14 +241,14 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         .transpose()?;
     let mut settings = settings;
     if let Some(m) = &measured {
-        let rpm = m.typical_rpm();
-        speed(&rpm.to_string()).map_err(|e| {
+        speed(&m.typical_rpm().to_string()).map_err(|e| {
             usage(format!(
                 "--input {}: its typical carrier speed cannot be simulated: {e}",
                 path_of(&a)
             ))
         })?;
-        settings.set_speed_rpm = rpm;
+        // Fitted here, the window starts with the run it shows (no restart at start-up).
+        m.fit(&mut settings);
     }
     settings.setup().map_err(usage)?;
     for p in [&a.screenshot, &a.stats_out].into_iter().flatten() {

@@ -401,6 +401,15 @@ fn write_tsa(path: &Path, d: &Diagnostics) -> std::io::Result<()> {
     w.flush()
 }
 
+/// An indicator to 4 decimals, or "undefined" (a zero denominator: NaN).
+fn number_or_undefined(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.4}")
+    } else {
+        "undefined".into()
+    }
+}
+
 /// Prints the diagnostics' summary lines.
 pub fn print_summary(j: &DiagJson) {
     out!(
@@ -444,13 +453,9 @@ pub fn print_summary(j: &DiagJson) {
         let names = Indicators::NAMES.map(|n| format!("{n:>13}"));
         out!("    {:<10} {}", "", names.join(""));
         let row = |name: String, i: &Indicators| {
-            let v = i.values().map(|v| {
-                if v.is_finite() {
-                    format!("{v:>13.4}")
-                } else {
-                    format!("{:>13}", "undefined")
-                }
-            });
+            let v = i
+                .values()
+                .map(|v| format!("{:>13}", number_or_undefined(v)));
             out!("    {name:<10} {}", v.join(""));
         };
         if let Some(t) = &ind.tsa {
@@ -463,13 +468,7 @@ pub fn print_summary(j: &DiagJson) {
             let v: Vec<String> = ind
                 .na4_run
                 .iter()
-                .map(|r| {
-                    if r.na4.is_finite() {
-                        format!("{:.4}", r.na4)
-                    } else {
-                        "undefined".into()
-                    }
-                })
+                .map(|r| number_or_undefined(r.na4))
                 .collect();
             out!(
                 "  NA4 over {} records of {} revolutions (each normalised by the records up to it): {}",

@@ -20,6 +20,9 @@ pub enum AngleSource {
     Constant(f64),
     /// The file's own `carrier_speed_rpm` column (a simulated CSV), else an error.
     FileSpeed,
+    /// The file's own `carrier_speed_rpm` column when it has one, else this constant
+    /// speed, rpm (a file dropped on the explorer).
+    FileSpeedOr(f64),
 }
 
 /// Why no carrier angle could be made; each message names the option at fault.
@@ -120,6 +123,10 @@ impl AngleSource {
                     .map_err(|source| AngleError::Constant { rpm: *rpm, source })?;
                 Ok((a, format!("constant speed {rpm} rpm")))
             }
+            Self::FileSpeedOr(rpm) => match signal.carrier_speed_rpm {
+                Some(_) => Self::FileSpeed.carrier_angle(input, signal, fs_hz),
+                None => Self::Constant(*rpm).carrier_angle(input, signal, fs_hz),
+            },
             Self::FileSpeed => {
                 let rpm = signal
                     .carrier_speed_rpm
@@ -183,6 +190,24 @@ mod tests {
             .carrier_angle(p, &signal(1000, Some(60.0)), 1000.0)
             .unwrap();
         assert!((b.revs[999] - 0.999).abs() < 1e-12, "{}", b.revs[999]);
+    }
+
+    /// A dropped file: its own speed column when it has one (120 rpm, 2 rev/s), else the
+    /// constant (60 rpm, 1 rev/s); 1000 samples at 1 kHz.
+    #[test]
+    fn a_dropped_file_prefers_its_own_speed_column() {
+        let p = Path::new("x.csv");
+        let source = AngleSource::FileSpeedOr(60.0);
+        let (own, from) = source
+            .carrier_angle(p, &signal(1000, Some(120.0)), 1000.0)
+            .unwrap();
+        assert!((own.revs[999] - 1.998).abs() < 1e-12, "{}", own.revs[999]);
+        assert_eq!(from, "speed column carrier_speed_rpm");
+        let (constant, from) = source
+            .carrier_angle(p, &signal(1000, None), 1000.0)
+            .unwrap();
+        assert!((constant.revs[999] - 0.999).abs() < 1e-12);
+        assert_eq!(from, "constant speed 60 rpm");
     }
 
     #[test]
