@@ -220,11 +220,10 @@ impl Explorer {
                 .map(|p| [p.order, p.amplitude])
                 .collect()
         };
+        let clean = crate::signal::orders::PASS_FRACTION * d.samples_per_rev as f64 / 2.0;
         ui.label(format!(
-            "Order spectrum of the newest {} whole carrier revolutions (resolution 1/{} order; peaks searched to {:.0})",
-            d.revolutions,
-            d.revolutions,
-            crate::signal::orders::PASS_FRACTION * d.samples_per_rev as f64 / 2.0
+            "Order spectrum of the newest {} whole carrier revolutions (resolution 1/{} order; alias-free to order {clean:.0})",
+            d.revolutions, d.revolutions
         ));
         plots::SpectrumPlot {
             id: "order spectrum",
@@ -233,8 +232,9 @@ impl Explorer {
             measured: measured.and_then(|x| Some((name, x.order_spectrum.as_ref()?))),
             cursors,
             marked: marked(&d.order_spectrum_peaks),
-            // At most the Nyquist order of the order-tracked signal.
-            max_x: (self.live.spectrum_max_hz / (rpm / 60.0)).min(d.samples_per_rev as f64 / 2.0),
+            // At most 0.8 × the Nyquist order: above it the resampler's transition band
+            // may fold aliases in (as analyze and the recorder, which stop there too).
+            max_x: (self.live.spectrum_max_hz / (rpm / 60.0)).min(clean),
             x_label: "carrier order",
             y_label: "|S| (m/s²)",
             run_label: self.run_label(),
