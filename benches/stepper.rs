@@ -67,7 +67,8 @@ fn steps(c: &mut Criterion) {
     }
     // The sensors of issue 12, in whole samples as above: the transfer path (point
     // sampling: evaluated once per sample), the anti-alias filter on the ring sensor
-    // (every step), and both sensors filtered (the transfer path's forces every step).
+    // (every step), the transfer path filtered (its forces every step; the ring sensor is
+    // filtered too, for the validity verdict) and both sensors filtered.
     config.faults = vec![Fault::planet_break(0, 1, 1.0)];
     for (name, sensor, sampling) in [
         (
@@ -78,6 +79,11 @@ fn steps(c: &mut Criterion) {
         (
             "yang2017_18dof_steps_via_samples_antialiased",
             SensorModel::Paper,
+            Sampling::Antialiased,
+        ),
+        (
+            "yang2017_18dof_steps_via_samples_transfer_path_antialiased",
+            SensorModel::TransferPath,
             Sampling::Antialiased,
         ),
         (

@@ -27,16 +27,25 @@ impl TransferPath {
 
     /// The housing acceleration, m/s²: [Σ_p h_p (F_rp − F̄) + g_s Σ_p (F_sp − F̄)] / m_eff,
     /// with h_p the planets' path gains (`gains`), F_j = k_j c_j the elastic mesh forces
-    /// (sun meshes first in `k` and `c`) and F̄ = |T_s|/(N r_bs) the quasi-static share of
-    /// the current load.
-    pub fn accel(&self, gains: &[f64], k: &[f64], c: &[f64], sun_torque_n_m: f64) -> f64 {
-        let n = self.planet_angles_rad.len();
+    /// of the M = 2N meshes (sun meshes first in `k` and `c`) and F̄ = |T_s|/(N r_bs) the
+    /// quasi-static share of the current load. M is a compile-time size (the kernel's),
+    /// so the sum is unrolled and free of bounds checks.
+    #[inline(always)]
+    pub fn accel<const M: usize>(
+        &self,
+        gains: &[f64; MAX_PLANETS],
+        k: &[f64; M],
+        c: &[f64; M],
+        sun_torque_n_m: f64,
+    ) -> f64 {
+        let n = M / 2;
+        debug_assert_eq!(n, self.planet_angles_rad.len(), "the kernel's planets");
         let static_force = sun_torque_n_m.abs() / self.load_arm_m;
         let mut ring = 0.0;
         let mut sun = 0.0;
-        for (p, &h) in gains[..n].iter().enumerate() {
+        for p in 0..n {
             sun += k[p] * c[p] - static_force;
-            ring += h * (k[n + p] * c[n + p] - static_force);
+            ring += gains[p] * (k[n + p] * c[n + p] - static_force);
         }
         (ring + self.sensor.sun_path_gain * sun) / self.sensor.effective_mass_kg
     }
@@ -49,12 +58,13 @@ impl TransferPath {
     }
 }
 
-/// What the sensors need from the kernel at one step.
-pub struct StepState<'a> {
-    pub displacement: &'a [f64],
-    pub acceleration: &'a [f64],
-    pub mesh_stiffness_n_per_m: &'a [f64],
-    pub compression_m: &'a [f64],
+/// What the sensors need from the kernel at one step, in the kernel's fixed sizes (D
+/// coordinates, M meshes).
+pub struct StepState<'a, const D: usize, const M: usize> {
+    pub displacement: &'a [f64; D],
+    pub acceleration: &'a [f64; D],
+    pub mesh_stiffness_n_per_m: &'a [f64; M],
+    pub compression_m: &'a [f64; M],
     pub sun_torque_n_m: f64,
 }
 
@@ -133,32 +143,42 @@ impl Sensors {
     /// The raw (ring, transfer-path) values at a step; the transfer path is NaN when off.
     /// `exact_gains`: evaluate the path gains at the state's carrier angle (point
     /// sampling) instead of interpolating them.
-    fn raw(&self, s: &StepState, exact_gains: bool) -> (f64, f64) {
+    #[inline(always)]
+    fn raw<const D: usize, const M: usize>(
+        &self,
+        s: &StepState<D, M>,
+        exact_gains: bool,
+    ) -> (f64, f64) {
         let a = s.acceleration;
         let ring = a[model::RING + 1] + self.sensor_radius_m * a[model::RING + 2];
-        let tp = self.transfer_path.as_ref().map_or(f64::NAN, |tp| {
-            let mut g = [0.0; MAX_PLANETS];
-            let n = tp.planet_angles_rad.len();
-            if exact_gains {
-                tp.gains(s.displacement[model::CARRIER + 2], &mut g);
-            } else {
-                for ((g, g0), d) in g[..n].iter_mut().zip(&self.gains).zip(&self.gain_steps) {
-                    *g = g0 + d * self.step_in_sample;
+        // A `match`, not `Option::map_or`: the closure was not inlined into the step
+        // loop (a call and ≈ 155 instructions a step, callgrind).
+        let tp = match &self.transfer_path {
+            None => f64::NAN,
+            Some(tp) => {
+                let mut g = [0.0; MAX_PLANETS];
+                if exact_gains {
+                    tp.gains(s.displacement[model::CARRIER + 2], &mut g);
+                } else {
+                    for ((g, g0), d) in g[..M / 2].iter_mut().zip(&self.gains).zip(&self.gain_steps)
+                    {
+                        *g = g0 + d * self.step_in_sample;
+                    }
                 }
+                tp.accel(
+                    &g,
+                    s.mesh_stiffness_n_per_m,
+                    s.compression_m,
+                    s.sun_torque_n_m,
+                )
             }
-            tp.accel(
-                &g,
-                s.mesh_stiffness_n_per_m,
-                s.compression_m,
-                s.sun_torque_n_m,
-            )
-        });
+        };
         (ring, tp)
     }
 
     /// Takes one step's state (under `antialiased`, every step of the sample).
-    #[inline]
-    pub fn push(&mut self, s: &StepState) {
+    #[inline(always)]
+    pub fn push<const D: usize, const M: usize>(&mut self, s: &StepState<D, M>) {
         self.step_in_sample += 1.0;
         let (ring, tp) = self.raw(s, false);
         if let Some((fr, ft)) = &mut self.filters {
@@ -171,7 +191,7 @@ impl Sensors {
 
     /// The sampled (ring, transfer-path) values: the filters' outputs, or under `point`
     /// the raw values of `s` (the sample's own step).
-    pub fn sample(&self, s: &StepState) -> (f64, f64) {
+    pub fn sample<const D: usize, const M: usize>(&self, s: &StepState<D, M>) -> (f64, f64) {
         match &self.filters {
             None => self.raw(s, true),
             Some((fr, ft)) => (
@@ -185,6 +205,3 @@ impl Sensors {
         }
     }
 }
-
-/// A buffer for the compressions of up to [`MAX_MESHES`] meshes.
-pub type Compressions = [f64; MAX_MESHES];

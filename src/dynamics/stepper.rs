@@ -5,7 +5,7 @@ use super::config::{RunConfig, SimError};
 use super::kernel::{self, Kernel, StepParams};
 use super::model::{self, Model};
 use super::profile::SpeedProfile;
-use super::sensor::{Compressions, Sensors, StepState};
+use super::sensor::Sensors;
 use super::validity::{Validity, ValidityMonitor};
 use crate::gearset::{GearSet, SensorModel};
 use crate::mesh::{MeshKind, MeshModel, MeshState};
@@ -199,18 +199,7 @@ impl Simulation {
 
     /// The sensors' sample at the kernel's current state.
     fn sampled(&self) -> (f64, f64) {
-        let k = &*self.kernel;
-        let mut c: Compressions = [0.0; MAX_MESHES];
-        if self.sensors.needs_compression() {
-            k.compressions(&mut c);
-        }
-        self.sensors.sample(&StepState {
-            displacement: k.displacement(),
-            acceleration: k.acceleration(),
-            mesh_stiffness_n_per_m: k.mesh_stiffness(),
-            compression_m: &c,
-            sun_torque_n_m: k.sun_torque_n_m(),
-        })
+        self.kernel.sample_sensors(&self.sensors)
     }
 
     /// The anti-alias filter's delay, s: the sampled sensor signals lag the state (and the

@@ -50,9 +50,9 @@ impl<const D: usize, const M: usize> Core<D, M> {
     ) -> Result<[f64; D], SimError> {
         let h4 = dt * dt / 4.0;
         let mut state = [Engaged::Front; M];
-        let mut wq = [0.0; M];
+        let wq = self.wt.dots(qr);
+        let wu = self.wt.dots(u);
         for j in 0..M {
-            wq[j] = self.w[j].dot(j, M, qr);
             state[j] = self.engaged(j, -wq[j]);
         }
         let mut changed = [false; M];
@@ -70,13 +70,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             }
             let mut rhs = *base;
             for j in 0..M {
-                let w = &self.w[j];
-                w.axpy(
-                    j,
-                    M,
-                    -self.mesh_k[j] * (w.dot(j, M, u) + offset[j]),
-                    &mut rhs,
-                );
+                self.w[j].axpy(j, M, -self.mesh_k[j] * (wu[j] + offset[j]), &mut rhs);
             }
             let Solved { y, wy0, st } = self.solve_projected(&rhs, dt)?;
             let mut again = false;

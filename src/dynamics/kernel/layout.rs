@@ -33,17 +33,6 @@ pub(super) const fn mesh_layout(j: usize, m: usize) -> [usize; 7] {
 }
 
 impl MeshVec {
-    /// w_j·x, summed in the layout's order.
-    #[inline(always)]
-    pub(super) fn dot<const D: usize>(&self, j: usize, m: usize, x: &[f64; D]) -> f64 {
-        let idx = mesh_layout(j, m);
-        let mut s = 0.0;
-        for k in 0..7 {
-            s += self.val[k] * x[idx[k]];
-        }
-        s
-    }
-
     /// y += a w_j.
     #[inline(always)]
     pub(super) fn axpy<const D: usize>(&self, j: usize, m: usize, a: f64, y: &mut [f64; D]) {
@@ -54,6 +43,55 @@ impl MeshVec {
     }
 }
 
+/// The mesh directions transposed: `val[k][j]` is entry k of mesh j (the seven entries of
+/// [`MeshVec`] in its order), so that the products of all meshes run in lockstep, the
+/// meshes in the lanes.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct MeshVecs<const M: usize> {
+    val: [[f64; M]; 7],
+}
+
+impl<const M: usize> MeshVecs<M> {
+    pub(super) fn new(w: &[MeshVec; M]) -> Self {
+        Self {
+            val: std::array::from_fn(|k| std::array::from_fn(|j| w[j].val[k])),
+        }
+    }
+
+    /// w_j·x for every mesh j. Lane j sums its seven products in the layout's order from
+    /// 0, as the one-mesh-at-a-time loop before it did (the same bits), but the meshes are
+    /// computed side by side: contiguous multiplies and adds across the lanes instead of M
+    /// separate seven-term chains (callgrind: the compressions of a step 129 → see the
+    /// README's speed table).
+    #[inline(always)]
+    pub(super) fn dots<const D: usize>(&self, x: &[f64; D]) -> [f64; M] {
+        // The seven gathers written out (`mesh_layout`'s order): indexed by a loop over
+        // the slots, the compiler kept the index table in memory and bounds-checked each
+        // load (the step then took 3698 instructions instead of 3258).
+        let n = M / 2;
+        let central = |j: usize| if j < n { model::SUN } else { model::RING };
+        let planet = |j: usize| model::planet(j % n);
+        let mut s = [0.0; M];
+        let v = &self.val;
+        lanes(&mut s, &v[0], std::array::from_fn(|j| x[central(j)]));
+        lanes(&mut s, &v[1], std::array::from_fn(|j| x[central(j) + 1]));
+        lanes(&mut s, &v[2], std::array::from_fn(|j| x[central(j) + 2]));
+        lanes(&mut s, &v[3], [x[model::CARRIER + 2]; M]);
+        lanes(&mut s, &v[4], std::array::from_fn(|j| x[planet(j)]));
+        lanes(&mut s, &v[5], std::array::from_fn(|j| x[planet(j) + 1]));
+        lanes(&mut s, &v[6], std::array::from_fn(|j| x[planet(j) + 2]));
+        s
+    }
+}
+
+/// s_j += v_j x_j for every lane j.
+#[inline(always)]
+fn lanes<const M: usize>(s: &mut [f64; M], v: &[f64; M], x: [f64; M]) {
+    for ((s, v), x) in s.iter_mut().zip(v).zip(x) {
+        *s += v * x;
+    }
+}
+
 /// Rotates the (x, y) pair at `b` by −Θ when s = sin Θ, c = cos Θ:
 /// x' = c x + s y, y' = −s x + c y.
 #[inline(always)]
@@ -61,4 +99,29 @@ pub(super) fn rotate<const D: usize>(x: &mut [f64; D], b: usize, c: f64, s: f64)
     let (px, py) = (x[b], x[b + 1]);
     x[b] = c * px + s * py;
     x[b + 1] = -s * px + c * py;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lockstep_dots_are_each_mesh_s_sequential_sum() {
+        // Six meshes (three planets, 18 coordinates) with entries and coordinates spread
+        // over twelve decades, so that any change of summation order shows in the bits.
+        let w: [MeshVec; 6] = std::array::from_fn(|j| MeshVec {
+            val: std::array::from_fn(|k| ((j * 7 + k) as f64 * 0.37).sin() * 1e3),
+        });
+        let x: [f64; 18] =
+            std::array::from_fn(|i| (i as f64 * 1.3).cos() * 10f64.powi(i as i32 % 12 - 6));
+        let d = MeshVecs::new(&w).dots(&x);
+        for (j, wj) in w.iter().enumerate() {
+            let idx = mesh_layout(j, 6);
+            let mut s = 0.0;
+            for k in 0..7 {
+                s += wj.val[k] * x[idx[k]];
+            }
+            assert_eq!(d[j].to_bits(), s.to_bits(), "mesh {j}: {} vs {s}", d[j]);
+        }
+    }
 }

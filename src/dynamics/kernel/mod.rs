@@ -31,12 +31,12 @@ use nalgebra::DMatrix;
 
 use super::config::SimError;
 use super::model::{self, CENTRAL_TRANSLATIONS, Model};
-use super::sensor::Sensors;
+use super::sensor::{Sensors, StepState};
 use crate::gearset::ContactModel;
 use crate::mesh::{MeshModel, ToothMemo};
 use capacitance::solve_capacitance;
 use dispatch::has_avx2;
-use layout::{Bearing, MeshVec, mesh_layout, rotate};
+use layout::{Bearing, MeshVec, MeshVecs, mesh_layout, rotate};
 pub use params::StepParams;
 
 /// What the simulation needs from a kernel, whatever its sizes.
@@ -64,11 +64,10 @@ pub trait Kernel: std::fmt::Debug + Send {
     /// (states counted, per mesh the counted states with contact lost).
     fn contact_loss(&self) -> (u64, &[u64]);
     fn step_count(&self) -> u64;
-    /// Each mesh's compression c_j = −w_j·q at the current state (carrier frame), m,
-    /// into `out[..M]`.
-    fn compressions(&self, out: &mut [f64]);
-    /// The sun's load torque of Eq. 16 in the last step, N m (0 before t₀).
-    fn sun_torque_n_m(&self) -> f64;
+    /// The sensors' (ring, transfer-path) values at the current state (see
+    /// [`Sensors::sample`]), with the mesh compressions c_j = −w_j·q (carrier frame)
+    /// when the transfer path needs them.
+    fn sample_sensors(&self, sensors: &Sensors) -> (f64, f64);
     /// t₀ once the load is on, s.
     fn load_on_since(&self) -> Option<f64>;
     fn set_state(&mut self, mesh: &MeshModel, q: &[f64], v: &[f64], a: &[f64]);
@@ -93,6 +92,8 @@ pub struct Core<const D: usize, const M: usize> {
     /// The planet bearings' springs, in the model's order.
     bearings: Vec<Bearing>,
     w: [MeshVec; M],
+    /// The same, transposed (the products of all meshes in lockstep).
+    wt: MeshVecs<M>,
     /// A0⁻¹ by columns.
     a0_inv_cols: [[f64; D]; D],
     /// Z = A0⁻¹ W by columns.
@@ -186,6 +187,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             mass_off,
             diag_k,
             bearings,
+            wt: MeshVecs::new(&w),
             w,
             a0_inv_cols: std::array::from_fn(|j| std::array::from_fn(|i| a0_inv[(i, j)])),
             z_cols: std::array::from_fn(|j| std::array::from_fn(|i| z[(i, j)])),
@@ -215,15 +217,17 @@ impl<const D: usize, const M: usize> Core<D, M> {
         }
     }
 
-    /// c_j = −w_j·(T q), T the rotation into the carrier frame of (sin, cos) `rot`.
+    /// c_j = −w_j·(T q), T the rotation into the carrier frame of (sin, cos) `rot`. Only
+    /// the sun's and the ring's translations are rotated: the carrier's are in no mesh
+    /// direction.
     #[inline(always)]
-    fn compressions_at(&self, (sn, cs): (f64, f64), out: &mut [f64]) {
+    fn compressions_at(&self, (sn, cs): (f64, f64), out: &mut [f64; M]) {
         let mut qr = self.q;
-        for b in CENTRAL_TRANSLATIONS {
+        for b in [model::RING, model::SUN] {
             rotate(&mut qr, b, cs, sn);
         }
-        for (j, (c, w)) in out.iter_mut().zip(&self.w).enumerate() {
-            *c = -w.dot(j, M, &qr);
+        for (c, d) in out.iter_mut().zip(self.wt.dots(&qr)) {
+            *c = -d;
         }
     }
 
@@ -257,10 +261,9 @@ impl<const D: usize, const M: usize> Core<D, M> {
         // (I + S G S) t = S Wᵀ y, S = √(c_k k).
         let mut s = [0.0; M];
         let mut t = [0.0; M];
-        let mut wy = [0.0; M];
+        let wy = self.wt.dots(&y);
         for j in 0..M {
             s[j] = (self.c_k * self.mesh_k[j]).sqrt();
-            wy[j] = self.w[j].dot(j, M, &y);
             t[j] = s[j] * wy[j];
         }
         if !solve_capacitance(&self.g, &s, &mut t) {
@@ -344,8 +347,9 @@ impl<const D: usize, const M: usize> Core<D, M> {
             rhs[i] -= f * s.val[2];
         }
         let mut y = if self.contact == ContactModel::Linear {
+            let wu = self.wt.dots(&u);
             for (j, (w, &k)) in self.w.iter().zip(&self.mesh_k).enumerate() {
-                w.axpy(j, M, -k * w.dot(j, M, &u), &mut rhs);
+                w.axpy(j, M, -k * wu[j], &mut rhs);
             }
             self.solve(&rhs, dt)?
         } else {
@@ -418,14 +422,20 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
         self.counted += 1;
     }
 
-    fn compressions(&self, out: &mut [f64]) {
-        // The last step's rotation (its predicted carrier angle, h²/4 θ̈ ≈ 1e-12 rad from
-        // the corrected one) saves a sine and a cosine per step.
-        self.compressions_at(self.rotation, out);
-    }
-
-    fn sun_torque_n_m(&self) -> f64 {
-        self.sun_torque
+    fn sample_sensors(&self, sensors: &Sensors) -> (f64, f64) {
+        let mut c = [0.0; M];
+        if sensors.needs_compression() {
+            // The last step's rotation (its predicted carrier angle, h²/4 θ̈ ≈ 1e-12 rad
+            // from the corrected one) saves a sine and a cosine per step.
+            self.compressions_at(self.rotation, &mut c);
+        }
+        sensors.sample(&StepState {
+            displacement: &self.q,
+            acceleration: &self.a,
+            mesh_stiffness_n_per_m: &self.mesh_k,
+            compression_m: &c,
+            sun_torque_n_m: self.sun_torque,
+        })
     }
 
     fn contact_loss(&self) -> (u64, &[u64]) {
