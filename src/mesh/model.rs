@@ -293,7 +293,9 @@ impl MeshModel {
     /// [`Self::stiffness`] with the tooth numbering and each pair's fault curve
     /// remembered in `memo` between calls (the step loop's path: the same sum in the same
     /// order, so bit-identical, without the modulo operations and the fault searches).
-    #[inline]
+    /// Inlined into the step loop (a call per mesh cost ≈ 15 instructions of saved
+    /// registers, callgrind).
+    #[inline(always)]
     pub fn stiffness_memo(
         &self,
         kind: MeshKind,

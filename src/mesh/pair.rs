@@ -47,16 +47,23 @@ impl PairStiffness {
 pub struct PairTable {
     contact_ratio: f64,
     inv_step: f64,
+    /// len − 2: the last sample an interval starts at.
+    last_start: usize,
     values_n_per_m: Vec<f64>,
 }
 
 impl PairTable {
     /// A table of `values` (at least 2) at X = e i/(len − 1).
     pub fn new(contact_ratio: f64, values: Vec<f64>) -> Self {
-        assert!(values.len() >= 2, "a pair table needs two samples");
+        assert!(
+            (2..1 << 31).contains(&values.len()),
+            "a pair table needs two samples and fewer than 2³¹: {}",
+            values.len()
+        );
         Self {
             contact_ratio,
             inv_step: (values.len() - 1) as f64 / contact_ratio,
+            last_start: values.len() - 2,
             values_n_per_m: values,
         }
     }
@@ -74,9 +81,17 @@ impl PairTable {
         }
         let v = &self.values_n_per_m;
         let u = x * self.inv_step;
-        let i = (u as usize).min(v.len() - 2);
+        // SAFETY: x ∈ [0, e] was checked above, so u = x (len − 1)/e is finite and in
+        // [0, len − 1], and `new` asserts len < 2³¹: the truncation fits an i32 and needs
+        // none of the saturation checks of `as` (`u as usize` cost ≈ 21 instructions a
+        // lookup, callgrind, this one conversion and a `min` ≈ 4).
+        let i = (unsafe { u.to_int_unchecked::<i32>() } as usize).min(self.last_start);
         let f = u - i as f64;
-        v[i] + f * (v[i + 1] - v[i])
+        // One bounds check for both samples (i ≤ len − 2 by `last_start`).
+        let [a, b] = v[i..i + 2] else {
+            unreachable!("a two-element slice")
+        };
+        a + f * (b - a)
     }
 
     /// ∫_0^e k dx by the trapezoid rule (exact for the interpolant): the mean mesh stiffness
