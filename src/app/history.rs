@@ -18,6 +18,9 @@ pub struct History {
     sample_rate_hz: f64,
     pub times_s: VecDeque<f64>,
     pub signal_m_per_s2: VecDeque<f32>,
+    /// The sensor whose signal `signal_m_per_s2` holds (the analysed one: the transfer
+    /// path for `transfer-path`, else the ring sensor), set by each batch.
+    pub signal_sensor: SensorModel,
     /// Per mesh (sun–planet 1..N, ring–planet 1..N), N/m.
     pub stiffness_n_per_m: Vec<VecDeque<f32>>,
     pub carrier_rpm: VecDeque<f32>,
@@ -70,6 +73,7 @@ impl History {
             carrier_revs: VecDeque::with_capacity(sample_capacity),
             last_carrier: None,
             healthy_signal_m_per_s2: VecDeque::new(),
+            signal_sensor: SensorModel::Paper,
             healthy_stiffness_n_per_m: vec![VecDeque::new(); meshes],
             poses: VecDeque::with_capacity(pose_capacity),
             generation: next_generation(),
@@ -102,6 +106,7 @@ impl History {
     ) {
         let cap = self.sample_capacity;
         self.generation = next_generation();
+        self.signal_sensor = sensor;
         fn push<T>(q: &mut VecDeque<T>, v: T, cap: usize) {
             if q.len() == cap {
                 q.pop_front();
@@ -291,6 +296,17 @@ mod tests {
         let newest = *h.carrier_revs.back().unwrap();
         assert!((newest - 237.0 / 60.0 * 2.49).abs() < 1e-12, "{newest}");
         assert_eq!(h.carrier_revs.len(), 100);
+        // The series says which sensor it holds (the waveform's legend reads it).
+        assert_eq!(h.signal_sensor, SensorModel::Paper);
+        let mut tp = samples[249];
+        tp.transfer_path_m_per_s2 = -7.0;
+        h.extend(&[tp], &[], &[], SensorModel::TransferPath);
+        assert_eq!(h.signal_sensor, SensorModel::TransferPath);
+        assert_eq!(
+            h.last_signal(1),
+            vec![-7.0],
+            "the transfer path's value is kept"
+        );
     }
 
     #[test]

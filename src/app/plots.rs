@@ -10,6 +10,7 @@ use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points, Text, VLine};
 use super::history::{History, decimate};
 use super::measured::Measured;
 use super::plot_cache::{PlotCache, Series};
+use crate::gearset::SensorModel;
 use crate::signal::{Cursor, Peak, Spectrum};
 
 /// Colours of planets 1, 2, 3, … (cycled).
@@ -198,7 +199,12 @@ pub fn waveform(
                 plot.line(Line::new(name, PlotPoints::new(pts)).color(MEASURED));
             }
             let pts = PlotPoints::Borrowed(cache.points(Series::Signal));
-            plot.line(Line::new("ring sensor", pts).color(PLANET_COLORS[0]));
+            let name = if h.signal_sensor == SensorModel::TransferPath {
+                "housing sensor"
+            } else {
+                "ring sensor"
+            };
+            plot.line(Line::new(name, pts).color(PLANET_COLORS[0]));
             time_axis(plot, window, playhead_s)
         });
     pointer(&r)
