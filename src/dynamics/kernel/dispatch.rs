@@ -2,7 +2,7 @@
 //! and the choice between them at run time.
 
 use super::super::config::SimError;
-use super::super::sensor::{Sensors, StepState};
+use super::super::sensor::Sensors;
 use super::Core;
 use crate::mesh::MeshModel;
 
@@ -31,13 +31,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             if compress {
                 self.compressions_at(self.rotation, &mut c);
             }
-            sensors.push(&StepState {
-                displacement: &self.q,
-                acceleration: &self.a,
-                mesh_stiffness_n_per_m: &self.mesh_k,
-                compression_m: &c,
-                sun_torque_n_m: self.sun_torque,
-            });
+            sensors.push(&self.step_state(&c));
         }
         Ok(())
     }

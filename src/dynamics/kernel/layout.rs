@@ -65,9 +65,11 @@ impl<const M: usize> MeshVecs<M> {
     /// README's speed table).
     #[inline(always)]
     pub(super) fn dots<const D: usize>(&self, x: &[f64; D]) -> [f64; M] {
-        // The seven gathers written out (`mesh_layout`'s order): indexed by a loop over
-        // the slots, the compiler kept the index table in memory and bounds-checked each
-        // load (the step then took 3698 instructions instead of 3258).
+        // The seven gathers written out (`mesh_layout`'s order, which the unit test below
+        // checks them against): indexed by a loop over the slots, the compiler kept the
+        // index table in memory and bounds-checked each load (the step then took 3698
+        // instructions instead of 3258), and `mesh_layout(j, M)[k]` with a literal k did
+        // not fold either (4165).
         let n = M / 2;
         let central = |j: usize| if j < n { model::SUN } else { model::RING };
         let planet = |j: usize| model::planet(j % n);

@@ -231,6 +231,18 @@ impl<const D: usize, const M: usize> Core<D, M> {
         }
     }
 
+    /// What the sensors read of the current state, with the compressions `c`.
+    #[inline(always)]
+    fn step_state<'a>(&'a self, c: &'a [f64; M]) -> StepState<'a, D, M> {
+        StepState {
+            displacement: &self.q,
+            acceleration: &self.a,
+            mesh_stiffness_n_per_m: &self.mesh_k,
+            compression_m: c,
+            sun_torque_n_m: self.sun_torque,
+        }
+    }
+
     fn update_mesh(&mut self, mesh: &MeshModel, x: &[f64; D]) {
         let n = M / 2;
         let mut spins = [0.0; M];
@@ -429,13 +441,7 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
             // from the corrected one) saves a sine and a cosine per step.
             self.compressions_at(self.rotation, &mut c);
         }
-        sensors.sample(&StepState {
-            displacement: &self.q,
-            acceleration: &self.a,
-            mesh_stiffness_n_per_m: &self.mesh_k,
-            compression_m: &c,
-            sun_torque_n_m: self.sun_torque,
-        })
+        sensors.sample(&self.step_state(&c))
     }
 
     fn contact_loss(&self) -> (u64, &[u64]) {

@@ -79,11 +79,8 @@ impl FirStage {
         use std::arch::x86_64::{
             _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd,
         };
-        let n = self.taps.len();
-        let half = n / 2;
-        let window = &self.history[self.head..self.head + n];
-        let newest = &self.reversed[self.reversed_head..self.reversed_head + n];
-        let (taps, front, back) = (&self.taps[..half], &window[..half], &newest[..half]);
+        let (taps, front, back) = self.halves();
+        let half = taps.len();
         let chunks = half / LANES;
         let (mut lo, mut hi) = (_mm256_setzero_pd(), _mm256_setzero_pd());
         for c in 0..chunks {
@@ -113,11 +110,8 @@ impl FirStage {
     /// lanes added pairwise at the end ([`Self::finish`]), then the tail.
     #[inline(always)]
     fn folded_sum(&self) -> f64 {
-        let n = self.taps.len();
-        let half = n / 2;
-        let window = &self.history[self.head..self.head + n];
-        let newest = &self.reversed[self.reversed_head..self.reversed_head + n];
-        let (taps, front, back) = (&self.taps[..half], &window[..half], &newest[..half]);
+        let (taps, front, back) = self.halves();
+        let half = taps.len();
         let mut acc = [0.0; LANES];
         for ((t, f), b) in taps
             .chunks_exact(LANES)
@@ -131,22 +125,33 @@ impl FirStage {
         self.finish(acc, half / LANES * LANES)
     }
 
+    /// The folded sum's operands: the first half of the taps, the oldest half of the
+    /// window (oldest first) and the newest half (newest first), so that front[k] +
+    /// back[k] = x[n − k] + x[n − N + 1 + k] pairs the inputs that share tap h_k.
+    #[inline(always)]
+    fn halves(&self) -> (&[f64], &[f64], &[f64]) {
+        let half = self.taps.len() / 2;
+        // history[head..head + n] holds x[n − N + 1] .. x[n], oldest first; reversed
+        // [reversed_head..] the same newest first, so newest[k] = window[N − 1 − k].
+        (
+            &self.taps[..half],
+            &self.history[self.head..self.head + half],
+            &self.reversed[self.reversed_head..self.reversed_head + half],
+        )
+    }
+
     /// The lanes' sum, then the taps from `from` to the middle one one by one.
     #[inline(always)]
     fn finish(&self, acc: [f64; LANES], from: usize) -> f64 {
-        let n = self.taps.len();
-        let half = n / 2;
-        // history[head..head + n] holds x[n − N + 1] .. x[n], oldest first; reversed
-        // [reversed_head..] the same newest first, so newest[k] = window[N − 1 − k].
-        let window = &self.history[self.head..self.head + n];
-        let newest = &self.reversed[self.reversed_head..self.reversed_head + n];
+        let (taps, front, back) = self.halves();
+        let half = taps.len();
         let mut s =
             ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
         for i in from..half {
-            s += self.taps[i] * (window[i] + newest[i]);
+            s += taps[i] * (front[i] + back[i]);
         }
-        if n % 2 == 1 {
-            s += self.taps[half] * window[half];
+        if self.taps.len() % 2 == 1 {
+            s += self.taps[half] * self.history[self.head + half];
         }
         s
     }

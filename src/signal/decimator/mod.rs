@@ -55,16 +55,14 @@ impl Decimator {
                 delay_steps: 0.0,
             };
         }
-        let rf = r as f64;
         let r1 = split(r);
-        let last = FirStage::new(design::kaiser_lowpass(
-            PASS_EDGE * r1 as f64 / rf,
-            STOP_EDGE * r1 as f64 / rf,
-        ));
+        let (pass, stop) = stage2_edges(r, r1);
+        let last = FirStage::new(design::kaiser_lowpass(pass, stop));
         let half = |taps: &[f64]| (taps.len() - 1) as f64 / 2.0;
         let mut delay_steps = r1 as f64 * half(last.taps());
         let first = (r1 > 1).then(|| {
-            let f = FirStage::new(stage1_taps(r, r1));
+            let (pass, stop) = stage1_edges(r, r1);
+            let f = FirStage::new(design::kaiser_lowpass(pass, stop));
             delay_steps += half(f.taps());
             (f, r1)
         });
@@ -74,14 +72,6 @@ impl Decimator {
             last,
             delay_steps,
         }
-    }
-
-    /// The stages' tap counts (stage 1's is 0 for a single stage).
-    pub fn stage_taps(&self) -> (usize, usize) {
-        (
-            self.first.as_ref().map_or(0, |(f, _)| f.taps().len()),
-            self.last.taps().len(),
-        )
     }
 
     /// The group delay, in input steps.
@@ -112,26 +102,33 @@ impl Decimator {
     }
 }
 
-/// Stage 1's taps for decimation by `r1` of the `r` in all: pass band to 0.4/R, stop band
-/// from 1/R1 − 0.5/R (cycles per input sample).
-fn stage1_taps(r: u64, r1: u64) -> Vec<f64> {
+/// Stage 1's (pass, stop) edges for decimation by `r1` of the `r` in all: pass band to
+/// 0.4/R, stop band from 1/R1 − 0.5/R (cycles per input sample).
+fn stage1_edges(r: u64, r1: u64) -> (f64, f64) {
     let rf = r as f64;
-    design::kaiser_lowpass(PASS_EDGE / rf, 1.0 / r1 as f64 - STOP_EDGE / rf)
+    (PASS_EDGE / rf, 1.0 / r1 as f64 - STOP_EDGE / rf)
+}
+
+/// The last stage's (pass, stop) edges in cycles per its own input sample, at R/R1 times
+/// the output rate: 0.4 R1/R and 0.5 R1/R.
+fn stage2_edges(r: u64, r1: u64) -> (f64, f64) {
+    let ratio = r1 as f64 / r as f64;
+    (PASS_EDGE * ratio, STOP_EDGE * ratio)
 }
 
 /// The R1 (a divisor of `r`, 1 for a single stage) with the fewest multiply-adds per input
-/// step.
+/// step: N1/(2 R1) + N2/(2 R), the symmetric taps folded.
 fn split(r: u64) -> u64 {
-    let rf = r as f64;
     let cost = |r1: u64| {
-        let r1f = r1 as f64;
-        let second = design::kaiser_length(PASS_EDGE * r1f / rf, STOP_EDGE * r1f / rf);
+        let (pass, stop) = stage2_edges(r, r1);
+        let second = design::kaiser_length(pass, stop) as f64 / r as f64;
         let first = if r1 > 1 {
-            design::kaiser_length(PASS_EDGE / rf, 1.0 / r1f - STOP_EDGE / rf) as f64 / r1f
+            let (pass, stop) = stage1_edges(r, r1);
+            design::kaiser_length(pass, stop) as f64 / r1 as f64
         } else {
             0.0
         };
-        (first + second as f64 / rf) / 2.0
+        (first + second) / 2.0
     };
     (1..r)
         .filter(|d| r.is_multiple_of(*d))
@@ -143,6 +140,14 @@ fn split(r: u64) -> u64 {
 mod tests {
     use super::design::gain;
     use super::*;
+
+    /// The stages' tap counts (stage 1's is 0 for a single stage).
+    fn stage_taps(d: &Decimator) -> (usize, usize) {
+        (
+            d.first.as_ref().map_or(0, |(f, _)| f.taps().len()),
+            d.last.taps().len(),
+        )
+    }
 
     /// The single filter the cascade equals: H1(z)·H2(z^R1).
     fn equivalent_taps(d: &Decimator) -> Vec<f64> {
@@ -168,7 +173,7 @@ mod tests {
         // (12.5 fs: everything that folds onto [0, 0.5 fs]), on a grid of 4000 frequencies.
         let r = 25;
         let d = Decimator::new(r);
-        assert_eq!(d.stage_taps(), (37, 287));
+        assert_eq!(stage_taps(&d), (37, 287));
         let h = equivalent_taps(&d);
         assert!(((h.len() - 1) as f64 / 2.0 - d.delay_steps()).abs() < 1e-12);
         let fs = 1.0 / r as f64;
@@ -190,7 +195,7 @@ mod tests {
         assert_eq!(split(25), 5);
         assert_eq!(split(23), 1);
         assert!(split(40) > 1 && 40_u64.is_multiple_of(split(40)));
-        assert_eq!(Decimator::new(23).stage_taps().0, 0);
+        assert_eq!(stage_taps(&Decimator::new(23)).0, 0);
         assert_eq!(Decimator::new(1).delay_steps(), 0.0);
     }
 
