@@ -18,17 +18,34 @@ fn mesh_index(kind: MeshKind, planet: usize, planets: usize) -> usize {
     }
 }
 
-/// Σ k(X + j) over the pairs in contact of an unfaulted mesh.
+/// Σ k(X + j) over the pairs in contact of an unfaulted mesh (the curve's kind matched
+/// once, not at every pair).
 #[inline]
 fn healthy_sum(pair: &PairCurve, x: f64) -> f64 {
-    let e = pair.contact_ratio();
+    match pair {
+        PairCurve::Parabola(p) => pair_sum(p.contact_ratio, x, |xi| p.at(xi)),
+        PairCurve::Table(t) => pair_sum(t.contact_ratio(), x, |xi| t.at(xi)),
+    }
+}
+
+/// Σ at(X + j) for X + j ≤ e, in order of j.
+#[inline(always)]
+fn pair_sum(e: f64, x: f64, at: impl Fn(f64) -> f64) -> f64 {
     let mut k = 0.0;
     let mut xi = x;
     while xi <= e {
-        k += pair.at(xi);
+        k += at(xi);
         xi += 1.0;
     }
     k
+}
+
+/// ⌊γ⌋ and X = γ − ⌊γ⌋ for γ = −φ z_p/2π + `offset_pitch` (a mesh's contact position).
+#[inline(always)]
+fn contact_position(planet_teeth: u32, offset_pitch: f64, planet_spin_rad: f64) -> (f64, f64) {
+    let gamma = -planet_spin_rad * f64::from(planet_teeth) / std::f64::consts::TAU + offset_pitch;
+    let base = floor(gamma);
+    (base, gamma - base)
 }
 
 /// ⌊x⌋ by a truncating cast where |x| < 2^52: the baseline x86-64 target has no rounding
@@ -290,23 +307,20 @@ impl MeshModel {
         }
     }
 
-    /// [`Self::stiffness`] with the tooth numbering and each pair's fault curve
-    /// remembered in `memo` between calls (the step loop's path: the same sum in the same
-    /// order, so bit-identical, without the modulo operations and the fault searches).
-    /// Inlined into the step loop (a call per mesh cost ≈ 15 instructions of saved
-    /// registers, callgrind).
+    /// A faulted mesh's Σ k over its pairs at ⌊γ⌋ = `base`, X = `x`: [`Self::stiffness`]
+    /// with the tooth numbering and each pair's fault curve remembered in `memo` between
+    /// calls (the step loop's path: the same sum in the same order, so bit-identical,
+    /// without the modulo operations and the fault searches). Inlined into the step loop
+    /// (a call per mesh cost ≈ 15 instructions of saved registers, callgrind).
     #[inline(always)]
-    pub fn stiffness_memo(
+    fn faulted_sum(
         &self,
         kind: MeshKind,
         planet: usize,
-        planet_spin_rad: f64,
+        (pair, faults): (&PairCurve, &MeshFaults),
+        (base, x): (f64, f64),
         memo: &mut ToothMemo,
     ) -> f64 {
-        let (pair, faults, base, x) = self.position(kind, planet, planet_spin_rad);
-        if faults.is_empty() {
-            return healthy_sum(pair, x);
-        }
         let e = pair.contact_ratio();
         if memo.base != base {
             let (mut t, mut c) = self.numbering(kind, planet, base);
@@ -350,10 +364,8 @@ impl MeshModel {
             MeshKind::Ring => (&self.ring_pair, self.phasing.ring_offset_pitch[planet]),
         };
         let faults = &self.faulted[mesh_index(kind, planet, self.planet_count())];
-        let gamma =
-            -planet_spin_rad * f64::from(self.planet_teeth) / std::f64::consts::TAU + offset;
-        let base = floor(gamma);
-        (pair, faults, base, gamma - base)
+        let (base, x) = contact_position(self.planet_teeth, offset, planet_spin_rad);
+        (pair, faults, base, x)
     }
 
     /// The planet and central teeth of the newest pair at ⌊γ⌋ = `base`.
@@ -478,11 +490,43 @@ impl MeshModel {
     /// (length 2N, [`ToothMemo::EMPTY`] to start).
     #[inline]
     pub fn all_stiffness(&self, planet_spin_rad: &[f64], out: &mut [f64], memo: &mut [ToothMemo]) {
+        // Each kind's curve, offsets and faults looked up once and walked in lockstep with
+        // the planets (no bounds check per mesh); each mesh's sum is [`Self::stiffness`]'s,
+        // the same bits (unit test below).
         let n = planet_spin_rad.len();
-        let (sun, ring) = memo.split_at_mut(n);
-        for (p, &phi) in planet_spin_rad.iter().enumerate() {
-            out[p] = self.stiffness_memo(MeshKind::Sun, p, phi, &mut sun[p]);
-            out[n + p] = self.stiffness_memo(MeshKind::Ring, p, phi, &mut ring[p]);
+        let (out_sun, out_ring) = out.split_at_mut(n);
+        let (memo_sun, memo_ring) = memo.split_at_mut(n);
+        let (faults_sun, faults_ring) = self.faulted.split_at(n);
+        let phasing = &self.phasing;
+        for (kind, pair, offsets, faulted, out, memo) in [
+            (
+                MeshKind::Sun,
+                &self.sun_pair,
+                &phasing.sun_offset_pitch,
+                faults_sun,
+                out_sun,
+                memo_sun,
+            ),
+            (
+                MeshKind::Ring,
+                &self.ring_pair,
+                &phasing.ring_offset_pitch,
+                faults_ring,
+                out_ring,
+                memo_ring,
+            ),
+        ] {
+            let meshes = planet_spin_rad.iter().zip(offsets).zip(faulted);
+            for (p, (((&phi, &offset), faults), (k, memo))) in
+                meshes.zip(out.iter_mut().zip(memo)).enumerate()
+            {
+                let position = contact_position(self.planet_teeth, offset, phi);
+                *k = if faults.is_empty() {
+                    healthy_sum(pair, position.1)
+                } else {
+                    self.faulted_sum(kind, p, (pair, faults), position, memo)
+                };
+            }
         }
     }
 }
@@ -520,20 +564,21 @@ mod tests {
                     .count();
             }
         }
-        // The memo path gives the same stiffness as the plain one, step after step.
+        // The memo path gives the same stiffness as the plain one, step after step, on
+        // every mesh (the faulted ones of planet 1 and the healthy ones of planets 2, 3,
+        // each planet at its own spin).
         let mut memo = [ToothMemo::EMPTY; 6];
         let mut out = [0.0; 6];
         for i in 0..2000 {
             let phi = -0.003 * f64::from(i);
-            faulty.all_stiffness(&[phi; 3], &mut out, &mut memo);
-            assert_eq!(
-                out[0].to_bits(),
-                faulty.stiffness(MeshKind::Sun, 0, phi).to_bits()
-            );
-            assert_eq!(
-                out[3].to_bits(),
-                faulty.stiffness(MeshKind::Ring, 0, phi).to_bits()
-            );
+            let spins = [phi, 0.7 * phi, 1.3 * phi - 0.1];
+            faulty.all_stiffness(&spins, &mut out, &mut memo);
+            for (p, &spin) in spins.iter().enumerate() {
+                for (j, kind) in [(p, MeshKind::Sun), (3 + p, MeshKind::Ring)] {
+                    let want = faulty.stiffness(kind, p, spin);
+                    assert_eq!(out[j].to_bits(), want.to_bits(), "mesh {j}: {}", out[j]);
+                }
+            }
         }
         // With p = 1 tooth 1 carries nothing in either mesh for ε pitches of 35 each:
         // 2 meshes × 500 × 1.24 / 35 ≈ 35 samples, ±2 for where the grid falls.

@@ -8,11 +8,11 @@
 /// right-hand side eliminated with the rows (Golub & Van Loan, *Matrix Computations*,
 /// 4th ed., §3.2 and §4.2: no pivoting is needed for a symmetric positive definite
 /// matrix; here G is a Gram matrix and S ≥ 0, so every pivot is ≥ 1). Each row update
-/// runs over the whole row, a fixed-length loop the compiler unrolls and vectorises
-/// (the entries left of the pivot it changes are never read again): ≈ 520 instructions
-/// a step for M = 6 (callgrind) against ≈ 640 for the LDLᵀ with triangular inner loops
-/// it replaced. Returns false if a pivot is not positive and finite (a NaN or infinite
-/// stiffness).
+/// runs over the entries right of the pivot (those left of it are never read again), a
+/// loop of fixed length for each pivot that the compiler unrolls and vectorises:
+/// ≈ 380 instructions a step for M = 6 (callgrind), against ≈ 520 when every update ran
+/// over the whole row and ≈ 640 for the LDLᵀ with triangular inner loops before that.
+/// Returns false if a pivot is not positive and finite (a NaN or infinite stiffness).
 #[inline(always)]
 pub(super) fn solve_capacitance<const M: usize>(
     g: &[[f64; M]; M],
@@ -27,16 +27,19 @@ pub(super) fn solve_capacitance<const M: usize>(
         h[i][i] += 1.0;
     }
     let mut pivot_inv = [0.0; M];
+    // Every pivot is checked, without a branch out of the elimination: an early return
+    // kept the whole of `h` in memory around each pivot (≈ 26 instructions a pivot,
+    // callgrind). A bad pivot only makes the rest of the solve garbage, which the caller
+    // never reads.
+    let mut pivots_ok = true;
     for j in 0..M {
         let d = h[j][j];
-        if !(d > 0.0 && d.is_finite()) {
-            return false;
-        }
+        pivots_ok &= (d > 0.0) & (d < f64::INFINITY);
         pivot_inv[j] = 1.0 / d;
         let row = h[j];
         for i in j + 1..M {
             let l = h[i][j] * pivot_inv[j];
-            for k in 0..M {
+            for k in j + 1..M {
                 h[i][k] -= l * row[k];
             }
             t[i] -= l * t[j];
@@ -49,7 +52,7 @@ pub(super) fn solve_capacitance<const M: usize>(
         }
         t[i] = x * pivot_inv[i];
     }
-    true
+    pivots_ok
 }
 
 #[cfg(test)]

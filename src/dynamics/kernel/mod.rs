@@ -73,6 +73,10 @@ pub trait Kernel: std::fmt::Debug + Send {
     fn set_state(&mut self, mesh: &MeshModel, q: &[f64], v: &[f64], a: &[f64]);
 }
 
+/// The ring's and sun's coordinates (x, y, θ each): in A0 (mass and supports, no mesh)
+/// each is coupled to no other coordinate.
+const DECOUPLED: std::ops::Range<usize> = model::RING..model::SUN + 3;
+
 /// A step's solution y (carrier frame) with Wᵀy₀ and s∘t of its Woodbury solve.
 struct Solved<const D: usize, const M: usize> {
     y: [f64; D],
@@ -166,6 +170,18 @@ impl<const D: usize, const M: usize> Core<D, M> {
             .cholesky()
             .expect("M is positive definite and the supports positive semi-definite")
             .inverse();
+        // Without the meshes the sun and the ring are held by their own supports alone
+        // (diagonal springs and masses), so A0⁻¹ couples their coordinates to nothing:
+        // `solve_projected` relies on it.
+        for j in DECOUPLED {
+            for i in (0..D).filter(|&i| i != j) {
+                assert!(
+                    a0_inv[(i, j)] == 0.0 && a0_inv[(j, i)] == 0.0,
+                    "A0⁻¹ couples coordinate {j} to {i}: {}",
+                    a0_inv[(i, j)]
+                );
+            }
+        }
         let wd = DMatrix::from_fn(D, M, |i, j| model.mesh_vectors[j].to_dense(D)[i]);
         let z = &a0_inv * &wd;
         let g = wd.transpose() * &z;
@@ -263,12 +279,24 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// Wᵀy₀ − G (s∘t) in M² contiguous multiply-adds instead of M gathers.
     #[inline(always)]
     fn solve_projected(&self, rhs: &[f64; D], dt: f64) -> Result<Solved<D, M>, SimError> {
-        // y = A0⁻¹ b, column by column (vectorisable).
+        // y = A0⁻¹ b, column by column in their order (vectorisable). The ring's and sun's
+        // columns hold one entry, on the diagonal (see [`Self::new`]): their other
+        // products are exact zeros, which leave every sum as it was (the same bits), so
+        // they are skipped: 12 full columns instead of 18 for N = 3.
         let mut y = [0.0; D];
-        for (col, &bj) in self.a0_inv_cols.iter().zip(rhs) {
+        let full_column = |y: &mut [f64; D], j: usize| {
             for i in 0..D {
-                y[i] += col[i] * bj;
+                y[i] += self.a0_inv_cols[j][i] * rhs[j];
             }
+        };
+        for j in 0..DECOUPLED.start {
+            full_column(&mut y, j);
+        }
+        for j in DECOUPLED {
+            y[j] += self.a0_inv_cols[j][j] * rhs[j];
+        }
+        for j in DECOUPLED.end..D {
+            full_column(&mut y, j);
         }
         // (I + S G S) t = S Wᵀ y, S = √(c_k k).
         let mut s = [0.0; M];
