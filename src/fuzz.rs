@@ -3,7 +3,7 @@
 //! panic). `fuzz/` runs them under AFL++ (`cargo afl`, stable Rust; README "Fuzzing");
 //! `tests/fuzz_corpus.rs` replays the committed seed corpus and every crash found so far.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::gearset::GearSet;
 use crate::io::{Selection, read_signal};
@@ -23,11 +23,32 @@ pub const TARGETS: [Target; 6] = [
     ("options", options),
 ];
 
-/// A file of this process for the readers that take a path (`n` tells several apart).
-fn scratch(name: &str, data: &[u8]) -> PathBuf {
-    let path = std::env::temp_dir().join(format!("gearscope-fuzz-{}-{name}", std::process::id()));
-    std::fs::write(&path, data).expect("the temporary folder is writable");
-    path
+/// A file of this process for the readers that take a path, removed when dropped: a
+/// fuzzer runs millions of inputs in many processes, and the files must not pile up in
+/// the temporary folder (`name` tells a target's files apart).
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str, data: &[u8]) -> Self {
+        let path =
+            std::env::temp_dir().join(format!("gearscope-fuzz-{}-{name}", std::process::id()));
+        std::fs::write(&path, data).expect("the temporary folder is writable");
+        Self(path)
+    }
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        // Nothing to do if it is gone already.
+        let _ = std::fs::remove_file(&self.0);
+    }
 }
 
 /// A preset TOML: parsed and validated ([`GearSet::from_toml`]).
@@ -42,7 +63,7 @@ pub fn wav(data: &[u8]) {
     let Some((&ch, rest)) = data.split_first() else {
         return;
     };
-    let path = scratch("in.wav", rest);
+    let path = Scratch::new("in.wav", rest);
     let sel = Selection {
         channel: (ch % 4 != 0).then_some(usize::from(ch % 4)),
         column: None,
@@ -52,7 +73,7 @@ pub fn wav(data: &[u8]) {
 
 /// A CSV signal file ([`read_signal`]), with the default column and with a named one.
 pub fn csv(data: &[u8]) {
-    let path = scratch("in.csv", data);
+    let path = Scratch::new("in.csv", data);
     let _ = read_signal(&path, &Selection::default());
     let named = Selection {
         channel: None,
@@ -68,7 +89,7 @@ pub fn sweep_file(data: &[u8]) {
         Some(i) => (&data[..i], &data[i + 1..]),
         None => (data, data),
     };
-    let (pa, pb) = (scratch("a.csv", a), scratch("b.csv", b));
+    let (pa, pb) = (Scratch::new("a.csv", a), Scratch::new("b.csv", b));
     let (Ok(fa), Ok(fb)) = (crate::sweep::read_csv(&pa), crate::sweep::read_csv(&pb)) else {
         return;
     };

@@ -32,5 +32,25 @@ fn every_target_survives_its_corpus_and_past_crashes() {
             let outcome = std::panic::catch_unwind(|| body(&data));
             assert!(outcome.is_ok(), "{name} panicked on {}", input.display());
         }
+        // The readers that take a path get a scratch file of this process: each must be
+        // gone when its target returns (fuzzing runs millions of inputs, in many
+        // processes). Checked here, not in a test of its own: tests of one binary run in
+        // parallel, in one process.
+        let left = scratch_files();
+        assert!(
+            left.is_empty(),
+            "{name} left {left:?} in the temporary folder"
+        );
     }
+}
+
+/// This process's files in the temporary folder named as `gearscope::fuzz` names them.
+fn scratch_files() -> Vec<String> {
+    let prefix = format!("gearscope-fuzz-{}-", std::process::id());
+    std::fs::read_dir(std::env::temp_dir())
+        .unwrap()
+        .filter_map(Result::ok)
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|f| f.starts_with(&prefix))
+        .collect()
 }

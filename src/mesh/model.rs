@@ -2,7 +2,7 @@
 //! per-tooth curves precomputed so that the step only looks them up.
 
 use super::energy::{EnergyStage, PairMods};
-use super::fault_curves::{FaultCurve, Inside, MeshFaults};
+use super::fault_curves::{FaultCurve, Inside, MeshFaults, SLOT_HEALTHY};
 use super::faults::{self, Effect, Fault, FaultError, Gear, MeshContext, Rule};
 use super::pair::{PairCurve, PairStiffness};
 use super::phasing::MeshPhasing;
@@ -16,28 +16,6 @@ fn mesh_index(kind: MeshKind, planet: usize, planets: usize) -> usize {
         MeshKind::Sun => planet,
         MeshKind::Ring => planets + planet,
     }
-}
-
-/// Σ k(X + j) over the pairs in contact of an unfaulted mesh (the curve's kind matched
-/// once, not at every pair).
-#[inline]
-fn healthy_sum(pair: &PairCurve, x: f64) -> f64 {
-    match pair {
-        PairCurve::Parabola(p) => pair_sum(p.contact_ratio, x, |xi| p.at(xi)),
-        PairCurve::Table(t) => pair_sum(t.contact_ratio(), x, |xi| t.at(xi)),
-    }
-}
-
-/// Σ at(X + j) for X + j ≤ e, in order of j.
-#[inline(always)]
-fn pair_sum(e: f64, x: f64, at: impl Fn(f64) -> f64) -> f64 {
-    let mut k = 0.0;
-    let mut xi = x;
-    while xi <= e {
-        k += at(xi);
-        xi += 1.0;
-    }
-    k
 }
 
 /// ⌊γ⌋ and X = γ − ⌊γ⌋ for γ = −φ z_p/2π + `offset_pitch` (a mesh's contact position).
@@ -54,7 +32,9 @@ fn contact_position(planet_teeth: u32, offset_pitch: f64, planet_spin_rad: f64) 
 #[inline]
 fn floor(x: f64) -> f64 {
     if x.abs() < 4_503_599_627_370_496.0 {
-        let t = x as i64 as f64;
+        // SAFETY: |x| < 2^52 was checked, so the truncation fits an i64 (a plain `as`
+        // adds the saturation and NaN checks, ≈ 6 instructions a call, callgrind).
+        let t = unsafe { x.to_int_unchecked::<i64>() } as f64;
         if t > x { t - 1.0 } else { t }
     } else {
         x.floor()
@@ -264,9 +244,15 @@ impl MeshModel {
 
     /// The healthy pair curve of a mesh kind.
     pub fn curve(&self, kind: MeshKind) -> &PairCurve {
+        self.kind_curve(kind).0
+    }
+
+    /// A mesh kind's healthy pair curve and its meshes' phase offsets (pitches, by planet).
+    #[inline(always)]
+    fn kind_curve(&self, kind: MeshKind) -> (&PairCurve, &[f64]) {
         match kind {
-            MeshKind::Sun => &self.sun_pair,
-            MeshKind::Ring => &self.ring_pair,
+            MeshKind::Sun => (&self.sun_pair, &self.phasing.sun_offset_pitch),
+            MeshKind::Ring => (&self.ring_pair, &self.phasing.ring_offset_pitch),
         }
     }
 
@@ -300,7 +286,7 @@ impl MeshModel {
     pub fn stiffness(&self, kind: MeshKind, planet: usize, planet_spin_rad: f64) -> f64 {
         let (pair, faults, _, x) = self.position(kind, planet, planet_spin_rad);
         if faults.is_empty() {
-            healthy_sum(pair, x)
+            pair.contact_sum(x)
         } else {
             self.evaluate(kind, planet, planet_spin_rad, false)
                 .stiffness_n_per_m
@@ -322,15 +308,12 @@ impl MeshModel {
         memo: &mut ToothMemo,
     ) -> f64 {
         let e = pair.contact_ratio();
+        // X is ≥ 0 or NaN (a diverged spin), where every pair's stiffness is 0.
+        if x.is_nan() || x < 0.0 {
+            return 0.0;
+        }
         if memo.base != base {
-            let (mut t, mut c) = self.numbering(kind, planet, base);
-            for j in 0..3 {
-                memo.planet[j] = t;
-                memo.central[j] = c;
-                memo.slot[j] = faults.slot(t, c);
-                (t, c) = self.older(kind, t, c);
-            }
-            memo.base = base;
+            self.renumber(kind, planet, faults, base, memo);
         }
         let mut k = 0.0;
         let mut xi = x;
@@ -338,16 +321,39 @@ impl MeshModel {
             if xi > e {
                 break;
             }
-            k += faults.eval(
-                memo.slot[j],
-                xi,
-                pair.at(xi),
-                memo.planet[j],
-                memo.central[j],
-            );
+            // SAFETY: 0 ≤ X ≤ X + j ≤ e (checked above).
+            let healthy = unsafe { pair.inside(xi) };
+            // A healthy pair of a faulted mesh (most of them) skips the call.
+            k += match memo.slot[j] {
+                SLOT_HEALTHY => healthy,
+                slot => faults.eval(slot, xi, healthy, memo.planet[j], memo.central[j]),
+            };
             xi += 1.0;
         }
         k
+    }
+
+    /// Fills `memo` with the teeth and fault slots of the pairs at ⌊γ⌋ = `base`: once a
+    /// mesh period, so out of line (inlined, its registers were saved around every
+    /// faulted mesh's sum).
+    #[cold]
+    #[inline(never)]
+    fn renumber(
+        &self,
+        kind: MeshKind,
+        planet: usize,
+        faults: &MeshFaults,
+        base: f64,
+        memo: &mut ToothMemo,
+    ) {
+        let (mut t, mut c) = self.numbering(kind, planet, base);
+        for j in 0..3 {
+            memo.planet[j] = t;
+            memo.central[j] = c;
+            memo.slot[j] = faults.slot(t, c);
+            (t, c) = self.older(kind, t, c);
+        }
+        memo.base = base;
     }
 
     /// A mesh's healthy pair curve and faults, and where its contact is: ⌊γ⌋ and the
@@ -359,10 +365,8 @@ impl MeshModel {
         planet: usize,
         planet_spin_rad: f64,
     ) -> (&PairCurve, &MeshFaults, f64, f64) {
-        let (pair, offset) = match kind {
-            MeshKind::Sun => (&self.sun_pair, self.phasing.sun_offset_pitch[planet]),
-            MeshKind::Ring => (&self.ring_pair, self.phasing.ring_offset_pitch[planet]),
-        };
+        let (pair, offsets) = self.kind_curve(kind);
+        let offset = offsets[planet];
         let faults = &self.faulted[mesh_index(kind, planet, self.planet_count())];
         let (base, x) = contact_position(self.planet_teeth, offset, planet_spin_rad);
         (pair, faults, base, x)
@@ -490,43 +494,40 @@ impl MeshModel {
     /// (length 2N, [`ToothMemo::EMPTY`] to start).
     #[inline]
     pub fn all_stiffness(&self, planet_spin_rad: &[f64], out: &mut [f64], memo: &mut [ToothMemo]) {
-        // Each kind's curve, offsets and faults looked up once and walked in lockstep with
-        // the planets (no bounds check per mesh); each mesh's sum is [`Self::stiffness`]'s,
-        // the same bits (unit test below).
         let n = planet_spin_rad.len();
         let (out_sun, out_ring) = out.split_at_mut(n);
         let (memo_sun, memo_ring) = memo.split_at_mut(n);
         let (faults_sun, faults_ring) = self.faulted.split_at(n);
-        let phasing = &self.phasing;
-        for (kind, pair, offsets, faulted, out, memo) in [
-            (
-                MeshKind::Sun,
-                &self.sun_pair,
-                &phasing.sun_offset_pitch,
-                faults_sun,
-                out_sun,
-                memo_sun,
-            ),
-            (
-                MeshKind::Ring,
-                &self.ring_pair,
-                &phasing.ring_offset_pitch,
-                faults_ring,
-                out_ring,
-                memo_ring,
-            ),
-        ] {
-            let meshes = planet_spin_rad.iter().zip(offsets).zip(faulted);
-            for (p, (((&phi, &offset), faults), (k, memo))) in
-                meshes.zip(out.iter_mut().zip(memo)).enumerate()
-            {
-                let position = contact_position(self.planet_teeth, offset, phi);
-                *k = if faults.is_empty() {
-                    healthy_sum(pair, position.1)
-                } else {
-                    self.faulted_sum(kind, p, (pair, faults), position, memo)
-                };
-            }
+        let spins = planet_spin_rad;
+        self.kind_stiffness(MeshKind::Sun, spins, faults_sun, out_sun, memo_sun);
+        self.kind_stiffness(MeshKind::Ring, spins, faults_ring, out_ring, memo_ring);
+    }
+
+    /// [`Self::all_stiffness`] for the meshes of one kind: each mesh's sum is
+    /// [`Self::stiffness`]'s, the same bits (unit test below). The curve and offsets are
+    /// looked up once and every slice is cut to one length, so the loop indexes without
+    /// bounds checks (an iterator over the two kinds' tuples kept them on the stack:
+    /// ≈ 120 instructions a step, callgrind).
+    #[inline(always)]
+    fn kind_stiffness(
+        &self,
+        kind: MeshKind,
+        spins: &[f64],
+        faulted: &[MeshFaults],
+        out: &mut [f64],
+        memo: &mut [ToothMemo],
+    ) {
+        let (pair, offsets) = self.kind_curve(kind);
+        let n = spins.len();
+        let (offsets, faulted, out, memo) =
+            (&offsets[..n], &faulted[..n], &mut out[..n], &mut memo[..n]);
+        for p in 0..n {
+            let position = contact_position(self.planet_teeth, offsets[p], spins[p]);
+            out[p] = if faulted[p].is_empty() {
+                pair.contact_sum(position.1)
+            } else {
+                self.faulted_sum(kind, p, (pair, &faulted[p]), position, &mut memo[p])
+            };
         }
     }
 }

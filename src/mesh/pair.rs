@@ -35,10 +35,16 @@ impl PairStiffness {
     #[inline]
     pub fn at(&self, x: f64) -> f64 {
         if (0.0..=self.contact_ratio).contains(&x) {
-            (self.a * x + self.b) * x + self.k_min_n_per_m
+            self.inside(x)
         } else {
             0.0
         }
+    }
+
+    /// Eq. 3 at `x` ∈ [0, e].
+    #[inline(always)]
+    fn inside(&self, x: f64) -> f64 {
+        (self.a * x + self.b) * x + self.k_min_n_per_m
     }
 }
 
@@ -48,7 +54,7 @@ pub struct PairTable {
     contact_ratio: f64,
     inv_step: f64,
     /// len − 2: the last sample an interval starts at.
-    last_start: usize,
+    last_start: i32,
     values_n_per_m: Vec<f64>,
 }
 
@@ -63,7 +69,7 @@ impl PairTable {
         Self {
             contact_ratio,
             inv_step: (values.len() - 1) as f64 / contact_ratio,
-            last_start: values.len() - 2,
+            last_start: i32::try_from(values.len() - 2).expect("checked above"),
             values_n_per_m: values,
         }
     }
@@ -76,17 +82,31 @@ impl PairTable {
     /// Stiffness at `x` (pitches), N/m; 0 outside [0, e].
     #[inline]
     pub fn at(&self, x: f64) -> f64 {
-        if !(0.0..=self.contact_ratio).contains(&x) {
-            return 0.0;
+        if (0.0..=self.contact_ratio).contains(&x) {
+            // SAFETY: x ∈ [0, e] was checked.
+            unsafe { self.inside(x) }
+        } else {
+            0.0
         }
+    }
+
+    /// The interpolant at `x`.
+    ///
+    /// # Safety
+    /// `x` ∈ [0, e].
+    #[inline(always)]
+    unsafe fn inside(&self, x: f64) -> f64 {
         let v = &self.values_n_per_m;
         let u = x * self.inv_step;
-        // SAFETY: x ∈ [0, e] was checked above, so u = x (len − 1)/e is finite and in
+        // SAFETY: x ∈ [0, e] by this function's contract, so u = x (len − 1)/e is finite and in
         // [0, len − 1], and `new` asserts len < 2³¹: the truncation fits an i32 and needs
         // none of the saturation checks of `as` (`u as usize` cost ≈ 21 instructions a
-        // lookup, callgrind, this one conversion and a `min` ≈ 4).
-        let i = (unsafe { u.to_int_unchecked::<i32>() } as usize).min(self.last_start);
-        let f = u - i as f64;
+        // lookup, callgrind, this one conversion and a `min` ≈ 4). The index stays an i32
+        // for the subtraction (a usize's conversion to f64 takes 6 instructions on x86-64,
+        // an i32's one) and reaches the slice through u32 (i + 2 cannot overflow).
+        let i = unsafe { u.to_int_unchecked::<i32>() }.min(self.last_start);
+        let f = u - f64::from(i);
+        let i = i as u32 as usize;
         // One bounds check for both samples (i ≤ len − 2 by `last_start`).
         let [a, b] = v[i..i + 2] else {
             unreachable!("a two-element slice")
@@ -122,6 +142,40 @@ impl PairCurve {
         }
     }
 
+    /// Σ k(X + j) over the pairs in contact at the newest pair's position `x` ∈ [0, 1)
+    /// (j = 0, 1, … while X + j ≤ e), in order of j: the mesh stiffness of an unfaulted
+    /// mesh, N/m. The same sum as [`Self::at`] pair by pair, with the curve's kind matched
+    /// once and the lower bound checked once (X + j ≥ X ≥ 0); 0 for a NaN or negative `x`,
+    /// which is no contact position.
+    #[inline]
+    pub fn contact_sum(&self, x: f64) -> f64 {
+        if x.is_nan() || x < 0.0 {
+            return 0.0;
+        }
+        match self {
+            Self::Parabola(p) => contact_sum(p.contact_ratio, x, |xi| p.inside(xi)),
+            // SAFETY: x ≥ 0 was checked and `contact_sum` passes X + j ≤ e only.
+            Self::Table(t) => contact_sum(t.contact_ratio, x, |xi| unsafe { t.inside(xi) }),
+        }
+    }
+
+    /// Stiffness at `x`, N/m: [`Self::at`] without its range check.
+    ///
+    /// # Safety
+    /// `x` ∈ [0, e] (a table's lookup truncates without range checks).
+    #[inline(always)]
+    pub(crate) unsafe fn inside(&self, x: f64) -> f64 {
+        debug_assert!(
+            (0.0..=self.contact_ratio()).contains(&x),
+            "outside the contact: {x}"
+        );
+        match self {
+            Self::Parabola(p) => p.inside(x),
+            // SAFETY: x ∈ [0, e] by this function's contract.
+            Self::Table(t) => unsafe { t.inside(x) },
+        }
+    }
+
     /// Contact ratio e.
     pub fn contact_ratio(&self) -> f64 {
         match self {
@@ -129,6 +183,18 @@ impl PairCurve {
             Self::Table(t) => t.contact_ratio(),
         }
     }
+}
+
+/// Σ inside(X + j) for X + j ≤ e, in order of j.
+#[inline(always)]
+fn contact_sum(e: f64, x: f64, inside: impl Fn(f64) -> f64) -> f64 {
+    let mut k = 0.0;
+    let mut xi = x;
+    while xi <= e {
+        k += inside(xi);
+        xi += 1.0;
+    }
+    k
 }
 
 #[cfg(test)]

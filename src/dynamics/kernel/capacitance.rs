@@ -27,14 +27,14 @@ pub(super) fn solve_capacitance<const M: usize>(
         h[i][i] += 1.0;
     }
     let mut pivot_inv = [0.0; M];
-    // Every pivot is checked, without a branch out of the elimination: an early return
-    // kept the whole of `h` in memory around each pivot (≈ 26 instructions a pivot,
-    // callgrind). A bad pivot only makes the rest of the solve garbage, which the caller
-    // never reads.
-    let mut pivots_ok = true;
+    // Every pivot is checked after the elimination, not inside it: an early return kept
+    // the whole of `h` in memory around each pivot (≈ 26 instructions a pivot, callgrind),
+    // and a flag accumulated pivot by pivot became ≈ 12 integer instructions a pivot. A
+    // bad pivot only makes the rest of the solve garbage, which the caller never reads.
+    let mut pivots = [0.0; M];
     for j in 0..M {
         let d = h[j][j];
-        pivots_ok &= (d > 0.0) & (d < f64::INFINITY);
+        pivots[j] = d;
         pivot_inv[j] = 1.0 / d;
         let row = h[j];
         for i in j + 1..M {
@@ -52,7 +52,11 @@ pub(super) fn solve_capacitance<const M: usize>(
         }
         t[i] = x * pivot_inv[i];
     }
-    pivots_ok
+    // d > 0 and finite (0·d is 0 for a finite d, NaN for ±∞ and NaN), as float
+    // comparisons: `d < ∞` became integer tests of the bits.
+    pivots
+        .iter()
+        .fold(true, |ok, &d| ok & (d > 0.0) & (d * 0.0 == 0.0))
 }
 
 #[cfg(test)]

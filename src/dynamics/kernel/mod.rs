@@ -77,6 +77,17 @@ pub trait Kernel: std::fmt::Debug + Send {
 /// each is coupled to no other coordinate.
 const DECOUPLED: std::ops::Range<usize> = model::RING..model::SUN + 3;
 
+/// The coordinate of the `c`-th coupled coordinate (the carrier's and planets', in order:
+/// every coordinate outside [`DECOUPLED`]).
+#[inline(always)]
+const fn coupled(c: usize) -> usize {
+    if c < DECOUPLED.start {
+        c
+    } else {
+        c + (DECOUPLED.end - DECOUPLED.start)
+    }
+}
+
 /// A step's solution y (carrier frame) with Wᵀy₀ and s∘t of its Woodbury solve.
 struct Solved<const D: usize, const M: usize> {
     y: [f64; D],
@@ -89,17 +100,23 @@ struct Solved<const D: usize, const M: usize> {
 pub struct Core<const D: usize, const M: usize> {
     p: StepParams,
     c_k: f64,
-    mass_diag: [f64; D],
+    /// α m_ii (Rayleigh's mass-proportional damping, diagonal), as the step multiplies it.
+    alpha_mass_diag: [f64; D],
     /// Off-diagonal mass entries (the consistent variant only).
     mass_off: Vec<(usize, usize, f64)>,
-    diag_k: [f64; D],
+    /// −k_ii of the single-entry supports.
+    neg_diag_k: [f64; D],
     /// The planet bearings' springs, in the model's order.
     bearings: Vec<Bearing>,
     w: [MeshVec; M],
     /// The same, transposed (the products of all meshes in lockstep).
     wt: MeshVecs<M>,
-    /// A0⁻¹ by columns.
-    a0_inv_cols: [[f64; D]; D],
+    /// A0⁻¹'s coupled block by columns, both indices in [`coupled`] order: column c,
+    /// entries 0..D − 6 (the rest are zero). Its decoupled coordinates have only their
+    /// diagonal entry, in `a0_inv_diag`.
+    a0_inv_coupled: [[f64; D]; D],
+    /// A0⁻¹'s diagonal (read for the [`DECOUPLED`] coordinates).
+    a0_inv_diag: [f64; D],
     /// Z = A0⁻¹ W by columns.
     z_cols: [[f64; D]; M],
     g: [[f64; M]; M],
@@ -177,8 +194,9 @@ impl<const D: usize, const M: usize> Core<D, M> {
             for i in (0..D).filter(|&i| i != j) {
                 assert!(
                     a0_inv[(i, j)] == 0.0 && a0_inv[(j, i)] == 0.0,
-                    "A0⁻¹ couples coordinate {j} to {i}: {}",
-                    a0_inv[(i, j)]
+                    "A0⁻¹ couples coordinates {i} and {j}: entries ({i}, {j}) = {}, ({j}, {i}) = {}",
+                    a0_inv[(i, j)],
+                    a0_inv[(j, i)]
                 );
             }
         }
@@ -199,13 +217,24 @@ impl<const D: usize, const M: usize> Core<D, M> {
         }
         Self {
             c_k,
-            mass_diag,
+            // The products the step forms first (left to right), formed once: the same bits.
+            alpha_mass_diag: mass_diag.map(|m| p.alpha * m),
             mass_off,
-            diag_k,
+            neg_diag_k: diag_k.map(|k| -k),
             bearings,
             wt: MeshVecs::new(&w),
             w,
-            a0_inv_cols: std::array::from_fn(|j| std::array::from_fn(|i| a0_inv[(i, j)])),
+            a0_inv_coupled: std::array::from_fn(|c| {
+                std::array::from_fn(|r| {
+                    let n = D - DECOUPLED.len();
+                    if c < n && r < n {
+                        a0_inv[(coupled(r), coupled(c))]
+                    } else {
+                        0.0
+                    }
+                })
+            }),
+            a0_inv_diag: std::array::from_fn(|i| a0_inv[(i, i)]),
             z_cols: std::array::from_fn(|j| std::array::from_fn(|i| z[(i, j)])),
             g: std::array::from_fn(|i| std::array::from_fn(|j| g[(i, j)])),
             q: [0.0; D],
@@ -280,23 +309,24 @@ impl<const D: usize, const M: usize> Core<D, M> {
     #[inline(always)]
     fn solve_projected(&self, rhs: &[f64; D], dt: f64) -> Result<Solved<D, M>, SimError> {
         // y = A0⁻¹ b, column by column in their order (vectorisable). The ring's and sun's
-        // columns hold one entry, on the diagonal (see [`Self::new`]): their other
+        // columns and rows hold one entry, on the diagonal (see [`Self::new`]): their other
         // products are exact zeros, which leave every sum as it was (the same bits), so
-        // they are skipped: 12 full columns instead of 18 for N = 3.
-        let mut y = [0.0; D];
-        let full_column = |y: &mut [f64; D], j: usize| {
-            for i in 0..D {
-                y[i] += self.a0_inv_cols[j][i] * rhs[j];
+        // they are skipped: the coupled block (12 × 12 for N = 3, three 4-lane vectors a
+        // column) and the six diagonal entries instead of 18 × 18.
+        let nc = D - DECOUPLED.len();
+        let mut yc = [0.0; D];
+        for c in 0..nc {
+            let (col, r) = (&self.a0_inv_coupled[c], rhs[coupled(c)]);
+            for i in 0..nc {
+                yc[i] += col[i] * r;
             }
-        };
-        for j in 0..DECOUPLED.start {
-            full_column(&mut y, j);
+        }
+        let mut y = [0.0; D];
+        for c in 0..nc {
+            y[coupled(c)] = yc[c];
         }
         for j in DECOUPLED {
-            y[j] += self.a0_inv_cols[j][j] * rhs[j];
-        }
-        for j in DECOUPLED.end..D {
-            full_column(&mut y, j);
+            y[j] += self.a0_inv_diag[j] * rhs[j];
         }
         // (I + S G S) t = S Wᵀ y, S = √(c_k k).
         let mut s = [0.0; M];
@@ -371,7 +401,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
         // b = F − αM ṽ − K(q̃ + β ṽ), K applied element by element.
         let mut rhs = [0.0; D];
         for i in 0..D {
-            rhs[i] = -self.diag_k[i] * u[i] - p.alpha * self.mass_diag[i] * vr[i];
+            rhs[i] = self.neg_diag_k[i] * u[i] - self.alpha_mass_diag[i] * vr[i];
         }
         rhs[th_c] += drive;
         rhs[model::SUN + 2] += sun_torque;
