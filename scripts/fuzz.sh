@@ -32,7 +32,11 @@ export AFL_QUIET=1 AFL_NO_AFFINITY=1
 status=0
 for t in "${targets[@]}"; do
   [ -d "fuzz/corpus/$t" ] || { echo "fuzz.sh: no corpus fuzz/corpus/$t" >&2; exit 1; }
-  cargo afl fuzz -i "fuzz/corpus/$t" -o "$out/$t" -V "$seconds" -- "$bin" "$t" > "$out/$t.log" 2>&1 \
+  # The targets' scratch files (src/fuzz.rs) go to this run's folder: AFL++ kills its
+  # target at the end of the run, and the file of the input then in flight stays.
+  mkdir -p "$out/$t.tmp"
+  TMPDIR="$out/$t.tmp" \
+    cargo afl fuzz -i "fuzz/corpus/$t" -o "$out/$t" -V "$seconds" -- "$bin" "$t" > "$out/$t.log" 2>&1 \
     || { echo "fuzz.sh: afl-fuzz failed on $t:" >&2; tail -n 30 "$out/$t.log" >&2; exit 1; }
   stats="$out/$t/default/fuzzer_stats"
   execs="$(awk -F: '/^execs_done/ {gsub(/ /, "", $2); print $2}' "$stats")"
