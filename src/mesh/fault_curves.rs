@@ -18,7 +18,11 @@ pub(crate) enum Inside {
 }
 
 impl FaultCurve {
-    #[inline]
+    /// Out of line, like [`MeshFaults::pair`]: [`MeshFaults::eval`] is inlined into the
+    /// step's faulted sum for its healthy-pair arm, and the faulted arms stay calls (inlined
+    /// too, they cost 17 instructions a step more on yang2017 and 34 on energy-demo with two
+    /// faults, callgrind).
+    #[inline(never)]
     fn at(&self, x: f64, healthy: f64) -> f64 {
         if self.from < x && x < self.to {
             match &self.inside {
@@ -67,8 +71,9 @@ impl MeshFaults {
     }
 
     /// The stiffness of a pair in `slot` (see [`Self::slot`]); the teeth are needed only
-    /// for [`SLOT_BOTH`].
-    #[inline]
+    /// for [`SLOT_BOTH`]. Inlined into the step's faulted sum, so that a healthy pair
+    /// (most pairs of a faulted mesh) is answered without a call.
+    #[inline(always)]
     pub(crate) fn eval(
         &self,
         slot: u8,
@@ -87,7 +92,8 @@ impl MeshFaults {
 
     /// The pair's stiffness with the faults of its two teeth. Two faulted teeth in one
     /// pair add their compliance changes: 1/k = 1/k_a + 1/k_b − 1/k_0.
-    #[inline]
+    /// Out of line (see [`FaultCurve::at`]).
+    #[inline(never)]
     pub(crate) fn pair(&self, x: f64, planet_tooth: u32, central_tooth: u32, healthy: f64) -> f64 {
         let a = self.planet.iter().find(|f| f.0 == planet_tooth);
         let b = self.central.iter().find(|f| f.0 == central_tooth);

@@ -2,9 +2,9 @@
 //! per-tooth curves precomputed so that the step only looks them up.
 
 use super::energy::{EnergyStage, PairMods};
-use super::fault_curves::{FaultCurve, Inside, MeshFaults, SLOT_HEALTHY};
+use super::fault_curves::{FaultCurve, Inside, MeshFaults};
 use super::faults::{self, Effect, Fault, FaultError, Gear, MeshContext, Rule};
-use super::pair::{PairCurve, PairStiffness};
+use super::pair::{PairCurve, PairStiffness, in_contact_range};
 use super::phasing::MeshPhasing;
 use super::{MeshKind, MeshState, PairContact};
 use crate::gearset::{GearSet, StiffnessModel};
@@ -308,8 +308,7 @@ impl MeshModel {
         memo: &mut ToothMemo,
     ) -> f64 {
         let e = pair.contact_ratio();
-        // X is ≥ 0 or NaN (a diverged spin), where every pair's stiffness is 0.
-        if x.is_nan() || x < 0.0 {
+        if !in_contact_range(x) {
             return 0.0;
         }
         if memo.base != base {
@@ -323,11 +322,7 @@ impl MeshModel {
             }
             // SAFETY: 0 ≤ X ≤ X + j ≤ e (checked above).
             let healthy = unsafe { pair.inside(xi) };
-            // A healthy pair of a faulted mesh (most of them) skips the call.
-            k += match memo.slot[j] {
-                SLOT_HEALTHY => healthy,
-                slot => faults.eval(slot, xi, healthy, memo.planet[j], memo.central[j]),
-            };
+            k += faults.eval(memo.slot[j], xi, healthy, memo.planet[j], memo.central[j]);
             xi += 1.0;
         }
         k

@@ -149,7 +149,7 @@ impl PairCurve {
     /// which is no contact position.
     #[inline]
     pub fn contact_sum(&self, x: f64) -> f64 {
-        if x.is_nan() || x < 0.0 {
+        if !in_contact_range(x) {
             return 0.0;
         }
         match self {
@@ -183,6 +183,13 @@ impl PairCurve {
             Self::Table(t) => t.contact_ratio(),
         }
     }
+}
+
+/// Whether `x` can be a newest pair's contact position: X = γ − ⌊γ⌋ is ≥ 0, or NaN for a
+/// diverged spin (false: every pair's stiffness is 0); the sums' one lower-bound check.
+#[inline(always)]
+pub(crate) fn in_contact_range(x: f64) -> bool {
+    x >= 0.0
 }
 
 /// Σ inside(X + j) for X + j ≤ e, in order of j.
