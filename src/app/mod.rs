@@ -45,7 +45,7 @@ use crate::mesh::MeshModel;
 use crate::render::{Frame, Scene};
 use crate::signal::diagnose::DiagnosticsOptions;
 
-pub use window::{AppError, AppOptions, run};
+pub use window::{AppError, AppOptions, flatten, run};
 
 /// Wall seconds between sliding-window analyses.
 const ANALYSIS_EVERY_S: f64 = 0.25;

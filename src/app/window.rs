@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use super::Explorer;
 use crate::app::settings::Settings;
-use crate::render::{AdapterChoice, Feathering, GearPipeline, Msaa, adapter};
+use crate::render::{AdapterChoice, AdapterSwitch, GearPipeline, Msaa, adapter};
 
 /// How the window starts.
 #[derive(Debug, Clone)]
@@ -27,8 +27,10 @@ pub struct AppOptions {
     pub size: [f32; 2],
     /// Multisample anti-aliasing (auto: from the adapter).
     pub msaa: Msaa,
-    /// egui's shape anti-aliasing (auto: from the adapter).
-    pub feathering: Feathering,
+    /// egui's shape anti-aliasing (auto: on on a GPU).
+    pub feathering: AdapterSwitch,
+    /// Square corners and no shadows ([`flatten`]; auto: on on a CPU adapter).
+    pub flat_shapes: AdapterSwitch,
     /// The simulation's pace (auto: from the adapter).
     pub pace: super::pace::PaceChoice,
     /// A measured record to show beside the run (`settings` already fitted to it).
@@ -66,6 +68,7 @@ struct Window {
     outcomes: Outcomes,
     adapter: AdapterChoice,
     feathering: bool,
+    flat_shapes: bool,
     /// The panels' fill of the dark and the light theme, painted as the clear colour.
     panel_fill: [egui::Color32; 2],
 }
@@ -144,6 +147,7 @@ impl eframe::App for Window {
                 },
                 "msaa_samples": self.adapter.msaa_samples,
                 "feathering": self.feathering,
+                "flat_shapes": self.flat_shapes,
                 "pace_x_real_time": self.explorer.pace_x(),
                 "plot_decimations": self.explorer.plot_decimations(),
                 "wall_s": self.started.elapsed().as_secs_f64(),
@@ -152,6 +156,30 @@ impl eframe::App for Window {
                 .map_err(|e| format!("cannot write {}: {e}", path.display()));
             push(&self.outcomes, written);
         }
+    }
+}
+
+/// Flat shapes: every corner radius of `style` 0 and no shadows. egui fills a rounded
+/// rectangle as a fan of triangles from one corner, most of them slivers across the whole
+/// rectangle to the points of the far corners' arcs, and draws a shadow as a blurred
+/// rim: a software rasteriser shades every 4 × 4 block a triangle touches, so a plot's
+/// rounded background cost about three times its area and each window's shadow more.
+/// Square, a rectangle is two triangles (the explorer's main window at 1280 × 800:
+/// 23 % fewer blocks shaded, `tests/app_raster_cost.rs`).
+pub fn flatten(style: &mut egui::Style) {
+    let v = &mut style.visuals;
+    v.window_corner_radius = egui::CornerRadius::ZERO;
+    v.menu_corner_radius = egui::CornerRadius::ZERO;
+    v.window_shadow = egui::Shadow::NONE;
+    v.popup_shadow = egui::Shadow::NONE;
+    for w in [
+        &mut v.widgets.noninteractive,
+        &mut v.widgets.inactive,
+        &mut v.widgets.hovered,
+        &mut v.widgets.active,
+        &mut v.widgets.open,
+    ] {
+        w.corner_radius = egui::CornerRadius::ZERO;
     }
 }
 
@@ -173,10 +201,10 @@ fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), Stri
 pub fn run(options: AppOptions) -> Result<(), AppError> {
     let choice = adapter::choose(options.msaa).map_err(AppError::Adapter)?;
     let samples = choice.msaa_samples;
-    let feathering = options.feathering.on(choice.device_type);
-    let pace_x = options
-        .pace
-        .limit_x(choice.device_type == egui_wgpu::wgpu::DeviceType::Cpu);
+    let cpu = choice.device_type == egui_wgpu::wgpu::DeviceType::Cpu;
+    let feathering = options.feathering.resolve(!cpu);
+    let flat_shapes = options.flat_shapes.resolve(cpu);
+    let pace_x = options.pace.limit_x(cpu);
     let outcomes: Outcomes = Arc::default();
     let written = Arc::clone(&outcomes);
     let size = if options.size[0] > 0.0 {
@@ -209,6 +237,9 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
                 .all_styles_mut(|s| s.visuals.panel_fill = egui::Color32::TRANSPARENT);
             cc.egui_ctx
                 .tessellation_options_mut(|t| t.feathering = feathering);
+            if flat_shapes {
+                cc.egui_ctx.all_styles_mut(flatten);
+            }
             let ctx = cc.egui_ctx.clone();
             let mut explorer = Explorer::new(options.settings.clone(), options.run, move || {
                 ctx.request_repaint()
@@ -227,6 +258,7 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
                 outcomes: written,
                 adapter: choice,
                 feathering,
+                flat_shapes,
                 panel_fill,
             }))
         }),

@@ -7,7 +7,7 @@ use gearscope::app::pace::PaceChoice;
 use gearscope::app::settings::Settings;
 use gearscope::app::{AppError, AppOptions, run as run_window};
 use gearscope::io::{AngleSource, Selection};
-use gearscope::render::{Feathering, Msaa};
+use gearscope::render::{AdapterSwitch, Msaa};
 use gearscope::signal::BandChoice;
 
 use super::args::{
@@ -125,7 +125,12 @@ pub struct Args {
     /// CPU adapter, where the rims of the dense plot traces cost a third of the frame;
     /// on on a GPU), on, or off.
     #[arg(long, default_value = "auto")]
-    pub feathering: Feathering,
+    pub feathering: AdapterSwitch,
+    /// Square corners and no window shadows: auto (on on a CPU adapter, where a rounded
+    /// rectangle's fan of sliver triangles and a shadow's blurred rim cost several times
+    /// their area; off on a GPU), on, or off.
+    #[arg(long, default_value = "auto")]
+    pub flat_shapes: AdapterSwitch,
     /// Hold the simulation to at most this many × real time: auto (1.5 on a CPU adapter,
     /// where the stepper and the software rasteriser share the cores; unlimited on a
     /// GPU), off, or a multiple in [0.1, 1000]. Also a control in the window.
@@ -263,6 +268,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         size: window_size(&a.size)?,
         msaa: a.msaa,
         feathering: a.feathering,
+        flat_shapes: a.flat_shapes,
         pace: a.pace,
         measured,
         orders: a.orders,

@@ -8,7 +8,8 @@
 //! are checked against the adapter's features for the window's colour formats. egui's own
 //! anti-aliasing of shapes (feathering: a one-pixel blended rim around every line and
 //! fill) is chosen the same way: off on a CPU adapter, where the rims of a dense plot
-//! trace are most of what it rasterises, on a GPU.
+//! trace are most of what it rasterises, on a GPU; so are flat shapes (square corners,
+//! no shadows: see `app::window::flatten`), on on a CPU adapter.
 
 use egui_wgpu::wgpu;
 
@@ -38,17 +39,19 @@ impl std::str::FromStr for Msaa {
     }
 }
 
-/// egui's feathering (`gearscope app --feathering`).
+/// An auto/on/off choice whose *auto* follows the adapter: egui's feathering
+/// (`gearscope app --feathering`, auto = on on a GPU) and flat shapes (`--flat-shapes`,
+/// auto = on on a CPU adapter).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Feathering {
-    /// Off on a CPU adapter, on on a GPU.
+pub enum AdapterSwitch {
+    /// What suits the adapter (see the option).
     #[default]
     Auto,
     On,
     Off,
 }
 
-impl std::str::FromStr for Feathering {
+impl std::str::FromStr for AdapterSwitch {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Self, String> {
@@ -56,18 +59,16 @@ impl std::str::FromStr for Feathering {
             "auto" => Ok(Self::Auto),
             "on" => Ok(Self::On),
             "off" => Ok(Self::Off),
-            _ => Err(format!(
-                "invalid feathering `{s}`: expected auto, on or off"
-            )),
+            _ => Err(format!("invalid value `{s}`: expected auto, on or off")),
         }
     }
 }
 
-impl Feathering {
-    /// Whether to feather on an adapter of `device_type`.
-    pub fn on(self, device_type: wgpu::DeviceType) -> bool {
+impl AdapterSwitch {
+    /// Whether the switch is on, *auto* resolving to `auto_on`.
+    pub fn resolve(self, auto_on: bool) -> bool {
         match self {
-            Self::Auto => device_type != wgpu::DeviceType::Cpu,
+            Self::Auto => auto_on,
             Self::On => true,
             Self::Off => false,
         }
@@ -181,18 +182,17 @@ mod tests {
     }
 
     #[test]
-    fn feathering_is_off_on_a_cpu_unless_asked_for() {
-        let (cpu, gpu) = (wgpu::DeviceType::Cpu, wgpu::DeviceType::IntegratedGpu);
-        assert!(!Feathering::Auto.on(cpu));
-        assert!(Feathering::Auto.on(gpu));
-        assert!(Feathering::On.on(cpu));
-        assert!(!Feathering::Off.on(gpu));
-        assert_eq!("off".parse(), Ok(Feathering::Off));
+    fn a_switch_is_what_it_says_or_what_auto_resolves_to() {
+        assert!(AdapterSwitch::Auto.resolve(true));
+        assert!(!AdapterSwitch::Auto.resolve(false));
+        assert!(AdapterSwitch::On.resolve(false));
+        assert!(!AdapterSwitch::Off.resolve(true));
+        assert_eq!(" off".parse(), Ok(AdapterSwitch::Off));
+        assert_eq!("on".parse(), Ok(AdapterSwitch::On));
+        let e = "maybe".parse::<AdapterSwitch>().unwrap_err();
         assert!(
-            "maybe"
-                .parse::<Feathering>()
-                .unwrap_err()
-                .contains("auto, on or off")
+            e.contains("`maybe`") && e.contains("auto, on or off"),
+            "{e}"
         );
     }
 

@@ -7,6 +7,6 @@ pub mod adapter;
 pub mod pass;
 pub mod scene;
 
-pub use adapter::{AdapterChoice, Feathering, Msaa};
+pub use adapter::{AdapterChoice, AdapterSwitch, Msaa};
 pub use pass::{GearPaint, GearPipeline, Globals, SHADER_WGSL, View};
 pub use scene::{Frame, Scene};

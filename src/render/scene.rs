@@ -78,6 +78,13 @@ impl Part {
     }
 }
 
+/// Segments of an external gear's body annulus (bore to near the root circle): the bore's
+/// polygon deviates from its circle by 0.5 % of its radius.
+const BODY_SEGMENTS: u32 = 32;
+/// Radial width of the body's band at the root circle, as a fraction of the root radius:
+/// wide enough to hide the coarse annulus's polygon (1 − cos(π/32) = 0.48 % < 2 %).
+const ROOT_BAND: f64 = 0.02;
+
 struct Builder {
     v: Vec<Vertex>,
     next_slot: u32,
@@ -116,8 +123,38 @@ impl Builder {
         self.quad([a + n, b + n, b - n, a - n], part);
     }
 
-    /// A gear: teeth between outline and root circle (slot per tooth), body between root
-    /// circle and `inner_m` (a bore, or the ring's housing).
+    /// The annulus between radii `r_in_m` and `r_out_m` (either may be 0) as `n` quads.
+    fn annulus(&mut self, r_in_m: f64, r_out_m: f64, n: u32, part: Part) {
+        let at = |r: f64, i: u32| r * DVec2::from_angle(TAU * f64::from(i) / f64::from(n));
+        for i in 0..n {
+            self.quad(
+                [
+                    at(r_in_m, i),
+                    at(r_out_m, i),
+                    at(r_out_m, i + 1),
+                    at(r_in_m, i + 1),
+                ],
+                part,
+            );
+        }
+    }
+
+    /// A gear: the body between `inner_m` (a bore, or the ring's housing) and the root
+    /// circle, then each tooth over it (slot per tooth).
+    ///
+    /// Few and wide triangles, for a software rasteriser (which shades every 4 × 4 block a
+    /// triangle touches, however little of it is covered): each tooth is cut across into
+    /// trapezoids between its two flanks' points at the same radius (the outline samples
+    /// both flanks at one list of radii, mirror images: every trapezoid is convex), and
+    /// the body is two annuli: a thin band at the root circle of 4 segments a tooth, and
+    /// the rest in [`BODY_SEGMENTS`] (external gears; the ring: max(z, 96), its housing
+    /// being the outline there). The band reaches past the root circle by at most a
+    /// half-pitch chord's sagitta (under 0.1 % of the root radius), so that it covers the
+    /// strip between a tooth's base chord and the root circle: no gap opens between the
+    /// two (external gears: the band's outer polygon is circumscribed; the ring: its inner
+    /// polygon lies inside the circle of the teeth's base chords). The coarse annulus
+    /// overlaps the band and stays under it (the radii below), so the root side shows
+    /// only the band's polygon.
     fn gear(
         &mut self,
         g: &GearShape,
@@ -127,48 +164,45 @@ impl Builder {
         body: u32,
     ) -> u32 {
         let (root, _) = g.root_tip_radii_m();
+        let fine = 4 * g.teeth;
+        let half_step = |n: u32| (PI / f64::from(n)).cos();
+        if g.internal {
+            // Band [root cos(π/z), root (1 + ε)]; the housing annulus from inside the
+            // band's outer chords: (1 + ε) cos(π/4z) cos(π/n) ≥ 1 keeps its inner chords
+            // outside the root circle.
+            let coarse = g.teeth.max(96);
+            let band_out = root * (1.0 + ROOT_BAND);
+            self.annulus(root * half_step(g.teeth), band_out, fine, Part::of(body));
+            let start = band_out * half_step(fine);
+            self.annulus(start, inner_m, coarse, Part::of(body));
+        } else {
+            // Band [root (1 − ε), root / cos(π/4z)]; the bore annulus to just past the
+            // band's inner chords: its outer chords reach root (1 − ε) and its vertices
+            // root (1 − ε)/cos(π/n) ≤ root.
+            let band_in = root * (1.0 - ROOT_BAND);
+            self.annulus(band_in, root / half_step(fine), fine, Part::of(body));
+            let end = band_in / half_step(BODY_SEGMENTS);
+            self.annulus(inner_m, end, BODY_SEGMENTS, Part::of(body));
+        }
         let first_slot = self.next_slot;
-        // The point at radius r in the direction of p.
-        let at = |r: f64, p: DVec2| r * p.normalize_or_zero();
-        let mut previous: Option<DVec2> = None;
-        let mut first: Option<DVec2> = None;
         for k in 1..=g.teeth {
             let centre = first_tooth_rad + f64::from(k - 1) * TAU / f64::from(g.teeth);
             let fault = faulted.iter().find(|b| b.0 == k);
             let cut = fault.map_or(0.0, |b| b.1);
-            let flags = if fault.is_some() { FLAG_BROKEN } else { 0 };
             let tooth = Part {
                 body,
                 slot: Scene::slot(first_slot, k) as u32,
-                flags,
+                flags: if fault.is_some() { FLAG_BROKEN } else { 0 },
             };
+            // The outline runs up one flank and down the other at the same radii.
             let pts: Vec<DVec2> = g.tooth(centre, cut).into_iter().map(DVec2::from).collect();
-            // The root land from the previous tooth to this one.
-            if let (Some(p), Some(&q)) = (previous, pts.first()) {
-                self.land(p, q, inner_m, body);
+            let (minus, plus) = pts.split_at(pts.len() / 2);
+            for (m, p) in minus.windows(2).zip(plus.windows(2).rev()) {
+                self.quad([m[0], m[1], p[0], p[1]], tooth);
             }
-            for w in pts.windows(2) {
-                let (p, q) = (w[0], w[1]);
-                self.quad([p, q, at(root, q), at(root, p)], tooth);
-                self.quad(
-                    [at(root, p), at(root, q), at(inner_m, q), at(inner_m, p)],
-                    Part::of(body),
-                );
-            }
-            first = first.or(pts.first().copied());
-            previous = pts.last().copied();
-        }
-        if let (Some(p), Some(q)) = (previous, first) {
-            self.land(p, q, inner_m, body);
         }
         self.next_slot = (first_slot + g.teeth).min(MAX_SLOTS as u32);
         first_slot
-    }
-
-    /// The root land between two teeth, from the outline down to `inner_m`.
-    fn land(&mut self, p: DVec2, q: DVec2, inner_m: f64, body: u32) {
-        let at = |v: DVec2| inner_m * v.normalize_or_zero();
-        self.quad([p, q, at(q), at(p)], Part::of(body));
     }
 }
 
