@@ -56,7 +56,8 @@ fn blocks(t: [Pos2; 3], clip: Rect) -> u32 {
 
 /// The blocks of the explorer's main window at 1280 × 800 (p = 1, 0.3 s simulated, the
 /// stats overlay on), tessellated as the window does on a CPU adapter (panels unfilled,
-/// feathering off), with flat shapes or without: (blocks, triangles).
+/// feathering off), with flat shapes (and the plots without backgrounds) or without:
+/// (blocks, triangles).
 fn main_window_blocks(flat: bool) -> (u32, usize) {
     let settings = Settings {
         duration_s: 0.3,
@@ -78,6 +79,7 @@ fn main_window_blocks(flat: bool) -> (u32, usize) {
     h.ctx.tessellation_options_mut(|t| t.feathering = false);
     if flat {
         h.ctx.all_styles_mut(gearscope::app::flatten);
+        gearscope::app::plots::set_backgrounds(&h.ctx, false);
     }
     h.run_steps(4);
     let screen = Rect::from_min_size(Pos2::ZERO, egui::vec2(1280.0, 800.0));
@@ -97,16 +99,17 @@ fn main_window_blocks(flat: bool) -> (u32, usize) {
 
 #[test]
 fn flat_shapes_shade_fewer_blocks_of_the_main_window() {
-    // Measured: 118 752 blocks rounded, 90 944 flat (−23 %; the screen has 64 000): the
-    // plots' rounded backgrounds and legends, the buttons and the overlay's shadow. At
-    // least 15 % fewer, with room for egui's layout to move a widget.
+    // Measured: 118 757 blocks rounded, 68 813 flat (−42 %; the screen has 64 000): the
+    // plots' rounded backgrounds and legends, the buttons and the overlay's shadow
+    // (square corners and no shadows alone: 90 944, −23 %), and the plots' backgrounds.
+    // At least 30 % fewer, with room for egui's layout to move a widget.
     let (round, round_tris) = main_window_blocks(false);
     let (flat, flat_tris) = main_window_blocks(true);
     eprintln!(
         "round: {round} blocks, {round_tris} triangles; flat: {flat} blocks, {flat_tris} triangles"
     );
     assert!(
-        f64::from(flat) < 0.85 * f64::from(round),
+        f64::from(flat) < 0.7 * f64::from(round),
         "flat {flat} blocks, rounded {round}"
     );
     // Not a vacuous count: the frame covers the screen at least once.

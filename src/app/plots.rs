@@ -41,9 +41,27 @@ fn buckets(ui: &egui::Ui) -> usize {
     (ui.available_width().max(100.0) as usize).min(4000)
 }
 
-fn time_plot<'a>(id: &str, height: f32) -> Plot<'a> {
+/// Where the window records whether the plots fill their backgrounds.
+fn backgrounds_id() -> egui::Id {
+    egui::Id::unique("gearscope plot backgrounds")
+}
+
+/// Whether the plots of `ctx` fill their backgrounds (egui_plot's dark rectangle under
+/// the traces): yes unless [`set_backgrounds`] said no (flat shapes, on a CPU adapter,
+/// where those rectangles are the largest opaque areas a frame shades).
+pub fn backgrounds(ctx: &egui::Context) -> bool {
+    ctx.data(|d| d.get_temp(backgrounds_id())).unwrap_or(true)
+}
+
+/// Sets what [`backgrounds`] answers for `ctx`.
+pub fn set_backgrounds(ctx: &egui::Context, on: bool) {
+    ctx.data_mut(|d| d.insert_temp(backgrounds_id(), on));
+}
+
+fn time_plot<'a>(ui: &egui::Ui, id: &str, height: f32) -> Plot<'a> {
     Plot::new(id.to_owned())
         .height(height)
+        .show_background(backgrounds(ui.ctx()))
         .legend(Legend::default())
         .allow_drag(false)
         .allow_zoom(false)
@@ -119,7 +137,7 @@ pub fn stiffness(
         cache.prepare(h, Series::Stiffness(mesh), range.clone(), b, scale);
     }
     let cache = &*cache;
-    let r = time_plot("stiffness", height)
+    let r = time_plot(ui, "stiffness", height)
         .y_axis_label("k (10⁸ N/m)")
         .show(ui, |plot| {
             for mesh in twin_meshes.into_iter().flatten() {
@@ -188,7 +206,7 @@ pub fn waveform(
         (format!("measured: {}", m.name), pts)
     });
     let cache = &*cache;
-    let r = time_plot("waveform", height)
+    let r = time_plot(ui, "waveform", height)
         .y_axis_label("s (m/s²)")
         .show(ui, |plot| {
             if twin {
@@ -255,6 +273,7 @@ impl SpectrumPlot<'_> {
         };
         Plot::new(self.id.to_owned())
             .height(height)
+            .show_background(backgrounds(ui.ctx()))
             .legend(Legend::default())
             .default_x_bounds(0.0, self.max_x)
             .include_y(0.0)

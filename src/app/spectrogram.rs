@@ -112,6 +112,7 @@ impl Panel {
         let (x0, x1) = self.x;
         Plot::new("spectrogram")
             .height(height)
+            .show_background(super::plots::backgrounds(ui.ctx()))
             .include_x(x0)
             .include_x(x1)
             .include_y(0.0)

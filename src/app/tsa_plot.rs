@@ -57,6 +57,7 @@ pub fn carrier(ui: &mut egui::Ui, t: TsaTraces<'_>, height: f32) {
     ));
     Plot::new("tsa")
         .height(height)
+        .show_background(super::plots::backgrounds(ui.ctx()))
         .legend(Legend::default())
         .x_axis_label("carrier angle (deg)")
         .y_axis_label("TSA (m/s²)")
@@ -94,6 +95,7 @@ pub fn planets(ui: &mut egui::Ui, t: TsaTraces<'_>, height: f32) {
     };
     Plot::new("planets")
         .height(height)
+        .show_background(super::plots::backgrounds(ui.ctx()))
         .legend(Legend::default())
         .x_axis_label("planet tooth")
         .y_axis_label("average (m/s²)")

@@ -164,8 +164,11 @@ impl eframe::App for Window {
 /// rectangle to the points of the far corners' arcs, and draws a shadow as a blurred
 /// rim: a software rasteriser shades every 4 × 4 block a triangle touches, so a plot's
 /// rounded background cost about three times its area and each window's shadow more.
-/// Square, a rectangle is two triangles (the explorer's main window at 1280 × 800:
-/// 23 % fewer blocks shaded, `tests/app_raster_cost.rs`).
+/// Square, a rectangle is two triangles. The window pairs it with the plots drawn
+/// without their dark backgrounds ([`super::plots::set_backgrounds`]), the largest
+/// opaque areas of a frame besides the gears: together 42 % fewer blocks shaded in the
+/// explorer's main window at 1280 × 800 (`tests/app_raster_cost.rs`), llvmpipe's time a
+/// frame −40 to −50 % (README, "Frame rate without a GPU").
 pub fn flatten(style: &mut egui::Style) {
     let v = &mut style.visuals;
     v.window_corner_radius = egui::CornerRadius::ZERO;
@@ -239,6 +242,7 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
                 .tessellation_options_mut(|t| t.feathering = feathering);
             if flat_shapes {
                 cc.egui_ctx.all_styles_mut(flatten);
+                super::plots::set_backgrounds(&cc.egui_ctx, false);
             }
             let ctx = cc.egui_ctx.clone();
             let mut explorer = Explorer::new(options.settings.clone(), options.run, move || {

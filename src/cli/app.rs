@@ -126,9 +126,10 @@ pub struct Args {
     /// on on a GPU), on, or off.
     #[arg(long, default_value = "auto")]
     pub feathering: AdapterSwitch,
-    /// Square corners and no window shadows: auto (on on a CPU adapter, where a rounded
-    /// rectangle's fan of sliver triangles and a shadow's blurred rim cost several times
-    /// their area; off on a GPU), on, or off.
+    /// Square corners, no window shadows and the plots without their dark backgrounds:
+    /// auto (on on a CPU adapter, where a rounded rectangle's fan of sliver triangles and
+    /// a shadow's blurred rim cost several times their area, and every opaque pixel is
+    /// shaded by the cores the simulation needs; off on a GPU), on, or off.
     #[arg(long, default_value = "auto")]
     pub flat_shapes: AdapterSwitch,
     /// Hold the simulation to at most this many × real time: auto (1.5 on a CPU adapter,
