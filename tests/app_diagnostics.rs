@@ -4,6 +4,8 @@
 //! tracked and averaged alike, and the simulation follows its speed.
 #![cfg(feature = "gui")]
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -14,19 +16,12 @@ use egui_kittest::kittest::Queryable;
 use gearscope::app::Explorer;
 use gearscope::app::measured::{Measured, MeasuredSpec};
 use gearscope::app::settings::Settings;
-use gearscope::app::worker::Halt;
 use gearscope::gearset::{Sampling, SensorModel};
 use gearscope::io::{AngleSource, Selection};
 
 /// Runs `e` to its stop time and waits for the analysis of its final window.
 fn finish(e: &mut Explorer) {
-    let halt = loop {
-        match e.wait_for_halt(Duration::from_secs(300)) {
-            Some(Halt::Paused) | None => continue,
-            h => break h,
-        }
-    };
-    assert_eq!(halt, Some(Halt::Finished));
+    common::finish_run(e, Duration::from_secs(300));
 }
 
 /// 1.6 s at 237 rpm (6.3 carrier revolutions) with p = 1 on planet 1 and the housing

@@ -7,6 +7,8 @@
 //! rectangle.
 #![cfg(feature = "gui")]
 
+mod common;
+
 use std::time::Duration;
 
 use egui::epaint::Primitive;
@@ -14,7 +16,6 @@ use egui::{Pos2, Rect};
 use egui_kittest::Harness;
 use gearscope::app::Explorer;
 use gearscope::app::settings::Settings;
-use gearscope::app::worker::Halt;
 use gearscope::gearset::GearSet;
 use gearscope::render::{Scene, View};
 
@@ -66,10 +67,7 @@ fn main_window_blocks(flat: bool) -> (u32, usize) {
     };
     let mut e = Explorer::new(settings, false, || {}).unwrap();
     e.set_running(true);
-    while !matches!(
-        e.wait_for_halt(Duration::from_secs(120)),
-        Some(Halt::Finished)
-    ) {}
+    common::finish_run(&mut e, Duration::from_secs(120));
     e.seek(0.28);
     let mut h = Harness::builder()
         .with_size([1280.0, 800.0])

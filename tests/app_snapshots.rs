@@ -4,6 +4,8 @@
 //! rewrites `tests/snapshots/*.png` after an intended change.
 #![cfg(feature = "gui")]
 
+mod common;
+
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -13,7 +15,6 @@ use egui_kittest::{Harness, SnapshotOptions};
 use gearscope::app::Explorer;
 use gearscope::app::gear_view::{self, FaultLabel, GearViewInput, GearViewOptions, SensorMark};
 use gearscope::app::settings::Settings;
-use gearscope::app::worker::Halt;
 use gearscope::dynamics::{Pose, RunConfig, Simulation};
 use gearscope::gearset::geometry::GearShapes;
 use gearscope::gearset::{GearSet, SensorModel};
@@ -55,13 +56,7 @@ fn run_configured_to_its_end(
     let mut e = Explorer::new(settings, false, || {}).unwrap();
     configure(&mut e);
     e.set_running(true);
-    let halt = loop {
-        match e.wait_for_halt(Duration::from_secs(120)) {
-            Some(Halt::Paused) | None => continue,
-            h => break h,
-        }
-    };
-    assert_eq!(halt, Some(Halt::Finished));
+    common::finish_run(&mut e, Duration::from_secs(120));
     e
 }
 

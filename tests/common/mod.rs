@@ -7,6 +7,21 @@ pub mod display;
 
 use std::process::{Command, Output};
 
+/// Waits until the running explorer `e` halts other than paused (each wait up to
+/// `timeout`) and asserts that it reached its stop time (a failed run fails the test
+/// instead of being waited on again).
+#[cfg(feature = "gui")]
+pub fn finish_run(e: &mut gearscope::app::Explorer, timeout: std::time::Duration) {
+    use gearscope::app::worker::Halt;
+    let halt = loop {
+        match e.wait_for_halt(timeout) {
+            Some(Halt::Paused) | None => continue,
+            h => break h,
+        }
+    };
+    assert_eq!(halt, Some(Halt::Finished));
+}
+
 /// Runs the `gearscope` binary with `args`.
 pub fn gearscope(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_gearscope"))
