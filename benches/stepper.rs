@@ -7,7 +7,7 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use gearscope::dynamics::{RunConfig, Simulation};
-use gearscope::gearset::{ContactModel, GearSet, Sampling, SensorModel};
+use gearscope::gearset::{ContactModel, GearSet, MeshForce, Sampling, SensorModel};
 use gearscope::mesh::{Fault, MeshModel};
 
 /// A run of `gs` past its start-up (0.2 s: the load and the mesh impulses are on).
@@ -67,34 +67,48 @@ fn steps(c: &mut Criterion) {
     }
     // The sensors of issue 12, in whole samples as above: the transfer path (point
     // sampling: evaluated once per sample), the anti-alias filter on the ring sensor
-    // (every step), the transfer path filtered (its forces every step; the ring sensor is
-    // filtered too, for the validity verdict) and both sensors filtered.
+    // (every step), the transfer path filtered (its forces every step, from the step's
+    // solve; the ring sensor is filtered too, for the validity verdict), the same with
+    // the forces' elastic parts (a dot product per mesh and step more) and both sensors
+    // filtered.
     config.faults = vec![Fault::planet_break(0, 1, 1.0)];
-    for (name, sensor, sampling) in [
+    let (total, elastic) = (MeshForce::Total, MeshForce::Elastic);
+    for (name, sensor, sampling, force) in [
         (
             "yang2017_18dof_steps_via_samples_transfer_path",
             SensorModel::TransferPath,
             Sampling::Point,
+            total,
         ),
         (
             "yang2017_18dof_steps_via_samples_antialiased",
             SensorModel::Paper,
             Sampling::Antialiased,
+            total,
         ),
         (
             "yang2017_18dof_steps_via_samples_transfer_path_antialiased",
             SensorModel::TransferPath,
             Sampling::Antialiased,
+            total,
+        ),
+        (
+            "yang2017_18dof_steps_via_samples_transfer_path_antialiased_elastic",
+            SensorModel::TransferPath,
+            Sampling::Antialiased,
+            elastic,
         ),
         (
             "yang2017_18dof_steps_via_samples_both_antialiased",
             SensorModel::Both,
             Sampling::Antialiased,
+            total,
         ),
     ] {
         let mut gs = GearSet::load("yang2017").unwrap();
         gs.sensor.model = sensor;
         gs.sensor.sampling = sampling;
+        gs.sensor.mesh_force = force;
         let mut sim = warmed(&gs, &config);
         group.bench_function(name, |b| {
             b.iter(|| {

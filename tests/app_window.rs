@@ -84,6 +84,15 @@ fn bad_settings_are_refused_before_a_window_opens() {
     assert!(stderr(&o).contains("200..=8000"), "{}", stderr(&o));
     let o = gearscope(&["app", "--screenshot", "x.png"]);
     assert_eq!(o.status.code(), Some(2), "--screenshot needs --exit-after");
+    // Sensor settings the explorer has no control for name the preset key instead.
+    for (option, value, key) in [
+        ("--sensor-width", "30", "[sensor] width_deg"),
+        ("--mesh-force", "elastic", "[sensor] mesh_force"),
+    ] {
+        let o = gearscope(&["app", option, value]);
+        assert_eq!(o.status.code(), Some(2), "{option}");
+        assert!(stderr(&o).contains(key), "{option}: {}", stderr(&o));
+    }
     // A measured record is read before the window opens too.
     let o = gearscope(&["app", "--fs", "1000"]);
     assert_eq!(o.status.code(), Some(2), "--fs needs --input");

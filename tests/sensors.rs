@@ -74,8 +74,9 @@ fn point_sampling_aliases_onto_the_mesh_lines() {
     // allowed f_m − f_c on the ring sensor (the issue measured 0.094 against 0.123 m/s²).
     let gs = rig(Sampling::Point);
     let s = run(&gs, 0.0);
-    let [below, fm, above, _] = lines(&gs, &s)[0];
-    eprintln!("point ring: f_m-f_c {below:.4e}, f_m {fm:.4e}, f_m+f_c {above:.4e}");
+    let [ring, tp] = lines(&gs, &s);
+    eprintln!("point: ring {ring:?}, transfer path {tp:?}");
+    let [below, fm, _, _] = ring;
     assert!(
         fm * 10.0 > below,
         "aliased f_m {fm:.3e} vs f_m-f_c {below:.3e}"
@@ -86,8 +87,8 @@ fn point_sampling_aliases_onto_the_mesh_lines() {
 fn a_broken_planet_tooth_adds_sidebands_at_every_carrier_multiple() {
     // A tooth on one planet breaks the 1/N-revolution symmetry: the forbidden f_m and
     // f_m + f_c come back, each at least 100× its healthy value (measured here: ring
-    // f_m 1.1e-6 → 2.6e-3, f_m + f_c 1.2e-7 → 0.24; transfer path 5.6e-6 → 0.13 and
-    // 5.9e-6 → 1.7 m/s²), and f_m + f_c within 5× of f_m − f_c.
+    // f_m 1.1e-6 → 2.6e-3, f_m + f_c 1.0e-7 → 0.24; transfer path 5.4e-6 → 0.12 and
+    // 6.0e-6 → 1.7 m/s²), and f_m + f_c within 5× of f_m − f_c.
     let gs = rig(Sampling::Antialiased);
     let healthy = lines(&gs, &run(&gs, 0.0));
     let broken = lines(&gs, &run(&gs, 1.0));
@@ -122,6 +123,10 @@ fn bad_sensor_and_profile_values_exit_2_naming_them() {
         (
             vec!["--speed", "237", "--sampling", "smooth"],
             "antialiased",
+        ),
+        (
+            vec!["--speed", "237", "--mesh-force", "viscous"],
+            "total, elastic",
         ),
     ] {
         let mut all = vec!["simulate", "--duration", "0.01", "--out", out];

@@ -235,10 +235,19 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         sensor_angle_deg: a.preset.sensor_angle,
         ..Settings::default()
     };
-    if a.preset.sensor_width.is_some() {
-        return Err(usage(
-            "--sensor-width is not an explorer option: set [sensor] width_deg in a preset file",
-        ));
+    for (given, option, key) in [
+        (
+            a.preset.sensor_width.is_some(),
+            "--sensor-width",
+            "width_deg",
+        ),
+        (a.preset.mesh_force.is_some(), "--mesh-force", "mesh_force"),
+    ] {
+        if given {
+            return Err(usage(format!(
+                "{option} is not an explorer option: set [sensor] {key} in a preset file"
+            )));
+        }
     }
     let measured = a
         .input

@@ -5,7 +5,9 @@ use std::path::Path;
 use anyhow::Context;
 use gearscope::dynamics::{RunConfig, SpeedProfile};
 use gearscope::gearset::StiffnessModel;
-use gearscope::gearset::{ContactModel, GearSet, MassMatrixVariant, Sampling, SensorModel};
+use gearscope::gearset::{
+    ContactModel, GearSet, MassMatrixVariant, MeshForce, Sampling, SensorModel,
+};
 use gearscope::mesh::{Fault, faults};
 
 /// A bad command-line value or input file: the binary exits with status 2.
@@ -122,6 +124,11 @@ pub struct PresetArgs {
     /// `[sensor] width_deg`; default 180/N: a window as wide as the planet spacing).
     #[arg(long, allow_negative_numbers = true)]
     pub sensor_width: Option<f64>,
+    /// Mesh force the transfer path hears (overrides `[sensor] mesh_force`): total (the
+    /// spring's and the mesh damping's, k (δ + β δ̇): the force of the equation of motion)
+    /// or elastic (the spring's alone, k δ).
+    #[arg(long, value_enum)]
+    pub mesh_force: Option<MeshForce>,
 }
 
 impl PresetArgs {
@@ -152,6 +159,9 @@ impl PresetArgs {
         }
         if let Some(m) = self.sampling {
             sensor.sampling = m;
+        }
+        if let Some(f) = self.mesh_force {
+            sensor.mesh_force = f;
         }
         let n = gs.planet_angles_rad.len();
         let checked = [

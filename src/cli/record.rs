@@ -58,7 +58,15 @@ fn parameters(gs: &GearSet, a: &Args, config: &RunConfig, id: &str, from: f64) -
             .as_ref()
             .map_or("constant".to_string(), |p| p.text()),
         gs.mesh.contact.model.name(),
-        gs.sensor.model.name(),
+        if gs.sensor.model.has_transfer_path() {
+            format!(
+                "{} (transfer path: {} mesh force)",
+                gs.sensor.model.name(),
+                gs.sensor.mesh_force.name()
+            )
+        } else {
+            gs.sensor.model.name().to_string()
+        },
         gs.sensor.sampling.name(),
         a.animation_rate,
         a.band,

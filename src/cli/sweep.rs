@@ -222,9 +222,10 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
         ) + &if gs.sensor.model.has_transfer_path() {
             // Where the housing sensor sits changes its signal (and the planets' windows).
             format!(
-                " sensor_angle_deg={} sensor_width_deg={}",
+                " sensor_angle_deg={} sensor_width_deg={} mesh_force={}",
                 gs.sensor.angle_rad.to_degrees(),
-                gs.sensor.half_width_rad.to_degrees()
+                gs.sensor.half_width_rad.to_degrees(),
+                gs.sensor.mesh_force.name()
             )
         } else {
             String::new()

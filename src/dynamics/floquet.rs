@@ -163,7 +163,7 @@ fn monodromy(gs: &GearSet, speed_rpm: f64, dt_s: f64) -> Result<Monodromy, Stabi
         ker.set_state(mesh, q.as_slice(), v.as_slice(), a.as_slice());
         for n in 1..=steps {
             phase(n as f64, &base, mesh);
-            ker.advance(mesh, 1)?;
+            ker.advance(mesh, 1, false)?;
         }
         let mut x = DVector::zeros(2 * d);
         x.rows_mut(0, d).copy_from_slice(ker.displacement());

@@ -4,7 +4,7 @@
 
 use super::model;
 use super::stepper::MAX_MESHES;
-use crate::gearset::{GearSet, Sampling, Sensor};
+use crate::gearset::{GearSet, MeshForce, Sampling, Sensor};
 use crate::signal::decimator::Decimator;
 
 /// The transfer-path sensor's constants.
@@ -26,16 +26,16 @@ impl TransferPath {
     }
 
     /// The housing acceleration, m/s²: [Σ_p h_p (F_rp − F̄) + g_s Σ_p (F_sp − F̄)] / m_eff,
-    /// with h_p the planets' path gains (`gains`), F_j = k_j c_j the elastic mesh forces
-    /// of the M = 2N meshes (sun meshes first in `k` and `c`) and F̄ = |T_s|/(N r_bs) the
-    /// quasi-static share of the current load. M is a compile-time size (the kernel's),
-    /// so the sum is unrolled and free of bounds checks.
+    /// with h_p the planets' path gains (`gains`), F_j the mesh forces of the M = 2N
+    /// meshes (sun meshes first; the kernel's total forces or their elastic parts, see
+    /// [`MeshForce`]) and F̄ = |T_s|/(N r_bs) the quasi-static share of the current load.
+    /// M is a compile-time size (the kernel's), so the sum is unrolled and free of
+    /// bounds checks.
     #[inline(always)]
     pub fn accel<const M: usize>(
         &self,
         gains: &[f64; MAX_PLANETS],
-        k: &[f64; M],
-        c: &[f64; M],
+        f: &[f64; M],
         sun_torque_n_m: f64,
     ) -> f64 {
         let n = M / 2;
@@ -44,8 +44,8 @@ impl TransferPath {
         let mut ring = 0.0;
         let mut sun = 0.0;
         for p in 0..n {
-            sun += k[p] * c[p] - static_force;
-            ring += gains[p] * (k[n + p] * c[n + p] - static_force);
+            sun += f[p] - static_force;
+            ring += gains[p] * (f[n + p] - static_force);
         }
         (ring + self.sensor.sun_path_gain * sun) / self.sensor.effective_mass_kg
     }
@@ -63,8 +63,8 @@ impl TransferPath {
 pub struct StepState<'a, const D: usize, const M: usize> {
     pub displacement: &'a [f64; D],
     pub acceleration: &'a [f64; D],
-    pub mesh_stiffness_n_per_m: &'a [f64; M],
-    pub compression_m: &'a [f64; M],
+    /// The mesh forces the transfer path reads, N.
+    pub mesh_force_n: &'a [f64; M],
     pub sun_torque_n_m: f64,
 }
 
@@ -73,8 +73,8 @@ pub struct StepState<'a, const D: usize, const M: usize> {
 pub struct Sensors {
     sensor_radius_m: f64,
     transfer_path: Option<TransferPath>,
-    /// (ring sensor, transfer path) filters under `antialiased` sampling.
-    filters: Option<(Decimator, Decimator)>,
+    /// The anti-alias filters under `antialiased` sampling.
+    filters: Option<Filters>,
     /// Path gains at the start of the sample being integrated and their change per step
     /// (the gains move with the carrier angle, slowly: they are evaluated at the two ends
     /// of each sample and interpolated linearly between, which costs three cosines per
@@ -82,6 +82,15 @@ pub struct Sensors {
     gains: [f64; MAX_PLANETS],
     gain_steps: [f64; MAX_PLANETS],
     step_in_sample: f64,
+}
+
+/// The anti-alias filters: the ring sensor's alone, or the ring sensor's and the
+/// transfer path's in one two-channel decimator (one push and one pass over the taps for
+/// both, each channel with the bits it has alone).
+#[derive(Debug, Clone)]
+enum Filters {
+    Ring(Decimator<1>),
+    Both(Decimator<2>),
 }
 
 /// The most planets a gear set has.
@@ -96,8 +105,11 @@ impl Sensors {
             .has_transfer_path()
             .then(|| TransferPath::new(gs));
         let filters = (gs.sensor.sampling == Sampling::Antialiased).then(|| {
-            let d = Decimator::new(steps_per_sample);
-            (d.clone(), d)
+            if tp.is_some() {
+                Filters::Both(Decimator::new(steps_per_sample))
+            } else {
+                Filters::Ring(Decimator::new(steps_per_sample))
+            }
         });
         Self {
             sensor_radius_m: gs.sensor_radius_m,
@@ -114,16 +126,27 @@ impl Sensors {
         self.filters.is_some()
     }
 
-    /// Whether the transfer path needs the mesh compressions.
-    pub fn needs_compression(&self) -> bool {
+    /// Whether the transfer path needs the kernel's mesh forces.
+    pub fn needs_forces(&self) -> bool {
         self.transfer_path.is_some()
+    }
+
+    /// Whether the transfer path reads the mesh forces' elastic parts (which cost the
+    /// kernel a dot product per mesh) instead of the total forces.
+    pub fn elastic_forces(&self) -> bool {
+        self.transfer_path
+            .as_ref()
+            .is_some_and(|tp| tp.sensor.mesh_force == MeshForce::Elastic)
     }
 
     /// The filters' delay, s, for steps of `dt_s` (0 for point sampling).
     pub fn delay_s(&self, dt_s: f64) -> f64 {
-        self.filters
-            .as_ref()
-            .map_or(0.0, |(d, _)| d.delay_steps() * dt_s)
+        let steps = match &self.filters {
+            None => 0.0,
+            Some(Filters::Ring(d)) => d.delay_steps(),
+            Some(Filters::Both(d)) => d.delay_steps(),
+        };
+        steps * dt_s
     }
 
     /// Starts a sample of `steps` steps of `dt_s` from carrier angle `carrier_rad` turning
@@ -165,12 +188,7 @@ impl Sensors {
                         *g = g0 + d * self.step_in_sample;
                     }
                 }
-                tp.accel(
-                    &g,
-                    s.mesh_stiffness_n_per_m,
-                    s.compression_m,
-                    s.sun_torque_n_m,
-                )
+                tp.accel(&g, s.mesh_force_n, s.sun_torque_n_m)
             }
         };
         (ring, tp)
@@ -181,11 +199,10 @@ impl Sensors {
     pub fn push<const D: usize, const M: usize>(&mut self, s: &StepState<D, M>) {
         self.step_in_sample += 1.0;
         let (ring, tp) = self.raw(s, false);
-        if let Some((fr, ft)) = &mut self.filters {
-            fr.push(ring);
-            if self.transfer_path.is_some() {
-                ft.push(tp);
-            }
+        match &mut self.filters {
+            None => {}
+            Some(Filters::Ring(d)) => d.push([ring]),
+            Some(Filters::Both(d)) => d.push([ring, tp]),
         }
     }
 
@@ -194,14 +211,11 @@ impl Sensors {
     pub fn sample<const D: usize, const M: usize>(&self, s: &StepState<D, M>) -> (f64, f64) {
         match &self.filters {
             None => self.raw(s, true),
-            Some((fr, ft)) => (
-                fr.output(),
-                if self.transfer_path.is_some() {
-                    ft.output()
-                } else {
-                    f64::NAN
-                },
-            ),
+            Some(Filters::Ring(d)) => (d.output()[0], f64::NAN),
+            Some(Filters::Both(d)) => {
+                let [ring, tp] = d.output();
+                (ring, tp)
+            }
         }
     }
 }

@@ -210,7 +210,7 @@ impl Simulation {
 
     /// Advances one time step.
     pub fn step(&mut self) -> Result<(), SimError> {
-        self.kernel.advance(&self.mesh_model, 1)
+        self.kernel.advance(&self.mesh_model, 1, false)
     }
 
     /// Advances to the next sensor sample and returns it.
@@ -226,8 +226,11 @@ impl Simulation {
                 &mut self.sensors,
             )?;
         } else {
-            self.kernel
-                .advance(&self.mesh_model, self.steps_per_sample)?;
+            self.kernel.advance(
+                &self.mesh_model,
+                self.steps_per_sample,
+                self.sensors.needs_forces(),
+            )?;
         }
         let (ring, transfer_path) = self.sampled();
         self.kernel.count_contact();

@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 pub use contact::{Contact, ContactModel, MAX_BACKLASH_UM};
 pub use kinematics::{FaultyCentral, Kinematics};
 pub use preset::BUILTIN;
-pub use sensor::{Sampling, Sensor, SensorModel};
+pub use sensor::{MeshForce, Sampling, Sensor, SensorModel};
 #[cfg(test)]
 pub(crate) use tooth::notes_tooth;
 pub use tooth::{ActivePath, GearCircles, StiffnessModel, ToothParams, involute};

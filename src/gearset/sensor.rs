@@ -8,8 +8,10 @@
 //!   angular distance d from the sensor, h(d) = cos²(π d / (2 w)) for |d| < w
 //!   (w = `width_deg`), 0 beyond; the sun-mesh forces reach it through a constant gain
 //!   (`sun_path_gain`: the sun shaft and bearings). The forces are the dynamic parts of
-//!   the elastic mesh forces (k_j δ_j minus the quasi-static share T_s/(N r_bs) of the
-//!   current load), summed and divided by `effective_mass_kg` to give an acceleration.
+//!   the mesh forces (minus the quasi-static share T_s/(N r_bs) of the current load),
+//!   summed and divided by `effective_mass_kg` to give an acceleration; `mesh_force`
+//!   ([`MeshForce`]) says which force: the total one of the equation of motion (the
+//!   default) or its elastic part.
 //!   This is the amplitude-modulation model of McFadden & Smith (J. Sound Vib. 1985),
 //!   Inalpolat & Kahraman (J. Sound Vib. 2009) and Feng & Zuo (MSSP 2012), with the
 //!   window shape and width, the sun path and the scaling mass as documented parameters.
@@ -77,6 +79,31 @@ impl Sampling {
     }
 }
 
+/// Which mesh force the transfer path hears (`[sensor] mesh_force`, `--mesh-force`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum MeshForce {
+    /// What the teeth push with in the equation of motion: the spring's force and the
+    /// mesh damping's, k_j (δ_j + β δ̇_j) (Rayleigh's stiffness-proportional damping
+    /// acts on each mesh as a damper β k_j beside its spring), the force that accelerates
+    /// the ring.
+    #[default]
+    Total,
+    /// The spring's force alone, k_j δ_j (the mesh damping's force left out: it grows
+    /// with frequency, ω β of the spring's, 0.44 at 10 kHz for β = 7e-6 s).
+    Elastic,
+}
+
+impl MeshForce {
+    /// The name used in presets, on the command line and in outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Total => "total",
+            Self::Elastic => "elastic",
+        }
+    }
+}
+
 /// The sensor of a gear set, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Sensor {
@@ -92,6 +119,8 @@ pub struct Sensor {
     pub sun_path_gain: f64,
     /// Mass that turns the summed path force into the sensor's acceleration, kg.
     pub effective_mass_kg: f64,
+    /// The mesh force the transfer path hears.
+    pub mesh_force: MeshForce,
 }
 
 /// `[sensor]` as written in a preset (every key optional).
@@ -108,6 +137,8 @@ pub(crate) struct SensorFile {
     #[serde(default = "default_sun_gain")]
     sun_path_gain: f64,
     effective_mass_kg: Option<f64>,
+    #[serde(default)]
+    mesh_force: MeshForce,
 }
 
 fn default_sun_gain() -> f64 {
@@ -130,6 +161,7 @@ impl SensorFile {
             half_width_rad: half_width_deg.to_radians(),
             sun_path_gain: self.sun_path_gain,
             effective_mass_kg: self.effective_mass_kg.unwrap_or(ring_mass_kg),
+            mesh_force: self.mesh_force,
         };
         s.set_angle_deg(self.angle_deg)?;
         s.set_width_deg(half_width_deg, planets)?;
@@ -218,6 +250,14 @@ mod tests {
         assert_eq!((s.model, s.sampling), (SensorModel::Paper, Sampling::Point));
         assert!((s.half_width_rad - 60f64.to_radians()).abs() < 1e-15);
         assert_eq!(s.effective_mass_kg, 2.35);
+        assert_eq!(s.mesh_force, MeshForce::Total);
+        assert_eq!(
+            file("mesh_force = \"elastic\"")
+                .build(3, 1.0)
+                .unwrap()
+                .mesh_force,
+            MeshForce::Elastic
+        );
     }
 
     #[test]
@@ -257,5 +297,6 @@ mod tests {
             "effective_mass_kg"
         );
         assert!(toml::from_str::<SensorFile>("sampling = \"smooth\"").is_err());
+        assert!(toml::from_str::<SensorFile>("mesh_force = \"viscous\"").is_err());
     }
 }

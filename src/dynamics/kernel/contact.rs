@@ -40,14 +40,15 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// gain energy). Each mesh changes state at most once per step, so the loop ends; a
     /// mesh caught between two states keeps its second one. `base` is the right-hand side
     /// without the meshes; the force of mesh j is −k_j w_j (w_j·u + offset_j), the back
-    /// flank's offset_j = −b_j.
-    pub(super) fn solve_with_contact(
+    /// flank's offset_j = −b_j. With `FORCES`, leaves −k_j (w_j·u + offset_j) of the
+    /// final contact states in `mesh_force`.
+    pub(super) fn solve_with_contact<const FORCES: bool>(
         &mut self,
         base: &[f64; D],
         qr: &[f64; D],
         u: &[f64; D],
         dt: f64,
-    ) -> Result<[f64; D], SimError> {
+    ) -> Result<Solved<D, M>, SimError> {
         let h4 = dt * dt / 4.0;
         let mut state = [Engaged::Front; M];
         let wq = self.wt.dots(qr);
@@ -70,9 +71,14 @@ impl<const D: usize, const M: usize> Core<D, M> {
             }
             let mut rhs = *base;
             for j in 0..M {
-                self.w[j].axpy(j, M, -self.mesh_k[j] * (wu[j] + offset[j]), &mut rhs);
+                let load = -self.mesh_k[j] * (wu[j] + offset[j]);
+                if FORCES {
+                    self.mesh_force[j] = load;
+                }
+                self.w[j].axpy(j, M, load, &mut rhs);
             }
-            let Solved { y, wy0, st } = self.solve_projected(&rhs, dt)?;
+            let solved = self.solve_projected(&rhs, dt)?;
+            let Solved { wy0, st, .. } = &solved;
             let mut again = false;
             for j in 0..M {
                 // w_j·y = w_j·y₀ − (G (s∘t))_j.
@@ -89,7 +95,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
                 }
             }
             if !again {
-                return Ok(y);
+                return Ok(solved);
             }
         }
     }

@@ -7,11 +7,21 @@ use super::Core;
 use crate::mesh::MeshModel;
 
 impl<const D: usize, const M: usize> Core<D, M> {
-    /// `steps` steps (the loop both instruction sets compile).
+    /// `plain` steps, then `forced` steps that leave their mesh forces (the loop both
+    /// instruction sets compile; one function for both kinds of step: two, the plain
+    /// steps took ≈ 10 instructions more, callgrind).
     #[inline(always)]
-    pub(super) fn run(&mut self, mesh: &MeshModel, steps: u64) -> Result<(), SimError> {
-        for _ in 0..steps {
-            self.step_once(mesh)?;
+    pub(super) fn run(
+        &mut self,
+        mesh: &MeshModel,
+        plain: u64,
+        forced: u64,
+    ) -> Result<(), SimError> {
+        for _ in 0..plain {
+            self.step_once::<false>(mesh)?;
+        }
+        for _ in 0..forced {
+            self.step_once::<true>(mesh)?;
         }
         Ok(())
     }
@@ -24,14 +34,19 @@ impl<const D: usize, const M: usize> Core<D, M> {
         steps: u64,
         sensors: &mut Sensors,
     ) -> Result<(), SimError> {
-        let mut c = [0.0; M];
-        let compress = sensors.needs_compression();
-        for _ in 0..steps {
-            self.step_once(mesh)?;
-            if compress {
-                self.compressions_at(self.rotation, &mut c);
+        if sensors.needs_forces() {
+            let mut f = [0.0; M];
+            let elastic = sensors.elastic_forces();
+            for _ in 0..steps {
+                self.step_once::<true>(mesh)?;
+                let f = self.sensor_forces(elastic, &mut f);
+                sensors.push(&self.step_state(f));
             }
-            sensors.push(&self.step_state(&c));
+        } else {
+            for _ in 0..steps {
+                self.step_once::<false>(mesh)?;
+                sensors.push(&self.step_state(&self.mesh_force));
+            }
         }
         Ok(())
     }
@@ -42,8 +57,13 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// the results are bit-identical to the baseline build's (tested below).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    pub(super) fn run_avx2(&mut self, mesh: &MeshModel, steps: u64) -> Result<(), SimError> {
-        self.run(mesh, steps)
+    pub(super) fn run_avx2(
+        &mut self,
+        mesh: &MeshModel,
+        plain: u64,
+        forced: u64,
+    ) -> Result<(), SimError> {
+        self.run(mesh, plain, forced)
     }
 
     /// [`Self::run_sensed`] compiled for AVX2 (see [`Self::run_avx2`]).
@@ -73,11 +93,10 @@ pub(super) fn has_avx2() -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{Core, Kernel, StepParams};
+    use super::super::Kernel;
+    use super::super::fixture::{CONTACT_LAWS, Rig};
     use super::*;
-    use crate::dynamics::RunConfig;
-    use crate::dynamics::model::{self, Model};
-    use crate::gearset::{ContactModel, GearSet};
+    use crate::dynamics::model;
 
     /// The AVX2 build of the step loop and the baseline one give the same bits: 20 000
     /// steps (0.02 s: start-up, the load switching on, the broken tooth's impulses) of
@@ -89,26 +108,12 @@ mod tests {
             eprintln!("no AVX2 on this CPU: one path only");
             return;
         }
-        for contact in [
-            ContactModel::Linear,
-            ContactModel::Separation,
-            ContactModel::Backlash,
-        ] {
-            let mut gs = GearSet::load("yang2017").unwrap();
-            gs.mesh.contact.model = contact;
-            gs.mesh.contact.sun_backlash_m = 50e-6;
-            gs.mesh.contact.ring_backlash_m = 50e-6;
-            let mut config = RunConfig::paper(237.0);
-            config.faults = vec![crate::mesh::Fault::planet_break(0, 1, 1.0)];
-            let model = Model::new(&gs, gs.mass_matrix);
-            let mesh = MeshModel::new(&gs, &config.faults).unwrap();
+        for contact in CONTACT_LAWS {
+            let rig = Rig::new(contact);
             let run = |avx2: bool| {
-                let mut core = Core::<18, 6>::new(&model, StepParams::for_run(&gs, &config));
+                let mut core = rig.core();
                 core.avx2 = avx2;
-                let mut a0 = [0.0; 18];
-                a0[model::CARRIER + 2] = 1.0;
-                core.set_state(&mesh, &[0.0; 18], &[0.0; 18], &a0);
-                core.advance(&mesh, 20_000).unwrap();
+                core.advance(&rig.mesh, 20_000, false).unwrap();
                 (core.q, core.v, core.a, core.mesh_k)
             };
             let (wide, base) = (run(true), run(false));

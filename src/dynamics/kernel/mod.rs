@@ -24,6 +24,9 @@
 mod capacitance;
 mod contact;
 mod dispatch;
+#[cfg(test)]
+mod fixture;
+mod forces;
 mod layout;
 mod params;
 
@@ -31,7 +34,7 @@ use nalgebra::DMatrix;
 
 use super::config::SimError;
 use super::model::{self, CENTRAL_TRANSLATIONS, Model};
-use super::sensor::{Sensors, StepState};
+use super::sensor::Sensors;
 use crate::gearset::ContactModel;
 use crate::mesh::{MeshModel, ToothMemo};
 use capacitance::solve_capacitance;
@@ -41,11 +44,16 @@ pub use params::StepParams;
 
 /// What the simulation needs from a kernel, whatever its sizes.
 pub trait Kernel: std::fmt::Debug + Send {
-    /// Advances `steps` time steps.
-    fn advance(&mut self, mesh: &MeshModel, steps: u64) -> Result<(), SimError>;
+    /// Advances `steps` time steps; with `forces_at_end` the last one also leaves its
+    /// mesh forces for [`Self::sample_sensors`] (the transfer path's point sample).
+    fn advance(
+        &mut self,
+        mesh: &MeshModel,
+        steps: u64,
+        forces_at_end: bool,
+    ) -> Result<(), SimError>;
     /// Advances `steps` time steps, handing `sensors` every step's state (the
-    /// anti-alias filters' input), with the mesh compressions when the transfer path
-    /// needs them.
+    /// anti-alias filters' input), with the mesh forces the transfer path reads.
     fn advance_sensed(
         &mut self,
         mesh: &MeshModel,
@@ -65,8 +73,7 @@ pub trait Kernel: std::fmt::Debug + Send {
     fn contact_loss(&self) -> (u64, &[u64]);
     fn step_count(&self) -> u64;
     /// The sensors' (ring, transfer-path) values at the current state (see
-    /// [`Sensors::sample`]), with the mesh compressions c_j = −w_j·q (carrier frame)
-    /// when the transfer path needs them.
+    /// [`Sensors::sample`]), with the mesh forces the transfer path reads.
     fn sample_sensors(&self, sensors: &Sensors) -> (f64, f64);
     /// t₀ once the load is on, s.
     fn load_on_since(&self) -> Option<f64>;
@@ -124,6 +131,15 @@ pub struct Core<const D: usize, const M: usize> {
     v: [f64; D],
     a: [f64; D],
     mesh_k: [f64; M],
+    /// Each mesh's force at the last step's new state, N, positive pressing the drive
+    /// flanks together: F_j = k_j (δ_j + β δ̇_j + offset_j), the spring's and Rayleigh's
+    /// stiffness-proportional damping force (mesh damping β k_j) with the step's k_j,
+    /// δ_j = −w_j·(T q⁺) and δ̇_j = −w_j·(T v⁺) in the carrier frame of the step's
+    /// predicted angle, offset_j = b_j on a back flank under `backlash`, else 0. This is
+    /// the force of the discrete equation of motion, M a⁺ + C v⁺ + K q⁺ = F (Newmark's
+    /// corrector: q⁺ = q̃ + dt²/4 a⁺, v⁺ = ṽ + dt/2 a⁺), taken from the Woodbury solve at
+    /// no extra dot product ([`forces`] derives it). Written only by steps with `FORCES`.
+    mesh_force: [f64; M],
     /// k_j from the stiffness function alone, before the contact law.
     geometric_k: [f64; M],
     /// Each mesh's tooth numbering between steps (see [`ToothMemo`]).
@@ -241,6 +257,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             v: [0.0; D],
             a: [0.0; D],
             mesh_k: [0.0; M],
+            mesh_force: [0.0; M],
             geometric_k: [0.0; M],
             tooth_memo: [ToothMemo::EMPTY; M],
             contact: p.contact.model,
@@ -262,30 +279,16 @@ impl<const D: usize, const M: usize> Core<D, M> {
         }
     }
 
-    /// c_j = −w_j·(T q), T the rotation into the carrier frame of (sin, cos) `rot`. Only
-    /// the sun's and the ring's translations are rotated: the carrier's are in no mesh
-    /// direction.
+    /// w_j·(T x) for every mesh, T the rotation into the carrier frame of (sin, cos)
+    /// `rot`. Only the sun's and the ring's translations are rotated: the carrier's are in
+    /// no mesh direction.
     #[inline(always)]
-    fn compressions_at(&self, (sn, cs): (f64, f64), out: &mut [f64; M]) {
-        let mut qr = self.q;
+    fn projections_at(&self, x: &[f64; D], (sn, cs): (f64, f64)) -> [f64; M] {
+        let mut xr = *x;
         for b in [model::RING, model::SUN] {
-            rotate(&mut qr, b, cs, sn);
+            rotate(&mut xr, b, cs, sn);
         }
-        for (c, d) in out.iter_mut().zip(self.wt.dots(&qr)) {
-            *c = -d;
-        }
-    }
-
-    /// What the sensors read of the current state, with the compressions `c`.
-    #[inline(always)]
-    fn step_state<'a>(&'a self, c: &'a [f64; M]) -> StepState<'a, D, M> {
-        StepState {
-            displacement: &self.q,
-            acceleration: &self.a,
-            mesh_stiffness_n_per_m: &self.mesh_k,
-            compression_m: c,
-            sun_torque_n_m: self.sun_torque,
-        }
+        self.wt.dots(&xr)
     }
 
     fn update_mesh(&mut self, mesh: &MeshModel, x: &[f64; D]) {
@@ -298,14 +301,9 @@ impl<const D: usize, const M: usize> Core<D, M> {
         self.mesh_k = self.geometric_k;
     }
 
-    /// y = (A0 + Σ c_k k_j w_j w_jᵀ)⁻¹ b with the current mesh stiffness (carrier frame).
-    #[inline(always)]
-    fn solve(&self, rhs: &[f64; D], dt: f64) -> Result<[f64; D], SimError> {
-        self.solve_projected(rhs, dt).map(|r| r.y)
-    }
-
-    /// [`Self::solve`], with Wᵀy₀ (y₀ = A0⁻¹b) and s∘t, from which the caller gets Wᵀy =
-    /// Wᵀy₀ − G (s∘t) in M² contiguous multiply-adds instead of M gathers.
+    /// y = (A0 + Σ c_k k_j w_j w_jᵀ)⁻¹ b with the current mesh stiffness (carrier frame),
+    /// with Wᵀy₀ (y₀ = A0⁻¹b) and s∘t, from which the caller gets Wᵀy = Wᵀy₀ − G (s∘t)
+    /// in M² contiguous multiply-adds instead of M gathers, and the mesh forces.
     #[inline(always)]
     fn solve_projected(&self, rhs: &[f64; D], dt: f64) -> Result<Solved<D, M>, SimError> {
         // y = A0⁻¹ b, column by column in their order (vectorisable). The ring's and sun's
@@ -354,8 +352,10 @@ impl<const D: usize, const M: usize> Core<D, M> {
         Ok(Solved { y, wy0: wy, st })
     }
 
+    /// One step; with `FORCES` it also leaves the mesh forces of its new state in
+    /// `mesh_force` (see [`forces`]), which the other steps do not pay for.
     #[inline(always)]
-    fn step_once(&mut self, mesh: &MeshModel) -> Result<(), SimError> {
+    fn step_once<const FORCES: bool>(&mut self, mesh: &MeshModel) -> Result<(), SimError> {
         let p = &self.p;
         let dt = p.dt;
         let (h2, h4) = (dt / 2.0, dt * dt / 4.0);
@@ -416,19 +416,30 @@ impl<const D: usize, const M: usize> Core<D, M> {
             rhs[cy] -= f * s.val[1];
             rhs[i] -= f * s.val[2];
         }
-        let mut y = if self.contact == ContactModel::Linear {
+        let Solved { mut y, st, .. } = if self.contact == ContactModel::Linear {
             let wu = self.wt.dots(&u);
             for (j, (w, &k)) in self.w.iter().zip(&self.mesh_k).enumerate() {
-                w.axpy(j, M, -k * wu[j], &mut rhs);
+                let load = -k * wu[j];
+                if FORCES {
+                    self.mesh_force[j] = load;
+                }
+                w.axpy(j, M, load, &mut rhs);
             }
-            self.solve(&rhs, dt)?
+            self.solve_projected(&rhs, dt)?
         } else {
             let mut qr = qt;
             for b in CENTRAL_TRANSLATIONS {
                 rotate(&mut qr, b, cs, sn);
             }
-            self.solve_with_contact(&rhs, &qr, &u, dt)?
+            self.solve_with_contact::<FORCES>(&rhs, &qr, &u, dt)?
         };
+        // The mesh forces of the new state: F_j = −k_j (w_j·u + offset_j) − s_j t_j, the
+        // load the right-hand side took less s∘t ([`forces`] derives it).
+        if FORCES {
+            for j in 0..M {
+                self.mesh_force[j] -= st[j];
+            }
+        }
         for b in CENTRAL_TRANSLATIONS {
             rotate(&mut y, b, cs, -sn);
         }
@@ -444,13 +455,20 @@ impl<const D: usize, const M: usize> Core<D, M> {
 }
 
 impl<const D: usize, const M: usize> Kernel for Core<D, M> {
-    fn advance(&mut self, mesh: &MeshModel, steps: u64) -> Result<(), SimError> {
+    fn advance(
+        &mut self,
+        mesh: &MeshModel,
+        steps: u64,
+        forces_at_end: bool,
+    ) -> Result<(), SimError> {
+        let forced = u64::from(forces_at_end && steps > 0);
+        let plain = steps - forced;
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
             // SAFETY: `avx2` is set only where the CPU reports AVX2 (see `Core::new`).
-            return unsafe { self.run_avx2(mesh, steps) };
+            return unsafe { self.run_avx2(mesh, plain, forced) };
         }
-        self.run(mesh, steps)
+        self.run(mesh, plain, forced)
     }
 
     fn advance_sensed(
@@ -484,22 +502,18 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
     }
 
     fn count_contact(&mut self) {
-        let mut c = [0.0; M];
-        self.compressions_at(self.q[model::CARRIER + 2].sin_cos(), &mut c);
+        // The compression c_j = −w_j·(T q) < 0: w_j·(T q) > 0.
+        let wq = self.projections_at(&self.q, self.q[model::CARRIER + 2].sin_cos());
         for j in 0..M {
-            self.loss_counts[j] += u64::from(c[j] < 0.0 && self.geometric_k[j] > 0.0);
+            self.loss_counts[j] += u64::from(wq[j] > 0.0 && self.geometric_k[j] > 0.0);
         }
         self.counted += 1;
     }
 
     fn sample_sensors(&self, sensors: &Sensors) -> (f64, f64) {
-        let mut c = [0.0; M];
-        if sensors.needs_compression() {
-            // The last step's rotation (its predicted carrier angle, h²/4 θ̈ ≈ 1e-12 rad
-            // from the corrected one) saves a sine and a cosine per step.
-            self.compressions_at(self.rotation, &mut c);
-        }
-        sensors.sample(&self.step_state(&c))
+        let mut f = [0.0; M];
+        let f = self.sensor_forces(sensors.elastic_forces(), &mut f);
+        sensors.sample(&self.step_state(f))
     }
 
     fn contact_loss(&self) -> (u64, &[u64]) {

@@ -20,7 +20,9 @@
 //! 1429 taps (28.6), and 13 KB of taps and history per channel instead of 57 (the
 //! instructions a step hardly change, callgrind: each stage's pushes and calls cost what
 //! the multiply-adds saved; the steps/s rise by 4–7 %, criterion, see the README).
-//! The delay is (N1 − 1)/2 + R1 (N2 − 1)/2 input steps.
+//! The delay is (N1 − 1)/2 + R1 (N2 − 1)/2 input steps. Several channels (the ring
+//! sensor and the transfer path) go through one decimator in lockstep, sharing its
+//! bookkeeping and its sums' loops, each with the bits it has alone.
 
 pub mod design;
 mod fir;
@@ -32,19 +34,21 @@ pub const PASS_EDGE: f64 = 0.4;
 /// Start of the stop band as a fraction of the output rate.
 pub const STOP_EDGE: f64 = 0.5;
 
-/// A streaming decimator: push every input sample, read the filtered value at the last
-/// input whenever an output sample is due (every R-th input, counted from the first).
+/// A streaming decimator of C channels in lockstep: push every input (one value a
+/// channel), read the filtered values at the last input whenever an output sample is due
+/// (every R-th input, counted from the first). Each channel's output has the bits a
+/// one-channel decimator gives on its values alone.
 #[derive(Debug, Clone)]
-pub struct Decimator {
+pub struct Decimator<const C: usize> {
     /// Stage 1 and its factor R1 (none for one stage).
-    first: Option<(FirStage, u64)>,
+    first: Option<(FirStage<C>, u64)>,
     /// Inputs since stage 1's last output.
     phase: u64,
-    last: FirStage,
+    last: FirStage<C>,
     delay_steps: f64,
 }
 
-impl Decimator {
+impl<const C: usize> Decimator<C> {
     /// A decimator for factor `r` (≥ 1; 1 passes the signal through).
     pub fn new(r: u64) -> Self {
         if r <= 1 {
@@ -79,9 +83,9 @@ impl Decimator {
         self.delay_steps
     }
 
-    /// Takes one input sample.
+    /// Takes one input sample of every channel.
     #[inline(always)]
-    pub fn push(&mut self, x: f64) {
+    pub fn push(&mut self, x: [f64; C]) {
         match &mut self.first {
             None => self.last.push(x),
             Some((f, r1)) => {
@@ -95,9 +99,9 @@ impl Decimator {
         }
     }
 
-    /// The filtered value at the newest input, valid at every R-th input (stage 1's
+    /// The filtered values at the newest input, valid at every R-th input (stage 1's
     /// output is then its newest).
-    pub fn output(&self) -> f64 {
+    pub fn output(&self) -> [f64; C] {
         self.last.output()
     }
 }
@@ -142,7 +146,7 @@ mod tests {
     use super::*;
 
     /// The stages' tap counts (stage 1's is 0 for a single stage).
-    fn stage_taps(d: &Decimator) -> (usize, usize) {
+    fn stage_taps(d: &Decimator<1>) -> (usize, usize) {
         (
             d.first.as_ref().map_or(0, |(f, _)| f.taps().len()),
             d.last.taps().len(),
@@ -150,7 +154,7 @@ mod tests {
     }
 
     /// The single filter the cascade equals: H1(z)·H2(z^R1).
-    fn equivalent_taps(d: &Decimator) -> Vec<f64> {
+    fn equivalent_taps(d: &Decimator<1>) -> Vec<f64> {
         let Some((f, r1)) = &d.first else {
             return d.last.taps().to_vec();
         };
@@ -172,7 +176,7 @@ mod tests {
         // is ~3e-5), and at least 80 dB down from 0.5 fs to the input's Nyquist frequency
         // (12.5 fs: everything that folds onto [0, 0.5 fs]), on a grid of 4000 frequencies.
         let r = 25;
-        let d = Decimator::new(r);
+        let d = Decimator::<1>::new(r);
         assert_eq!(stage_taps(&d), (37, 287));
         let h = equivalent_taps(&d);
         assert!(((h.len() - 1) as f64 / 2.0 - d.delay_steps()).abs() < 1e-12);
@@ -195,8 +199,8 @@ mod tests {
         assert_eq!(split(25), 5);
         assert_eq!(split(23), 1);
         assert!(split(40) > 1 && 40_u64.is_multiple_of(split(40)));
-        assert_eq!(stage_taps(&Decimator::new(23)).0, 0);
-        assert_eq!(Decimator::new(1).delay_steps(), 0.0);
+        assert_eq!(stage_taps(&Decimator::<1>::new(23)).0, 0);
+        assert_eq!(Decimator::<1>::new(1).delay_steps(), 0.0);
     }
 
     #[test]
@@ -205,16 +209,16 @@ mod tests {
         // the input with H1(z)·H2(z^R1) (1e-12 on inputs of ±5: rounding only), for R = 25
         // and R = 12 (4·3 or 3·4 or 6·2: whichever the cost picks).
         for r in [25_u64, 12] {
-            let mut d = Decimator::new(r);
+            let mut d = Decimator::<1>::new(r);
             let h = equivalent_taps(&d);
             let x: Vec<f64> = (0..6000).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
             let mut checked = 0;
             for (i, &v) in x.iter().enumerate() {
-                d.push(v);
+                d.push([v]);
                 let n = i + 1;
                 if n % r as usize == 0 && i >= h.len() {
                     let direct: f64 = (0..h.len()).map(|k| h[k] * x[i - k]).sum();
-                    assert!((d.output() - direct).abs() < 1e-12, "R = {r}, input {i}");
+                    assert!((d.output()[0] - direct).abs() < 1e-12, "R = {r}, input {i}");
                     checked += 1;
                 }
             }
