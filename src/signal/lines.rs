@@ -28,7 +28,8 @@ fn amplitude_at(s: &Spectrum, hz: f64) -> f64 {
 pub enum LineValue {
     /// The ±1-bin amplitude of a resolved line.
     Resolved { amplitude: f64 },
-    /// Closer to `neighbour` than [`RESOLVED_BINS`] bins.
+    /// Closer to `neighbour` than [`RESOLVED_BINS`] bins (the nearest cursor's label;
+    /// two or more joined by " and ", lowest frequency first, when equally near).
     Unresolved {
         neighbour: String,
         spacing_hz: f64,
@@ -71,14 +72,13 @@ impl LineValue {
 /// `cursors` (other labels; a cursor at the same frequency under another name counts).
 pub fn line_value(s: &Spectrum, hz: f64, label: &str, cursors: &[Cursor]) -> LineValue {
     let res = s.window_resolution_hz;
-    let nearest = cursors
-        .iter()
-        .filter(|c| c.label != label)
-        .map(|c| ((c.hz - hz).abs(), c))
-        .min_by(|a, b| a.0.total_cmp(&b.0));
+    let others = || cursors.iter().filter(|c| c.label != label);
+    let nearest = others()
+        .map(|c| (c.hz - hz).abs())
+        .min_by(|a, b| a.total_cmp(b));
     match nearest {
-        Some((d, c)) if d < RESOLVED_BINS * res => LineValue::Unresolved {
-            neighbour: c.label.clone(),
+        Some(d) if d < RESOLVED_BINS * res => LineValue::Unresolved {
+            neighbour: neighbours(others(), hz, d),
             spacing_hz: d,
             resolution_hz: res,
             needed_resolution_hz: d / RESOLVED_BINS,
@@ -87,6 +87,24 @@ pub fn line_value(s: &Spectrum, hz: f64, label: &str, cursors: &[Cursor]) -> Lin
             amplitude: amplitude_at(s, hz),
         },
     }
+}
+
+/// The labels of the cursors `d` from `hz`, lowest frequency first, joined by " and ":
+/// lines placed symmetrically about `hz` (f_p + f_c lies halfway between 4 f_c and
+/// 2 f_p − 2 f_c) are equally near, and naming only the one that comes out nearer by the
+/// last bit would flip with any change of rounding. Equal within 1e-9 of `hz` (rounding
+/// is ≈ 1e-16 of it).
+fn neighbours<'a>(cursors: impl Iterator<Item = &'a Cursor>, hz: f64, d: f64) -> String {
+    let tie = 1e-9 * hz.abs().max(d);
+    let mut near: Vec<&Cursor> = cursors
+        .filter(|c| ((c.hz - hz).abs() - d).abs() <= tie)
+        .collect();
+    near.sort_by(|a, b| a.hz.total_cmp(&b.hz).then_with(|| a.label.cmp(&b.label)));
+    near.dedup_by(|a, b| a.label == b.label);
+    near.iter()
+        .map(|c| c.label.as_str())
+        .collect::<Vec<_>>()
+        .join(" and ")
 }
 
 /// The amplitude of the line at exactly `f_hz` in `x` (sampled at `fs_hz`): the
@@ -151,6 +169,19 @@ mod tests {
             w.contains("f_p-f_c") && w.contains("0.650") && w.contains("1.54 s"),
             "{w}"
         );
+        // Both sidebands are 1.3 Hz away (by the last bit, 10 − 8.7 and 11.3 − 10 differ):
+        // both are named, lower first, whatever the cursors' order.
+        for order in [
+            cs.clone(),
+            [cs[2].clone(), cs[1].clone(), cs[0].clone(), cs[3].clone()],
+        ] {
+            match line_value(&s, 10.0, "f_p", &order) {
+                LineValue::Unresolved { neighbour, .. } => {
+                    assert_eq!(neighbour, "f_p-f_c and f_p+f_c");
+                }
+                v => panic!("{v:?}"),
+            }
+        }
         // 40 Hz is 28.7 Hz from its neighbour: resolved, the ±1-bin maximum (bin 32).
         assert_eq!(line_value(&s, 40.0, "f_s", &cs).or_nan(), 0.1);
         assert_eq!(amplitude_at(&s, 9.0), 2.0);
