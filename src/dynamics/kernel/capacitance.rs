@@ -1,8 +1,12 @@
-//! The small Sherman–Morrison–Woodbury system of each step, (I + S G S) t = S Wᵀ y.
+//! The small Sherman–Morrison–Woodbury system of each step, (I + S G S) t = S Wᵀ y, and
+//! the step's solve around it: y₀ = A0⁻¹b, then y = y₀ − Z (s∘t).
 
 // The step walks several fixed-size arrays in lockstep; index loops say that more plainly
 // than nested zips and compile to the same unrolled code.
 #![allow(clippy::needless_range_loop)]
+
+use super::super::config::SimError;
+use super::{Core, DECOUPLED, coupled};
 
 /// Solves (I + S G S) t = rhs in place by Gaussian elimination without pivoting, the
 /// right-hand side eliminated with the rows (Golub & Van Loan, *Matrix Computations*,
@@ -57,6 +61,70 @@ pub(super) fn solve_capacitance<const M: usize>(
     pivots
         .iter()
         .fold(true, |ok, &d| ok & (d > 0.0) & (d * 0.0 == 0.0))
+}
+
+/// A step's solution y (carrier frame) with Wᵀy₀ and s∘t of its Woodbury solve.
+pub(super) struct Solved<const D: usize, const M: usize> {
+    pub(super) y: [f64; D],
+    pub(super) wy0: [f64; M],
+    pub(super) st: [f64; M],
+}
+
+impl<const D: usize, const M: usize> Core<D, M> {
+    /// y = (A0 + Σ c_k k_j w_j w_jᵀ)⁻¹ b with the current mesh stiffness (carrier frame),
+    /// with Wᵀy₀ (y₀ = A0⁻¹b) and s∘t, from which the caller gets Wᵀy = Wᵀy₀ − G (s∘t)
+    /// in M² contiguous multiply-adds instead of M gathers, and the mesh forces.
+    #[inline(always)]
+    pub(super) fn solve_projected(
+        &self,
+        rhs: &[f64; D],
+        dt: f64,
+    ) -> Result<Solved<D, M>, SimError> {
+        // y = A0⁻¹ b, column by column in their order (vectorisable). The ring's and sun's
+        // columns and rows hold one entry, on the diagonal (see [`Self::new`]): their other
+        // products are exact zeros, which leave every sum as it was (the same bits), so
+        // they are skipped: the coupled block (12 × 12 for N = 3, three 4-lane vectors a
+        // column) and the six diagonal entries instead of 18 × 18.
+        let nc = D - DECOUPLED.len();
+        let mut yc = [0.0; D];
+        for c in 0..nc {
+            let (col, r) = (&self.a0_inv_coupled[c], rhs[coupled(c)]);
+            for i in 0..nc {
+                yc[i] += col[i] * r;
+            }
+        }
+        let mut y = [0.0; D];
+        for c in 0..nc {
+            y[coupled(c)] = yc[c];
+        }
+        for j in DECOUPLED {
+            y[j] += self.a0_inv_diag[j] * rhs[j];
+        }
+        // (I + S G S) t = S Wᵀ y, S = √(c_k k).
+        let mut s = [0.0; M];
+        let mut t = [0.0; M];
+        let wy = self.wt.dots(&y);
+        for j in 0..M {
+            s[j] = (self.c_k * self.mesh_k[j]).sqrt();
+            t[j] = s[j] * wy[j];
+        }
+        if !solve_capacitance(&self.g, &s, &mut t) {
+            return Err(SimError::Singular {
+                time_s: (self.step + 1) as f64 * dt,
+                step: self.step + 1,
+            });
+        }
+        let mut st = [0.0; M];
+        for j in 0..M {
+            st[j] = t[j] * s[j];
+        }
+        for (col, f) in self.z_cols.iter().zip(&st) {
+            for i in 0..D {
+                y[i] -= col[i] * f;
+            }
+        }
+        Ok(Solved { y, wy0: wy, st })
+    }
 }
 
 #[cfg(test)]

@@ -21,6 +21,7 @@
 // than nested zips and compile to the same unrolled code.
 #![allow(clippy::needless_range_loop)]
 
+mod api;
 mod capacitance;
 mod contact;
 mod dispatch;
@@ -37,7 +38,7 @@ use super::model::{self, CENTRAL_TRANSLATIONS, Model};
 use super::sensor::Sensors;
 use crate::gearset::ContactModel;
 use crate::mesh::{MeshModel, ToothMemo};
-use capacitance::solve_capacitance;
+use capacitance::Solved;
 use dispatch::has_avx2;
 use layout::{Bearing, MeshVec, MeshVecs, mesh_layout, rotate};
 pub use params::StepParams;
@@ -93,13 +94,6 @@ const fn coupled(c: usize) -> usize {
     } else {
         c + (DECOUPLED.end - DECOUPLED.start)
     }
-}
-
-/// A step's solution y (carrier frame) with Wᵀy₀ and s∘t of its Woodbury solve.
-struct Solved<const D: usize, const M: usize> {
-    y: [f64; D],
-    wy0: [f64; M],
-    st: [f64; M],
 }
 
 /// The fixed-size kernel.
@@ -301,57 +295,6 @@ impl<const D: usize, const M: usize> Core<D, M> {
         self.mesh_k = self.geometric_k;
     }
 
-    /// y = (A0 + Σ c_k k_j w_j w_jᵀ)⁻¹ b with the current mesh stiffness (carrier frame),
-    /// with Wᵀy₀ (y₀ = A0⁻¹b) and s∘t, from which the caller gets Wᵀy = Wᵀy₀ − G (s∘t)
-    /// in M² contiguous multiply-adds instead of M gathers, and the mesh forces.
-    #[inline(always)]
-    fn solve_projected(&self, rhs: &[f64; D], dt: f64) -> Result<Solved<D, M>, SimError> {
-        // y = A0⁻¹ b, column by column in their order (vectorisable). The ring's and sun's
-        // columns and rows hold one entry, on the diagonal (see [`Self::new`]): their other
-        // products are exact zeros, which leave every sum as it was (the same bits), so
-        // they are skipped: the coupled block (12 × 12 for N = 3, three 4-lane vectors a
-        // column) and the six diagonal entries instead of 18 × 18.
-        let nc = D - DECOUPLED.len();
-        let mut yc = [0.0; D];
-        for c in 0..nc {
-            let (col, r) = (&self.a0_inv_coupled[c], rhs[coupled(c)]);
-            for i in 0..nc {
-                yc[i] += col[i] * r;
-            }
-        }
-        let mut y = [0.0; D];
-        for c in 0..nc {
-            y[coupled(c)] = yc[c];
-        }
-        for j in DECOUPLED {
-            y[j] += self.a0_inv_diag[j] * rhs[j];
-        }
-        // (I + S G S) t = S Wᵀ y, S = √(c_k k).
-        let mut s = [0.0; M];
-        let mut t = [0.0; M];
-        let wy = self.wt.dots(&y);
-        for j in 0..M {
-            s[j] = (self.c_k * self.mesh_k[j]).sqrt();
-            t[j] = s[j] * wy[j];
-        }
-        if !solve_capacitance(&self.g, &s, &mut t) {
-            return Err(SimError::Singular {
-                time_s: (self.step + 1) as f64 * dt,
-                step: self.step + 1,
-            });
-        }
-        let mut st = [0.0; M];
-        for j in 0..M {
-            st[j] = t[j] * s[j];
-        }
-        for (col, f) in self.z_cols.iter().zip(&st) {
-            for i in 0..D {
-                y[i] -= col[i] * f;
-            }
-        }
-        Ok(Solved { y, wy0: wy, st })
-    }
-
     /// One step; with `FORCES` it also leaves the mesh forces of its new state in
     /// `mesh_force` (see [`forces`]), which the other steps do not pay for.
     #[inline(always)]
@@ -451,90 +394,6 @@ impl<const D: usize, const M: usize> Core<D, M> {
         }
         self.step += 1;
         Ok(())
-    }
-}
-
-impl<const D: usize, const M: usize> Kernel for Core<D, M> {
-    fn advance(
-        &mut self,
-        mesh: &MeshModel,
-        steps: u64,
-        forces_at_end: bool,
-    ) -> Result<(), SimError> {
-        let forced = u64::from(forces_at_end && steps > 0);
-        let plain = steps - forced;
-        #[cfg(target_arch = "x86_64")]
-        if self.avx2 {
-            // SAFETY: `avx2` is set only where the CPU reports AVX2 (see `Core::new`).
-            return unsafe { self.run_avx2(mesh, plain, forced) };
-        }
-        self.run(mesh, plain, forced)
-    }
-
-    fn advance_sensed(
-        &mut self,
-        mesh: &MeshModel,
-        steps: u64,
-        sensors: &mut Sensors,
-    ) -> Result<(), SimError> {
-        #[cfg(target_arch = "x86_64")]
-        if self.avx2 {
-            // SAFETY: as in `advance`.
-            return unsafe { self.run_sensed_avx2(mesh, steps, sensors) };
-        }
-        self.run_sensed(mesh, steps, sensors)
-    }
-
-    fn displacement(&self) -> &[f64] {
-        &self.q
-    }
-
-    fn velocity(&self) -> &[f64] {
-        &self.v
-    }
-
-    fn acceleration(&self) -> &[f64] {
-        &self.a
-    }
-
-    fn mesh_stiffness(&self) -> &[f64] {
-        &self.mesh_k
-    }
-
-    fn count_contact(&mut self) {
-        // The compression c_j = −w_j·(T q) < 0: w_j·(T q) > 0.
-        let wq = self.projections_at(&self.q, self.q[model::CARRIER + 2].sin_cos());
-        for j in 0..M {
-            self.loss_counts[j] += u64::from(wq[j] > 0.0 && self.geometric_k[j] > 0.0);
-        }
-        self.counted += 1;
-    }
-
-    fn sample_sensors(&self, sensors: &Sensors) -> (f64, f64) {
-        let mut f = [0.0; M];
-        let f = self.sensor_forces(sensors.elastic_forces(), &mut f);
-        sensors.sample(&self.step_state(f))
-    }
-
-    fn contact_loss(&self) -> (u64, &[u64]) {
-        (self.counted, &self.loss_counts)
-    }
-
-    fn step_count(&self) -> u64 {
-        self.step
-    }
-
-    fn load_on_since(&self) -> Option<f64> {
-        self.t0
-    }
-
-    fn set_state(&mut self, mesh: &MeshModel, q: &[f64], v: &[f64], a: &[f64]) {
-        self.q.copy_from_slice(q);
-        self.rotation = self.q[model::CARRIER + 2].sin_cos();
-        self.v.copy_from_slice(v);
-        self.a.copy_from_slice(a);
-        let q = self.q;
-        self.update_mesh(mesh, &q);
     }
 }
 

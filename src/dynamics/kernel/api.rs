@@ -1,0 +1,92 @@
+//! The [`Kernel`] trait for the fixed-size kernel: what the simulation calls, whatever
+//! the sizes.
+
+use super::super::config::SimError;
+use super::super::model;
+use super::super::sensor::Sensors;
+use super::{Core, Kernel};
+use crate::mesh::MeshModel;
+
+impl<const D: usize, const M: usize> Kernel for Core<D, M> {
+    fn advance(
+        &mut self,
+        mesh: &MeshModel,
+        steps: u64,
+        forces_at_end: bool,
+    ) -> Result<(), SimError> {
+        let forced = u64::from(forces_at_end && steps > 0);
+        let plain = steps - forced;
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only where the CPU reports AVX2 (see `Core::new`).
+            return unsafe { self.run_avx2(mesh, plain, forced) };
+        }
+        self.run(mesh, plain, forced)
+    }
+
+    fn advance_sensed(
+        &mut self,
+        mesh: &MeshModel,
+        steps: u64,
+        sensors: &mut Sensors,
+    ) -> Result<(), SimError> {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: as in `advance`.
+            return unsafe { self.run_sensed_avx2(mesh, steps, sensors) };
+        }
+        self.run_sensed(mesh, steps, sensors)
+    }
+
+    fn displacement(&self) -> &[f64] {
+        &self.q
+    }
+
+    fn velocity(&self) -> &[f64] {
+        &self.v
+    }
+
+    fn acceleration(&self) -> &[f64] {
+        &self.a
+    }
+
+    fn mesh_stiffness(&self) -> &[f64] {
+        &self.mesh_k
+    }
+
+    fn count_contact(&mut self) {
+        // The compression c_j = −w_j·(T q) < 0: w_j·(T q) > 0.
+        let wq = self.projections_at(&self.q, self.q[model::CARRIER + 2].sin_cos());
+        for j in 0..M {
+            self.loss_counts[j] += u64::from(wq[j] > 0.0 && self.geometric_k[j] > 0.0);
+        }
+        self.counted += 1;
+    }
+
+    fn sample_sensors(&self, sensors: &Sensors) -> (f64, f64) {
+        let mut f = [0.0; M];
+        let f = self.sensor_forces(sensors.elastic_forces(), &mut f);
+        sensors.sample(&self.step_state(f))
+    }
+
+    fn contact_loss(&self) -> (u64, &[u64]) {
+        (self.counted, &self.loss_counts)
+    }
+
+    fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    fn load_on_since(&self) -> Option<f64> {
+        self.t0
+    }
+
+    fn set_state(&mut self, mesh: &MeshModel, q: &[f64], v: &[f64], a: &[f64]) {
+        self.q.copy_from_slice(q);
+        self.rotation = self.q[model::CARRIER + 2].sin_cos();
+        self.v.copy_from_slice(v);
+        self.a.copy_from_slice(a);
+        let q = self.q;
+        self.update_mesh(mesh, &q);
+    }
+}
