@@ -71,11 +71,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             }
             let mut rhs = *base;
             for j in 0..M {
-                let load = -self.mesh_k[j] * (wu[j] + offset[j]);
-                if FORCES {
-                    self.mesh_force[j] = load;
-                }
-                self.w[j].axpy(j, M, load, &mut rhs);
+                self.load_mesh::<FORCES>(j, wu[j] + offset[j], &mut rhs);
             }
             let solved = self.solve_projected(&rhs, dt)?;
             let Solved { wy0, st, .. } = &solved;

@@ -21,6 +21,28 @@ use super::super::sensor::StepState;
 use super::Core;
 
 impl<const D: usize, const M: usize> Core<D, M> {
+    /// Puts mesh j's load −k_j x (x = w_j·u + offset_j) into the right-hand side `rhs`
+    /// and, with `FORCES`, into `mesh_force`: the first term of the new state's force.
+    #[inline(always)]
+    pub(super) fn load_mesh<const FORCES: bool>(&mut self, j: usize, x: f64, rhs: &mut [f64; D]) {
+        let load = -self.mesh_k[j] * x;
+        if FORCES {
+            self.mesh_force[j] = load;
+        }
+        self.w[j].axpy(j, M, load, rhs);
+    }
+
+    /// With `FORCES`, completes `mesh_force` with the solve's s∘t (`st`): F_j = −k_j (w_j·u
+    /// + offset_j) − s_j t_j (see the module's derivation).
+    #[inline(always)]
+    pub(super) fn finish_forces<const FORCES: bool>(&mut self, st: &[f64; M]) {
+        if FORCES {
+            for j in 0..M {
+                self.mesh_force[j] -= st[j];
+            }
+        }
+    }
+
     /// The elastic parts of the last step's mesh forces, N: k_j (δ_j + offset_j) =
     /// F_j + β k_j w_j·(T v⁺), the stiffness-proportional damping force −β k_j w_j·(T v⁺)
     /// taken out of `mesh_force`'s F_j, T at the step's predicted carrier angle.

@@ -361,12 +361,8 @@ impl<const D: usize, const M: usize> Core<D, M> {
         }
         let Solved { mut y, st, .. } = if self.contact == ContactModel::Linear {
             let wu = self.wt.dots(&u);
-            for (j, (w, &k)) in self.w.iter().zip(&self.mesh_k).enumerate() {
-                let load = -k * wu[j];
-                if FORCES {
-                    self.mesh_force[j] = load;
-                }
-                w.axpy(j, M, load, &mut rhs);
+            for j in 0..M {
+                self.load_mesh::<FORCES>(j, wu[j], &mut rhs);
             }
             self.solve_projected(&rhs, dt)?
         } else {
@@ -376,13 +372,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             }
             self.solve_with_contact::<FORCES>(&rhs, &qr, &u, dt)?
         };
-        // The mesh forces of the new state: F_j = −k_j (w_j·u + offset_j) − s_j t_j, the
-        // load the right-hand side took less s∘t ([`forces`] derives it).
-        if FORCES {
-            for j in 0..M {
-                self.mesh_force[j] -= st[j];
-            }
-        }
+        self.finish_forces::<FORCES>(&st);
         for b in CENTRAL_TRANSLATIONS {
             rotate(&mut y, b, cs, -sn);
         }

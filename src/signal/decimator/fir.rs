@@ -168,7 +168,7 @@ impl<const C: usize> FirStage<C> {
         let half = self.taps.len() / 2;
         let a = &lanes;
         // A loop, not `std::array::from_fn`: its closure stayed out of line (a call and
-        // ≈ 16 instructions a step, callgrind).
+        // ≈ 11 instructions a step, callgrind).
         let mut out = [0.0; C];
         for (c, out) in out.iter_mut().enumerate() {
             let mut s = ((a[0][c] + a[4][c]) + (a[1][c] + a[5][c]))
