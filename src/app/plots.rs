@@ -49,8 +49,16 @@ fn backgrounds_id() -> egui::Id {
 /// Whether the plots of `ctx` fill their backgrounds (egui_plot's dark rectangle under
 /// the traces): yes unless [`set_backgrounds`] said no (flat shapes, on a CPU adapter,
 /// where those rectangles are the largest opaque areas a frame shades).
-pub fn backgrounds(ctx: &egui::Context) -> bool {
+fn backgrounds(ctx: &egui::Context) -> bool {
     ctx.data(|d| d.get_temp(backgrounds_id())).unwrap_or(true)
+}
+
+/// A plot of the explorer: `id`, `height` points tall, its background as
+/// [`set_backgrounds`] chose for the window. Every plot starts here.
+pub fn plot<'a>(ui: &egui::Ui, id: &str, height: f32) -> Plot<'a> {
+    Plot::new(id.to_owned())
+        .height(height)
+        .show_background(backgrounds(ui.ctx()))
 }
 
 /// Sets what [`backgrounds`] answers for `ctx`.
@@ -59,9 +67,7 @@ pub fn set_backgrounds(ctx: &egui::Context, on: bool) {
 }
 
 fn time_plot<'a>(ui: &egui::Ui, id: &str, height: f32) -> Plot<'a> {
-    Plot::new(id.to_owned())
-        .height(height)
-        .show_background(backgrounds(ui.ctx()))
+    plot(ui, id, height)
         .legend(Legend::default())
         .allow_drag(false)
         .allow_zoom(false)
@@ -271,9 +277,7 @@ impl SpectrumPlot<'_> {
                 |k| s.amplitude[k],
             ))
         };
-        Plot::new(self.id.to_owned())
-            .height(height)
-            .show_background(backgrounds(ui.ctx()))
+        plot(ui, self.id, height)
             .legend(Legend::default())
             .default_x_bounds(0.0, self.max_x)
             .include_y(0.0)

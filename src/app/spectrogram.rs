@@ -4,7 +4,7 @@
 //! mesh orders are straight lines through the origin as in the Campbell diagram.
 
 use egui::{Color32, ColorImage, TextureHandle, TextureOptions};
-use egui_plot::{Plot, PlotImage, PlotPoint};
+use egui_plot::{PlotImage, PlotPoint};
 use plotters::style::colors::colormaps::{ColorMap, ViridisRGB};
 
 use crate::signal::stft::{Spectrogram, StftOptions, spectrogram};
@@ -110,9 +110,7 @@ impl Panel {
             return;
         };
         let (x0, x1) = self.x;
-        Plot::new("spectrogram")
-            .height(height)
-            .show_background(super::plots::backgrounds(ui.ctx()))
+        super::plots::plot(ui, "spectrogram", height)
             .include_x(x0)
             .include_x(x1)
             .include_y(0.0)

@@ -3,7 +3,7 @@
 //! separated — each planet's averaged tooth-mesh signal over one planet revolution, with
 //! the condition indicators in the captions.
 
-use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints};
+use egui_plot::{Legend, Line, LineStyle, PlotPoints};
 
 use super::plots::{HEALTHY, MEASURED, PLANET_COLORS};
 use crate::signal::diagnose::Diagnostics;
@@ -55,9 +55,7 @@ pub fn carrier(ui: &mut egui::Ui, t: TsaTraces<'_>, height: f32) {
         "TSA of the newest {} whole carrier revolutions ({} samples/rev){caption}",
         t.run.revolutions, t.run.samples_per_rev
     ));
-    Plot::new("tsa")
-        .height(height)
-        .show_background(super::plots::backgrounds(ui.ctx()))
+    super::plots::plot(ui, "tsa", height)
         .legend(Legend::default())
         .x_axis_label("carrier angle (deg)")
         .y_axis_label("TSA (m/s²)")
@@ -93,9 +91,7 @@ pub fn planets(ui: &mut egui::Ui, t: TsaTraces<'_>, height: f32) {
                 .collect(),
         )
     };
-    Plot::new("planets")
-        .height(height)
-        .show_background(super::plots::backgrounds(ui.ctx()))
+    super::plots::plot(ui, "planets", height)
         .legend(Legend::default())
         .x_axis_label("planet tooth")
         .y_axis_label("average (m/s²)")
