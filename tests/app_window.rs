@@ -68,6 +68,16 @@ fn the_window_runs_the_simulation_and_takes_a_screenshot() {
         s["ui_cpu_ms_per_frame"]["mean"].as_f64().unwrap() > 0.0,
         "{s}"
     );
+    // Freed heap memory is kept between frames on glibc (README, "Freed memory kept for
+    // the next frame"), unless the environment sets glibc's own threshold.
+    let heap = if !cfg!(all(target_os = "linux", target_env = "gnu")) {
+        "unsupported"
+    } else if std::env::var_os("MALLOC_TRIM_THRESHOLD_").is_some() {
+        "from_environment"
+    } else {
+        "kept"
+    };
+    assert_eq!(s["heap"], heap, "{s}");
 }
 
 #[test]

@@ -11,6 +11,7 @@ pub mod diagnostics;
 mod facts;
 pub mod failure;
 pub mod gear_view;
+pub mod heap;
 pub mod history;
 pub mod measured;
 pub mod pace;

@@ -71,6 +71,8 @@ struct Window {
     flat_shapes: bool,
     /// The panels' fill of the dark and the light theme, painted as the clear colour.
     panel_fill: [egui::Color32; 2],
+    /// Whether freed heap memory is kept for the next frame ([`super::heap`]).
+    heap: super::heap::HeapPolicy,
 }
 
 impl Window {
@@ -149,6 +151,7 @@ impl eframe::App for Window {
                 "feathering": self.feathering,
                 "flat_shapes": self.flat_shapes,
                 "pace_x_real_time": self.explorer.pace_x(),
+                "heap": self.heap,
                 "plot_decimations": self.explorer.plot_decimations(),
                 "wall_s": self.started.elapsed().as_secs_f64(),
             });
@@ -202,6 +205,7 @@ fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), Stri
 /// Opens the explorer window and runs it until closed; fails if the window could not
 /// start or a requested screenshot or statistics file was not written.
 pub fn run(options: AppOptions) -> Result<(), AppError> {
+    let heap = super::heap::keep_freed_memory();
     let choice = adapter::choose(options.msaa).map_err(AppError::Adapter)?;
     let samples = choice.msaa_samples;
     let cpu = choice.device_type == egui_wgpu::wgpu::DeviceType::Cpu;
@@ -264,6 +268,7 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
                 feathering,
                 flat_shapes,
                 panel_fill,
+                heap,
             }))
         }),
     )?;
