@@ -142,13 +142,26 @@ fn every_builtin_preset_is_stable_from_50_to_350_rpm() {
 fn separation_at_237_rpm_reports_its_contact_loss_and_rattles_with_the_papers_damping() {
     // With the paper's damping (ζ ≈ 0.3 % in the mesh modes) and no back flank (unlimited
     // free play), the planet with the broken tooth rattles: the verdict must say so.
+    // The rattling is chaotic: two runs whose carrier-frame rotations differ by 1e-15
+    // (libm's `sin_cos` and the turned pair of `kernel/rotation.rs`) are 1e-3 rpm apart
+    // in carrier speed after 0.03 s and 10 rpm after 0.14 s; one swings 120–335 rpm for
+    // the 3 s, the other reverses the carrier after 0.8 s and runs away (the load torque
+    // −T_s (θ̇_c/Ω)² keeps its sign when the carrier turns backwards) until the state is
+    // NaN at 1.0972 s (README, "Model validity"). Either way the run must not pass for a
+    // result: an invalid verdict that names the swing, or the divergence error with its
+    // time.
     let mut gs = GearSet::load("yang2017").unwrap();
     gs.mesh.contact.model = ContactModel::Separation;
-    let (_, v) = run(&gs, 237.0, 1.0, 3.0, 1.0);
-    assert_eq!(v.contact, "separation");
-    assert_eq!(v.contact_loss_fraction.len(), 6);
-    assert_eq!(v.verdict, Verdict::Invalid, "{:?}", v.reasons);
-    assert!(v.reasons.iter().any(|r| r.contains("carrier speed swings")));
+    match simulate_signal(&gs, &config(237.0, 1.0), 3.0, 1.0, |_| {}) {
+        Ok(r) => {
+            let v = r.validity;
+            assert_eq!(v.contact, "separation");
+            assert_eq!(v.contact_loss_fraction.len(), 6);
+            assert_eq!(v.verdict, Verdict::Invalid, "{:?}", v.reasons);
+            assert!(v.reasons.iter().any(|r| r.contains("carrier speed swings")));
+        }
+        Err(e) => assert!(e.contains("diverged (NaN/Inf) at t = "), "{e}"),
+    }
     // With realistic mesh damping (β = 2e-6 s: ζ ≈ 3 % at the mesh modes) the same run is
     // valid, in the reproduced Fig. 6's range (4.0–414 m/s², docs/reproduction/sweep.csv),
     // and loses contact in about a third of the steps (31.2 % at dt = 1 µs, 31.9 % at

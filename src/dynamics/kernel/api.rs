@@ -4,6 +4,7 @@
 use super::super::config::SimError;
 use super::super::model;
 use super::super::sensor::Sensors;
+use super::rotation::CarrierRotation;
 use super::{Core, Kernel};
 use crate::mesh::MeshModel;
 
@@ -83,7 +84,7 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
 
     fn set_state(&mut self, mesh: &MeshModel, q: &[f64], v: &[f64], a: &[f64]) {
         self.q.copy_from_slice(q);
-        self.rotation = self.q[model::CARRIER + 2].sin_cos();
+        self.rotation = CarrierRotation::exact(self.q[model::CARRIER + 2]);
         self.v.copy_from_slice(v);
         self.a.copy_from_slice(a);
         let q = self.q;

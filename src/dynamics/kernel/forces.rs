@@ -48,7 +48,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// taken out of `mesh_force`'s F_j, T at the step's predicted carrier angle.
     #[inline(always)]
     pub(super) fn elastic_forces(&self, out: &mut [f64; M]) {
-        let wv = self.projections_at(&self.v, self.rotation);
+        let wv = self.projections_at(&self.v, self.rotation.sin_cos());
         for j in 0..M {
             out[j] = self.mesh_force[j] + self.p.beta * self.mesh_k[j] * wv[j];
         }
@@ -119,8 +119,8 @@ mod tests {
                     continue;
                 }
                 core.step_once::<true>(mesh).unwrap();
-                let wq = core.projections_at(&core.q, core.rotation);
-                let wv = core.projections_at(&core.v, core.rotation);
+                let wq = core.projections_at(&core.q, core.rotation.sin_cos());
+                let wv = core.projections_at(&core.v, core.rotation.sin_cos());
                 let mut elastic = [0.0; 6];
                 core.elastic_forces(&mut elastic);
                 for j in 0..6 {

@@ -7,7 +7,9 @@
 //! the matrix is a constant part A0 (mass, bearings, supports) plus M rank-one mesh terms
 //! c_k k_j w_j w_jᵀ, so the step uses the precomputed A0⁻¹, Z = A0⁻¹W and G = WᵀZ and a
 //! small Sherman–Morrison–Woodbury system (I + S G S) t = S Wᵀ A0⁻¹ b, S = √(c_k k),
-//! solved by Gaussian elimination (symmetric positive definite: no pivoting).
+//! solved by Gaussian elimination (symmetric positive definite: no pivoting). The rotation
+//! into the carrier frame at each step's predicted carrier angle is turned from the last
+//! step's ([`rotation`]: within 1e-14 of `sin_cos`, exact every 65th step).
 //!
 //! The contact law ([`ContactModel`]) acts on each mesh's compression c_j = −w_j·q̃
 //! (carrier frame, at the predictor; the model's mesh vectors are oriented so that the
@@ -30,6 +32,7 @@ mod fixture;
 mod forces;
 mod layout;
 mod params;
+mod rotation;
 
 use nalgebra::DMatrix;
 
@@ -42,6 +45,7 @@ use capacitance::Solved;
 use dispatch::has_avx2;
 use layout::{Bearing, MeshVec, MeshVecs, mesh_layout, rotate};
 pub use params::StepParams;
+use rotation::CarrierRotation;
 
 /// What the simulation needs from a kernel, whatever its sizes.
 pub trait Kernel: std::fmt::Debug + Send {
@@ -146,8 +150,8 @@ pub struct Core<const D: usize, const M: usize> {
     step: u64,
     t0: Option<f64>,
     sun_torque: f64,
-    /// (sin, cos) of the last step's predicted carrier angle.
-    rotation: (f64, f64),
+    /// (sin, cos) of the last step's predicted carrier angle, carried from step to step.
+    rotation: CarrierRotation,
     /// Whether the step loop runs its AVX2 build (the CPU has AVX2; x86-64 only).
     avx2: bool,
 }
@@ -268,7 +272,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             p,
             step: 0,
             sun_torque: 0.0,
-            rotation: (0.0, 1.0),
+            rotation: CarrierRotation::exact(0.0),
             avx2: has_avx2(),
         }
     }
@@ -330,8 +334,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
         let p = &self.p;
         // Carrier frame at the predicted carrier angle: qr = T q̃, vr = T ṽ,
         // u = T(q̃ + β ṽ).
-        let (sn, cs) = qt[th_c].sin_cos();
-        self.rotation = (sn, cs);
+        let (sn, cs) = self.rotation.advance(qt[th_c]);
         let mut u = [0.0; D];
         let mut vr = vt;
         for i in 0..D {
