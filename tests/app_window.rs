@@ -72,7 +72,7 @@ fn the_window_runs_the_simulation_and_takes_a_screenshot() {
     // the next frame"), unless the environment sets glibc's own threshold.
     let heap = if !cfg!(all(target_os = "linux", target_env = "gnu")) {
         "unsupported"
-    } else if std::env::var_os("MALLOC_TRIM_THRESHOLD_").is_some() {
+    } else if std::env::var_os(gearscope::app::heap::TRIM_THRESHOLD_ENV).is_some() {
         "from_environment"
     } else {
         "kept"

@@ -4,11 +4,12 @@
 //! Each frame the renderer allocates and frees the same large buffers (Mesa's lavapipe
 //! on a CPU adapter: vertex and bin data for the rasteriser). glibc's default trims the
 //! top of the heap once more than 128 KiB of it is free, so the next frame's buffers are
-//! fresh pages again: a page fault and a zeroed page each time. `perf` over a 20-s
+//! fresh pages again: a page fault and a zeroed page each time. `perf` over a 14-s
 //! `gearscope app --run` session under Xvfb (lavapipe) put 35 % of the UI thread's time in
 //! the kernel, almost all of it that (page faults in the rasteriser's vertex stage,
-//! `madvise` from `free`): 17.3–17.6 ms of UI-thread CPU a frame, 10.1–11.4 ms with the
-//! top of the heap kept (README, "Frame rate without a GPU"). The memory kept is what
+//! `madvise` from `free`); in three interleaved 20-s sessions the UI thread took 15.2–19.5
+//! ms of CPU a frame before, 9.6–12.7 ms with the top of the heap kept (README, "Freed
+//! memory kept for the next frame"). The memory kept is what
 //! the frames already used at their peak, so the resident size stays flat instead of
 //! sawing up and down.
 //!
