@@ -1,5 +1,20 @@
-//! The small Sherman–Morrison–Woodbury system of each step, (I + S G S) t = S Wᵀ y, and
-//! the step's solve around it: y₀ = A0⁻¹b, then y = y₀ − Z (s∘t).
+//! The small Sherman–Morrison–Woodbury system of each step and the step's solve around
+//! it.
+//!
+//! The step's matrix is A = A0 + W C Wᵀ, C = diag(c_k k_j), and its right-hand side is
+//! b0 − W p: b0 without the meshes, p_j = k_j (w_j·u + offset_j) mesh j's load (u the
+//! predicted displacement plus β times the predicted velocity, carrier frame; offset_j
+//! = −b_j on a back flank under `backlash`, else 0). With y0 = A0⁻¹ b0, Z = A0⁻¹ W and
+//! G = Wᵀ Z, Woodbury's identity (Golub & Van Loan, *Matrix Computations*, 4th ed.,
+//! §2.1.4) gives y = A⁻¹(b0 − W p) = y0 − Z p − Z f with (C⁻¹ + G) f = Wᵀy0 − G p;
+//! for g = p + f this is
+//!
+//! > y = y0 − Z g,  (C⁻¹ + G) g = Wᵀ y0 + C⁻¹ p = Wᵀ y0 + (Wᵀu + offset)/c_k,
+//!
+//! since C⁻¹ p = (w_j·u + offset_j)/c_k. The loads never enter the right-hand side (no
+//! scatter of W p into it, no products with S = √C), and g_j is the force mesh j carries
+//! in the new state ([`super::forces`]). An open mesh (k_j = 0) has C⁻¹_jj = ∞: its
+//! pivot is ∞, its multipliers 0, and g_j = 0 exactly.
 
 // The step walks several fixed-size arrays in lockstep; index loops say that more plainly
 // than nested zips and compile to the same unrolled code.
@@ -8,33 +23,42 @@
 use super::super::config::SimError;
 use super::{Core, DECOUPLED, coupled};
 
-/// Solves (I + S G S) t = rhs in place by Gaussian elimination without pivoting, the
-/// right-hand side eliminated with the rows (Golub & Van Loan, *Matrix Computations*,
-/// 4th ed., §3.2 and §4.2: no pivoting is needed for a symmetric positive definite
-/// matrix; here G is a Gram matrix and S ≥ 0, so every pivot is ≥ 1). Each row update
-/// runs over the entries right of the pivot (those left of it are never read again), a
-/// loop of fixed length for each pivot that the compiler unrolls and vectorises:
-/// ≈ 380 instructions a step for M = 6 (callgrind), against ≈ 520 when every update ran
-/// over the whole row and ≈ 640 for the LDLᵀ with triangular inner loops before that.
-/// Returns false if a pivot is not positive and finite (a NaN or infinite stiffness).
+/// The capacitance matrix C⁻¹ + G of a step, factored by Gaussian elimination without
+/// pivoting (Golub & Van Loan, §3.2 and §4.2: no pivoting is needed for a symmetric
+/// positive definite matrix; G is a Gram matrix and C⁻¹ > 0). It depends on the mesh
+/// stiffness alone, so the linear law's step factors it before it forms its right-hand
+/// side, and the contact laws' iteration re-factors only it.
+pub(super) struct Factored<const M: usize> {
+    /// The eliminated rows: entry (i, k), k > i, is U's (back-substitution's).
+    upper: [[f64; M]; M],
+    /// The multipliers: entry (i, j), i > j, is row j's factor for row i.
+    lower: [[f64; M]; M],
+    pivot_inv: [f64; M],
+    /// Every pivot positive (+∞ for an open mesh) and every stiffness finite and ≥ 0.
+    pub(super) ok: bool,
+}
+
+/// Factors (G + diag(`c_inv`)); `stiffness_ok` is whether the stiffnesses behind `c_inv`
+/// were finite and ≥ 0. Each row update runs over the entries right of the pivot (those
+/// left of it are never read again), a loop of fixed length for each pivot that the
+/// compiler unrolls and vectorises (against ≈ 520 instructions a step when every update
+/// ran over the whole row and ≈ 640 for an LDLᵀ with triangular inner loops, callgrind).
 #[inline(always)]
-pub(super) fn solve_capacitance<const M: usize>(
+pub(super) fn factor_capacitance<const M: usize>(
     g: &[[f64; M]; M],
-    s: &[f64; M],
-    t: &mut [f64; M],
-) -> bool {
-    let mut h = [[0.0; M]; M];
+    c_inv: [f64; M],
+    stiffness_ok: bool,
+) -> Factored<M> {
+    let mut h = *g;
     for i in 0..M {
-        for k in 0..M {
-            h[i][k] = s[i] * g[i][k] * s[k];
-        }
-        h[i][i] += 1.0;
+        h[i][i] += c_inv[i];
     }
+    let mut lower = [[0.0; M]; M];
     let mut pivot_inv = [0.0; M];
     // Every pivot is checked after the elimination, not inside it: an early return kept
     // the whole of `h` in memory around each pivot (≈ 26 instructions a pivot, callgrind),
     // and a flag accumulated pivot by pivot became ≈ 12 integer instructions a pivot. A
-    // bad pivot only makes the rest of the solve garbage, which the caller never reads.
+    // bad pivot only makes the solve garbage, which the caller never reads.
     let mut pivots = [0.0; M];
     for j in 0..M {
         let d = h[j][j];
@@ -43,56 +67,81 @@ pub(super) fn solve_capacitance<const M: usize>(
         let row = h[j];
         for i in j + 1..M {
             let l = h[i][j] * pivot_inv[j];
+            lower[i][j] = l;
             for k in j + 1..M {
                 h[i][k] -= l * row[k];
             }
-            t[i] -= l * t[j];
         }
     }
-    for i in (0..M).rev() {
-        let mut x = t[i];
-        for k in i + 1..M {
-            x -= h[i][k] * t[k];
-        }
-        t[i] = x * pivot_inv[i];
+    // d > 0 is false for a NaN; an open mesh's +∞ passes.
+    let ok = pivots.iter().fold(stiffness_ok, |ok, &d| ok & (d > 0.0));
+    Factored {
+        upper: h,
+        lower,
+        pivot_inv,
+        ok,
     }
-    // d > 0 and finite (0·d is 0 for a finite d, NaN for ±∞ and NaN), as float
-    // comparisons: `d < ∞` became integer tests of the bits.
-    pivots
-        .iter()
-        .fold(true, |ok, &d| ok & (d > 0.0) & (d * 0.0 == 0.0))
 }
 
-/// A step's solution y (carrier frame) with Wᵀy₀ and s∘t of its Woodbury solve.
-pub(super) struct Solved<const D: usize, const M: usize> {
-    pub(super) y: [f64; D],
-    pub(super) wy0: [f64; M],
-    pub(super) st: [f64; M],
+impl<const M: usize> Factored<M> {
+    /// Solves (C⁻¹ + G) x = r in place: forward elimination with the multipliers, then
+    /// back-substitution.
+    #[inline(always)]
+    pub(super) fn solve(&self, x: &mut [f64; M]) {
+        for j in 0..M {
+            for i in j + 1..M {
+                x[i] -= self.lower[i][j] * x[j];
+            }
+        }
+        for i in (0..M).rev() {
+            let mut v = x[i];
+            for k in i + 1..M {
+                v -= self.upper[i][k] * x[k];
+            }
+            x[i] = v * self.pivot_inv[i];
+        }
+    }
 }
 
 impl<const D: usize, const M: usize> Core<D, M> {
-    /// y = (A0 + Σ c_k k_j w_j w_jᵀ)⁻¹ b with the current mesh stiffness (carrier frame),
-    /// with Wᵀy₀ (y₀ = A0⁻¹b) and s∘t, from which the caller gets Wᵀy = Wᵀy₀ − G (s∘t)
-    /// in M² contiguous multiply-adds instead of M gathers, and the mesh forces.
+    /// The capacitance matrix of the current mesh stiffness, factored.
     #[inline(always)]
-    pub(super) fn solve_projected(
-        &self,
-        rhs: &[f64; D],
-        dt: f64,
-    ) -> Result<Solved<D, M>, SimError> {
-        // y = A0⁻¹ b, column by column in their order (vectorisable). The ring's and sun's
-        // columns and rows hold one entry, on the diagonal (see [`Self::new`]): their other
-        // products are exact zeros, which leave every sum as it was (the same bits), so
-        // they are skipped: the coupled block (12 × 12 for N = 3, three 4-lane vectors a
-        // column) and the six diagonal entries instead of 18 × 18.
+    pub(super) fn factor_mesh(&self) -> Factored<M> {
+        // 1/(c_k |k|): a zero stiffness of either sign is an open mesh (+∞); a negative,
+        // infinite or NaN one fails `ok` (k·0 is 0 for a finite k, NaN otherwise).
+        let ok = self
+            .mesh_k
+            .iter()
+            .fold(true, |ok, &k| ok & (k >= 0.0) & (k * 0.0 == 0.0));
+        let c_inv = self.mesh_k.map(|k| 1.0 / (self.c_k * k.abs()));
+        factor_capacitance(&self.g, c_inv, ok)
+    }
+
+    /// y0 = A0⁻¹ b, column by column in their order (vectorisable). The ring's and sun's
+    /// columns and rows hold one entry, on the diagonal (see [`Self::new`]): their other
+    /// products are exact zeros, which leave every sum as it was (the same bits), so they
+    /// are skipped: the coupled block (12 × 12 for N = 3, three 4-lane vectors a column)
+    /// and the six diagonal entries instead of 18 × 18.
+    #[inline(always)]
+    pub(super) fn solve_free(&self, rhs: &[f64; D]) -> [f64; D] {
+        // In blocks of four rows (one 4-lane register each in the AVX2 build). The rows
+        // past the coupled block in the last block are the columns' zero padding
+        // (4⌈n/4⌉ ≤ n + 3 < D), summed and dropped. `black_box` (an identity) keeps the
+        // compiler from vectorising the sums in the order of their scatter into y: it
+        // then split the columns into 2-, 1- and 4-lane pieces with shuffles, ≈ 85
+        // instructions a step more (callgrind: the sums 159 → 84 instructions a step).
         let nc = D - DECOUPLED.len();
+        let blocks = nc.div_ceil(4);
         let mut yc = [0.0; D];
         for c in 0..nc {
             let (col, r) = (&self.a0_inv_coupled[c], rhs[coupled(c)]);
-            for i in 0..nc {
-                yc[i] += col[i] * r;
+            for b in 0..blocks {
+                for l in 0..4 {
+                    yc[4 * b + l] += col[4 * b + l] * r;
+                }
             }
         }
+        let yc = std::hint::black_box(yc);
         let mut y = [0.0; D];
         for c in 0..nc {
             y[coupled(c)] = yc[c];
@@ -100,30 +149,42 @@ impl<const D: usize, const M: usize> Core<D, M> {
         for j in DECOUPLED {
             y[j] += self.a0_inv_diag[j] * rhs[j];
         }
-        // (I + S G S) t = S Wᵀ y, S = √(c_k k).
-        let mut s = [0.0; M];
-        let mut t = [0.0; M];
-        let wy = self.wt.dots(&y);
+        y
+    }
+
+    /// g of (C⁻¹ + G) g = Wᵀy0 + `wu_offset`/c_k (`wy0` = Wᵀy0, `wu_offset` = Wᵀu +
+    /// offset), or the error of a stiffness the factorisation refused.
+    #[inline(always)]
+    pub(super) fn solve_meshes(
+        &self,
+        fac: &Factored<M>,
+        wy0: &[f64; M],
+        wu_offset: &[f64; M],
+        dt: f64,
+    ) -> Result<[f64; M], SimError> {
+        let mut g = [0.0; M];
         for j in 0..M {
-            s[j] = (self.c_k * self.mesh_k[j]).sqrt();
-            t[j] = s[j] * wy[j];
+            g[j] = wy0[j] + wu_offset[j] * self.inv_c_k;
         }
-        if !solve_capacitance(&self.g, &s, &mut t) {
+        fac.solve(&mut g);
+        if !fac.ok {
             return Err(SimError::Singular {
                 time_s: (self.step + 1) as f64 * dt,
                 step: self.step + 1,
             });
         }
-        let mut st = [0.0; M];
-        for j in 0..M {
-            st[j] = t[j] * s[j];
-        }
-        for (col, f) in self.z_cols.iter().zip(&st) {
+        Ok(g)
+    }
+
+    /// y = y0 − Z g.
+    #[inline(always)]
+    pub(super) fn with_meshes(&self, mut y: [f64; D], g: &[f64; M]) -> [f64; D] {
+        for (col, f) in self.z_cols.iter().zip(g) {
             for i in 0..D {
                 y[i] -= col[i] * f;
             }
         }
-        Ok(Solved { y, wy0: wy, st })
+        y
     }
 }
 
@@ -135,57 +196,78 @@ mod tests {
     use crate::dynamics::model::Model;
     use crate::gearset::GearSet;
 
+    /// Factors and solves; whether the factorisation accepted the matrix.
+    fn solve_capacitance<const M: usize>(
+        g: &[[f64; M]; M],
+        c_inv: [f64; M],
+        x: &mut [f64; M],
+    ) -> bool {
+        let f = factor_capacitance(g, c_inv, true);
+        f.solve(x);
+        f.ok
+    }
+
     #[test]
     fn the_capacitance_system_is_solved() {
-        // G = [[2, 1], [1, 3]], S = diag(1, 2): H = [[3, 2], [2, 13]]; H x = [5, 15] → x = [1, 1].
+        // G = [[2, 1], [1, 3]], C⁻¹ = diag(1, 2): [[3, 1], [1, 5]] x = [4, 6] → x = [1, 1].
         let g = [[2.0, 1.0], [1.0, 3.0]];
-        let mut t = [5.0, 15.0];
-        assert!(solve_capacitance(&g, &[1.0, 2.0], &mut t));
+        let mut x = [4.0, 6.0];
+        assert!(solve_capacitance(&g, [1.0, 2.0], &mut x));
         assert!(
-            (t[0] - 1.0).abs() < 1e-14 && (t[1] - 1.0).abs() < 1e-14,
-            "{t:?}"
+            (x[0] - 1.0).abs() < 1e-15 && (x[1] - 1.0).abs() < 1e-15,
+            "{x:?}"
         );
     }
 
     /// The yang2017 model's own 6 × 6 system at the paper's mesh stiffnesses, against
-    /// nalgebra's LU: agreement to 1e-12 relative (the matrix is well conditioned: its
-    /// eigenvalues are ≥ 1 and ≈ 10³ at most, so rounding stays near 1e-13). One mesh
-    /// open (S_j = 0) leaves t_j = rhs_j; a NaN stiffness is refused.
+    /// nalgebra's LU: agreement to 1e-12 relative (C⁻¹ + G = S⁻¹(I + S G S)S⁻¹ with
+    /// I + S G S's eigenvalues between 1 and ≈ 10³, so rounding stays near 1e-13). One
+    /// mesh open (k_j = 0, C⁻¹_jj = ∞) gives x_j = 0 exactly and the other five the
+    /// solution of the system without mesh j; a NaN, infinite or negative stiffness is
+    /// refused.
     #[test]
     fn the_capacitance_solve_matches_a_dense_solver() {
         let gs = GearSet::load("yang2017").unwrap();
         let model = Model::new(&gs, gs.mass_matrix);
         let mut config = RunConfig::paper(237.0);
         config.faults.clear();
-        let core = Core::<18, 6>::new(&model, StepParams::for_run(&gs, &config));
-        let rhs = [1.0, -2.0, 0.5, 3.0, -1.5, 0.25];
+        let mut core = Core::<18, 6>::new(&model, StepParams::for_run(&gs, &config));
+        let rhs = [1.0e6, -2.0e6, 0.5e6, 3.0e6, -1.5e6, 0.25e6];
         for k in [
             [4.0e8, 5.0e8, 3.0e8, 6.0e8, 2.0e8, 5.5e8],
             [4.0e8, 0.0, 3.0e8, 6.0e8, 2.0e8, 5.5e8],
         ] {
-            let s: [f64; 6] = std::array::from_fn(|j| (core.c_k * k[j]).sqrt());
-            let h = nalgebra::DMatrix::from_fn(6, 6, |i, j| {
-                f64::from(u8::from(i == j)) + s[i] * core.g[i][j] * s[j]
+            let open: Vec<usize> = (0..6).filter(|&j| k[j] == 0.0).collect();
+            let kept: Vec<usize> = (0..6).filter(|&j| k[j] > 0.0).collect();
+            let n = kept.len();
+            let h = nalgebra::DMatrix::from_fn(n, n, |a, b| {
+                let (i, j) = (kept[a], kept[b]);
+                core.g[i][j] + if i == j { 1.0 / (core.c_k * k[i]) } else { 0.0 }
             });
             let want = h
                 .lu()
-                .solve(&nalgebra::DVector::from_row_slice(&rhs))
+                .solve(&nalgebra::DVector::from_fn(n, |a, _| rhs[kept[a]]))
                 .unwrap();
-            let mut t = rhs;
-            assert!(solve_capacitance(&core.g, &s, &mut t));
-            for j in 0..6 {
+            core.mesh_k = k;
+            let fac = core.factor_mesh();
+            assert!(fac.ok);
+            let mut x = rhs;
+            fac.solve(&mut x);
+            for (a, &j) in kept.iter().enumerate() {
                 assert!(
-                    (t[j] - want[j]).abs() <= 1e-12 * want.amax(),
-                    "t{j}: {} against {}",
-                    t[j],
-                    want[j]
+                    (x[j] - want[a]).abs() <= 1e-12 * want.amax(),
+                    "x{j}: {} against {}",
+                    x[j],
+                    want[a]
                 );
             }
-            if k[1] == 0.0 {
-                assert_eq!(t[1], rhs[1]);
+            for &j in &open {
+                assert_eq!(x[j], 0.0, "open mesh {j}");
             }
         }
-        let mut t = rhs;
-        assert!(!solve_capacitance(&core.g, &[f64::NAN; 6], &mut t));
+        for bad in [f64::NAN, f64::INFINITY, -1.0e8] {
+            core.mesh_k = [4.0e8, bad, 3.0e8, 6.0e8, 2.0e8, 5.5e8];
+            assert!(!core.factor_mesh().ok, "stiffness {bad} accepted");
+        }
     }
 }

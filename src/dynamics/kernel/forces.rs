@@ -1,5 +1,5 @@
-//! The mesh forces of a step's new state, for the transfer-path sensor: taken from the
-//! step's own Woodbury solve (no dot product), or their elastic parts (one more).
+//! The mesh forces of a step's new state, for the transfer-path sensor: the step's own
+//! capacitance solution (no dot product), or their elastic parts (one more).
 //!
 //! The step solves [M + dt/2 C + dt²/4 K] a⁺ = F − C ṽ − K q̃, i.e. M a⁺ + C v⁺ + K q⁺ = F
 //! with Newmark's corrector q⁺ = q̃ + dt²/4 a⁺, v⁺ = ṽ + dt/2 a⁺ (model-notes §15), so the
@@ -7,11 +7,10 @@
 //! and the mesh damping's (Rayleigh's βK puts a damper β k_j beside each mesh spring),
 //! T the rotation into the carrier frame at the step's predicted angle, offset_j = −b_j
 //! on a back flank under `backlash`. With u = T(q̃ + β ṽ) and y = T a⁺,
-//! T(q⁺ + β v⁺) = u + c_k y (c_k = β dt/2 + dt²/4), and the Woodbury system
-//! (I + S G S) t = S Wᵀ y₀, S = √(c_k k), gives S Wᵀ y = t (Wᵀy = Wᵀy₀ − G S t, so
-//! S Wᵀ y = S Wᵀ y₀ − S G S t = t), hence c_k k_j (w_j·y) = s_j t_j and
-//! F_j = −k_j (w_j·u + offset_j) − s_j t_j: the load the right-hand side took, less the
-//! s∘t the solve formed anyway.
+//! T(q⁺ + β v⁺) = u + c_k y (c_k = β dt/2 + dt²/4), so F_j = −k_j (w_j·u + offset_j)
+//! − c_k k_j (w_j·y) = −p_j − f_j in [`super::capacitance`]'s terms (p the loads, f = C Wᵀy
+//! Woodbury's correction, since C⁻¹ f = Wᵀy0 − G p − G f = Wᵀy): **F_j = −g_j**, the
+//! capacitance system's solution itself.
 
 // The step walks several fixed-size arrays in lockstep; index loops say that more plainly
 // than nested zips and compile to the same unrolled code.
@@ -21,24 +20,13 @@ use super::super::sensor::StepState;
 use super::Core;
 
 impl<const D: usize, const M: usize> Core<D, M> {
-    /// Puts mesh j's load −k_j x (x = w_j·u + offset_j) into the right-hand side `rhs`
-    /// and, with `FORCES`, into `mesh_force`: the first term of the new state's force.
+    /// With `FORCES`, keeps the new state's mesh forces F_j = −g_j (`g` the capacitance
+    /// system's solution; see the module's derivation) in `mesh_force`.
     #[inline(always)]
-    pub(super) fn load_mesh<const FORCES: bool>(&mut self, j: usize, x: f64, rhs: &mut [f64; D]) {
-        let load = -self.mesh_k[j] * x;
-        if FORCES {
-            self.mesh_force[j] = load;
-        }
-        self.w[j].axpy(j, M, load, rhs);
-    }
-
-    /// With `FORCES`, completes `mesh_force` with the solve's s∘t (`st`): F_j = −k_j (w_j·u
-    /// + offset_j) − s_j t_j (see the module's derivation).
-    #[inline(always)]
-    pub(super) fn finish_forces<const FORCES: bool>(&mut self, st: &[f64; M]) {
+    pub(super) fn keep_forces<const FORCES: bool>(&mut self, g: &[f64; M]) {
         if FORCES {
             for j in 0..M {
-                self.mesh_force[j] -= st[j];
+                self.mesh_force[j] = -g[j];
             }
         }
     }
@@ -92,7 +80,7 @@ mod tests {
     const CHECKED_STEPS: u64 = 20_000;
     const WARM_UP_STEPS: u64 = 300_000;
 
-    /// The mesh forces taken from the Woodbury solve (`mesh_force`, no dot product) are
+    /// The mesh forces taken from the capacitance solve (`mesh_force`, no dot product) are
     /// the forces of the new state recomputed from it: k_j (δ_j − β w_j·(T v⁺) + offset_j),
     /// δ_j = −w_j·(T q⁺), offset_j = b_j on a back flank; and `elastic_forces` their
     /// spring parts k_j (δ_j + offset_j). yang2017 with p = 1 under each contact law,

@@ -32,17 +32,6 @@ pub(super) const fn mesh_layout(j: usize, m: usize) -> [usize; 7] {
     [c, c + 1, c + 2, model::CARRIER + 2, b, b + 1, b + 2]
 }
 
-impl MeshVec {
-    /// y += a w_j.
-    #[inline(always)]
-    pub(super) fn axpy<const D: usize>(&self, j: usize, m: usize, a: f64, y: &mut [f64; D]) {
-        let idx = mesh_layout(j, m);
-        for k in 0..7 {
-            y[idx[k]] += a * self.val[k];
-        }
-    }
-}
-
 /// The mesh directions transposed: `val[k][j]` is entry k of mesh j (the seven entries of
 /// [`MeshVec`] in its order), so that the products of all meshes run in lockstep, the
 /// meshes in the lanes.

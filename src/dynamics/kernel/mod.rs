@@ -6,8 +6,9 @@
 //! C = αM + βK evaluated once at the predictor q̃ (model-notes §15). In the carrier frame
 //! the matrix is a constant part A0 (mass, bearings, supports) plus M rank-one mesh terms
 //! c_k k_j w_j w_jᵀ, so the step uses the precomputed A0⁻¹, Z = A0⁻¹W and G = WᵀZ and a
-//! small Sherman–Morrison–Woodbury system (I + S G S) t = S Wᵀ A0⁻¹ b, S = √(c_k k),
-//! solved by Gaussian elimination (symmetric positive definite: no pivoting). The rotation
+//! small Sherman–Morrison–Woodbury system (C⁻¹ + G) g = Wᵀ A0⁻¹ b0 + (Wᵀu + offset)/c_k,
+//! C = diag(c_k k), whose solution g is the meshes' forces ([`capacitance`]), solved by
+//! Gaussian elimination (symmetric positive definite: no pivoting). The rotation
 //! into the carrier frame at each step's predicted carrier angle is turned from the last
 //! step's ([`rotation`]: within 1e-14 of `sin_cos`, exact every 65th step).
 //!
@@ -41,7 +42,7 @@ use super::model::{self, CENTRAL_TRANSLATIONS, Model};
 use super::sensor::Sensors;
 use crate::gearset::ContactModel;
 use crate::mesh::{MeshModel, ToothMemo};
-use capacitance::Solved;
+use contact::Projected;
 use dispatch::has_avx2;
 use layout::{Bearing, MeshVec, MeshVecs, mesh_layout, rotate};
 pub use params::StepParams;
@@ -105,6 +106,8 @@ const fn coupled(c: usize) -> usize {
 pub struct Core<const D: usize, const M: usize> {
     p: StepParams,
     c_k: f64,
+    /// 1/c_k, s⁻²·m/N·… (the load's term of the capacitance system's right-hand side).
+    inv_c_k: f64,
     /// α m_ii (Rayleigh's mass-proportional damping, diagonal), as the step multiplies it.
     alpha_mass_diag: [f64; D],
     /// Off-diagonal mass entries (the consistent variant only).
@@ -113,8 +116,7 @@ pub struct Core<const D: usize, const M: usize> {
     neg_diag_k: [f64; D],
     /// The planet bearings' springs, in the model's order.
     bearings: Vec<Bearing>,
-    w: [MeshVec; M],
-    /// The same, transposed (the products of all meshes in lockstep).
+    /// The mesh directions, transposed (the products of all meshes in lockstep).
     wt: MeshVecs<M>,
     /// A0⁻¹'s coupled block by columns, both indices in [`coupled`] order: column c,
     /// entries 0..D − 6 (the rest are zero). Its decoupled coordinates have only their
@@ -231,13 +233,13 @@ impl<const D: usize, const M: usize> Core<D, M> {
         }
         Self {
             c_k,
+            inv_c_k: 1.0 / c_k,
             // The products the step forms first (left to right), formed once: the same bits.
             alpha_mass_diag: mass_diag.map(|m| p.alpha * m),
             mass_off,
             neg_diag_k: diag_k.map(|k| -k),
             bearings,
             wt: MeshVecs::new(&w),
-            w,
             a0_inv_coupled: std::array::from_fn(|c| {
                 std::array::from_fn(|r| {
                     let n = D - DECOUPLED.len();
@@ -344,7 +346,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             rotate(&mut u, b, cs, sn);
             rotate(&mut vr, b, cs, sn);
         }
-        // b = F − αM ṽ − K(q̃ + β ṽ), K applied element by element.
+        // b0 = F − αM ṽ − K0(q̃ + β ṽ), K0 (no meshes) applied element by element.
         let mut rhs = [0.0; D];
         for i in 0..D {
             rhs[i] = self.neg_diag_k[i] * u[i] - self.alpha_mass_diag[i] * vr[i];
@@ -362,20 +364,25 @@ impl<const D: usize, const M: usize> Core<D, M> {
             rhs[cy] -= f * s.val[1];
             rhs[i] -= f * s.val[2];
         }
-        let Solved { mut y, st, .. } = if self.contact == ContactModel::Linear {
-            let wu = self.wt.dots(&u);
-            for j in 0..M {
-                self.load_mesh::<FORCES>(j, wu[j], &mut rhs);
-            }
-            self.solve_projected(&rhs, dt)?
+        let y0 = self.solve_free(&rhs);
+        let wy0 = self.wt.dots(&y0);
+        let wu = self.wt.dots(&u);
+        let g = if self.contact == ContactModel::Linear {
+            self.solve_meshes(&self.factor_mesh(), &wy0, &wu, dt)?
         } else {
             let mut qr = qt;
             for b in CENTRAL_TRANSLATIONS {
                 rotate(&mut qr, b, cs, sn);
             }
-            self.solve_with_contact::<FORCES>(&rhs, &qr, &u, dt)?
+            self.solve_with_contact(&Projected {
+                qr: &qr,
+                wy0: &wy0,
+                wu: &wu,
+                dt,
+            })?
         };
-        self.finish_forces::<FORCES>(&st);
+        let mut y = self.with_meshes(y0, &g);
+        self.keep_forces::<FORCES>(&g);
         for b in CENTRAL_TRANSLATIONS {
             rotate(&mut y, b, cs, -sn);
         }
