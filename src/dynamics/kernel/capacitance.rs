@@ -26,8 +26,9 @@ use super::{Core, DECOUPLED, coupled};
 /// The capacitance matrix C⁻¹ + G of a step, factored by Gaussian elimination without
 /// pivoting (Golub & Van Loan, §3.2 and §4.2: no pivoting is needed for a symmetric
 /// positive definite matrix; G is a Gram matrix and C⁻¹ > 0). It depends on the mesh
-/// stiffness alone, so the linear law's step factors it before it forms its right-hand
-/// side, and the contact laws' iteration re-factors only it.
+/// stiffness alone, so the contact laws' iteration re-factors only it. (Factored before
+/// the right-hand side was formed, for the pivots' divisions to overlap A0⁻¹b: the same
+/// bits, no gain measured, so the step factors it where it solves.)
 pub(super) struct Factored<const M: usize> {
     /// The eliminated rows: entry (i, k), k > i, is U's (back-substitution's).
     upper: [[f64; M]; M],

@@ -106,7 +106,7 @@ const fn coupled(c: usize) -> usize {
 pub struct Core<const D: usize, const M: usize> {
     p: StepParams,
     c_k: f64,
-    /// 1/c_k, s⁻²·m/N·… (the load's term of the capacitance system's right-hand side).
+    /// 1/c_k, s⁻² (c_k = β dt/2 + dt²/4; the loads' term of the capacitance system).
     inv_c_k: f64,
     /// α m_ii (Rayleigh's mass-proportional damping, diagonal), as the step multiplies it.
     alpha_mass_diag: [f64; D],
@@ -137,8 +137,9 @@ pub struct Core<const D: usize, const M: usize> {
     /// δ_j = −w_j·(T q⁺) and δ̇_j = −w_j·(T v⁺) in the carrier frame of the step's
     /// predicted angle, offset_j = b_j on a back flank under `backlash`, else 0. This is
     /// the force of the discrete equation of motion, M a⁺ + C v⁺ + K q⁺ = F (Newmark's
-    /// corrector: q⁺ = q̃ + dt²/4 a⁺, v⁺ = ṽ + dt/2 a⁺), taken from the Woodbury solve at
-    /// no extra dot product ([`forces`] derives it). Written only by steps with `FORCES`.
+    /// corrector: q⁺ = q̃ + dt²/4 a⁺, v⁺ = ṽ + dt/2 a⁺): −g of the step's capacitance
+    /// system, no extra dot product ([`forces`] derives it). Written only by steps with
+    /// `FORCES`.
     mesh_force: [f64; M],
     /// k_j from the stiffness function alone, before the contact law.
     geometric_k: [f64; M],
