@@ -49,12 +49,11 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// another side of its law (an active-set iteration: switching on the predictor alone
     /// lets chattering contacts gain energy). Each mesh changes state at most once per
     /// step, so the loop ends; a mesh caught between two states keeps its second one.
-    /// Mesh j's load
-    /// is k_j (w_j·u + offset_j), the back flank's offset_j = −b_j. Only the small system
-    /// is solved again (y0 does not depend on the contact states). The iteration runs out
-    /// of line (inlined, the linear law's step beside it took ≈ 60 instructions more,
-    /// callgrind), in the AVX2 build where the step loop runs in it (≈ 190 instructions
-    /// a step less under `separation` than the baseline build's).
+    /// Mesh j's load is k_j (w_j·u + offset_j), the back flank's offset_j = −b_j. Only
+    /// the small system is solved again (y0 does not depend on the contact states). The
+    /// iteration runs out of line (inlined, the linear law's step beside it took ≈ 60
+    /// instructions more, callgrind), in the AVX2 build where the step loop runs in it
+    /// (≈ 190 instructions a step less under `separation` than the baseline build's).
     #[inline(always)]
     pub(super) fn solve_with_contact(
         &mut self,

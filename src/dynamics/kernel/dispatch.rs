@@ -52,7 +52,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
     }
 
     /// [`Self::run`] compiled for AVX2: 4-lane f64 arithmetic for the dense products
-    /// (A0⁻¹b, Z(s∘t)) where the baseline x86-64 target has 2 lanes. No fused multiply-add
+    /// (A0⁻¹b, Z g) where the baseline x86-64 target has 2 lanes. No fused multiply-add
     /// is used (Rust never contracts a·b + c), and each element's sum keeps its order, so
     /// the results are bit-identical to the baseline build's (tested below).
     #[cfg(target_arch = "x86_64")]

@@ -206,7 +206,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             .inverse();
         // Without the meshes the sun and the ring are held by their own supports alone
         // (diagonal springs and masses), so A0⁻¹ couples their coordinates to nothing:
-        // `solve_projected` relies on it.
+        // `solve_free` relies on it.
         for j in DECOUPLED {
             for i in (0..D).filter(|&i| i != j) {
                 assert!(
