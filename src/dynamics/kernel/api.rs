@@ -17,12 +17,14 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
     ) -> Result<(), SimError> {
         let forced = u64::from(forces_at_end && steps > 0);
         let plain = steps - forced;
-        #[cfg(target_arch = "x86_64")]
-        if self.avx2 {
-            // SAFETY: `avx2` is set only where the CPU reports AVX2 (see `Core::new`).
-            return unsafe { self.run_avx2(mesh, plain, forced) };
-        }
-        self.run(mesh, plain, forced)
+        by_law!(self.contact, LAW => {
+            #[cfg(target_arch = "x86_64")]
+            if self.avx2 {
+                // SAFETY: `avx2` is set only where the CPU reports AVX2 (see `Core::new`).
+                return unsafe { self.run_avx2::<LAW>(mesh, plain, forced) };
+            }
+            self.run::<LAW>(mesh, plain, forced)
+        })
     }
 
     fn advance_sensed(

@@ -35,6 +35,8 @@ pub(super) struct Factored<const M: usize> {
     /// The multipliers: entry (i, j), i > j, is row j's factor for row i.
     lower: [[f64; M]; M],
     pivot_inv: [f64; M],
+    /// C⁻¹'s diagonal, 1/(c_k k_j) in 1/kg (+∞ for an open mesh).
+    pub(super) c_inv: [f64; M],
     /// Every pivot positive (+∞ for an open mesh) and every stiffness finite and ≥ 0.
     pub(super) ok: bool,
 }
@@ -80,6 +82,7 @@ pub(super) fn factor_capacitance<const M: usize>(
         upper: h,
         lower,
         pivot_inv,
+        c_inv,
         ok,
     }
 }

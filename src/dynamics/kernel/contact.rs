@@ -6,73 +6,91 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::super::config::SimError;
-use super::Core;
+use super::{BACKLASH, Core, SEPARATION};
 use crate::gearset::ContactModel;
 
-/// The side of its contact law a mesh is on during a step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Engaged {
-    /// Drive flank in contact (always, for the linear law).
-    Front,
-    /// Teeth apart: no force.
-    Open,
-    /// Back flank in contact (backlash).
-    Back,
+/// The side of its contact law a mesh is on during a step, as a number the step's vector
+/// lanes compare and select on (an enum's matches, or bit sets, cost the backlash step
+/// ≈ 100 instructions more, callgrind): the drive flank in contact.
+const FRONT: f64 = 0.0;
+/// Teeth apart: no force.
+const OPEN: f64 = 1.0;
+/// The back flank in contact (backlash).
+const BACK_FLANK: f64 = 2.0;
+
+/// The sides of meshes of compression `c` (m): the drive flank at c ≥ 0, else open, or
+/// (under `LAW` = [`BACKLASH`]) the back flank below −`backlash_m`. A NaN
+/// compression is open under `separation` and on the back flank under `backlash`.
+#[inline(always)]
+fn sides<const LAW: u8, const M: usize>(c: &[f64; M], backlash_m: &[f64; M]) -> [f64; M] {
+    std::array::from_fn(|j| {
+        if c[j] >= 0.0 {
+            FRONT
+        } else if LAW != BACKLASH || c[j] >= -backlash_m[j] {
+            OPEN
+        } else {
+            BACK_FLANK
+        }
+    })
 }
 
-/// What the contact iteration reads of its step: the predictor's displacement in the
-/// carrier frame `qr`, Wᵀy0 of the right-hand side without the meshes, Wᵀu, and dt (s).
+/// What the contact iteration reads of its step: the predictor's displacement `qt`, the
+/// (sin, cos) `rot` of its rotation into the carrier frame, Wᵀy0 of the right-hand side
+/// without the meshes, Wᵀu, and dt (s).
 #[derive(Clone, Copy)]
 pub(super) struct Projected<'a, const D: usize, const M: usize> {
-    pub(super) qr: &'a [f64; D],
+    pub(super) qt: &'a [f64; D],
+    pub(super) rot: (f64, f64),
     pub(super) wy0: &'a [f64; M],
     pub(super) wu: &'a [f64; M],
     pub(super) dt: f64,
 }
 
 impl<const D: usize, const M: usize> Core<D, M> {
-    /// Which side of the contact law a mesh of compression `c` (m) is on.
-    #[inline(always)]
-    pub(super) fn engaged(&self, j: usize, c: f64) -> Engaged {
-        match self.contact {
-            ContactModel::Linear => Engaged::Front,
-            _ if c >= 0.0 => Engaged::Front,
-            ContactModel::Separation => Engaged::Open,
-            ContactModel::Backlash if c >= -self.backlash[j] => Engaged::Open,
-            ContactModel::Backlash => Engaged::Back,
-        }
-    }
-
-    /// The meshes' solve under `separation`/`backlash` ([`Self::solve_meshes`]'s g): the
-    /// contact state of each mesh from the predictor's compression c_j = −w_j·q̃ (`qr`,
-    /// carrier frame), then re-solved while the corrector's compression puts a mesh on
-    /// another side of its law (an active-set iteration: switching on the predictor alone
-    /// lets chattering contacts gain energy). Each mesh changes state at most once per
-    /// step, so the loop ends; a mesh caught between two states keeps its second one.
+    /// The meshes' solve under `separation`/`backlash` (`LAW`; [`Self::solve_meshes`]'s
+    /// g): the contact state of each mesh from the predictor's compression
+    /// c_j = −w_j·(T q̃) (carrier frame), then re-solved while the corrector's
+    /// compression puts a mesh on another side of its law (an active-set iteration:
+    /// switching on the predictor alone lets chattering contacts gain energy). Each mesh changes state at most once
+    /// per step, so the loop ends; a mesh caught between two states keeps its second one.
     /// Mesh j's load is k_j (w_j·u + offset_j), the back flank's offset_j = −b_j. Only
     /// the small system is solved again (y0 does not depend on the contact states). The
-    /// iteration runs out of line (inlined, the linear law's step beside it took ≈ 60
-    /// instructions more, callgrind), in the AVX2 build where the step loop runs in it
-    /// (≈ 190 instructions a step less under `separation` than the baseline build's).
+    /// first pass, with the predictor's sides (the one pass of nearly every step), is
+    /// inlined into the step loop, which is compiled once per law (see `by_law!`); the
+    /// passes after it run out of line.
     #[inline(always)]
-    pub(super) fn solve_with_contact(
+    pub(super) fn solve_with_contact<const LAW: u8>(
+        &mut self,
+        at: &Projected<'_, D, M>,
+    ) -> Result<[f64; M], SimError> {
+        let wq = self.projections_at(at.qt, at.rot);
+        let state = sides::<LAW, M>(&wq.map(|x| -x), &self.backlash);
+        let (g, now) = self.contact_pass::<LAW>(at, &wq, &state)?;
+        if (0..M).fold(true, |same, j| same & (now[j] == state[j])) {
+            return Ok(g);
+        }
+        self.contact_passes_after::<LAW>(at, &wq, state, now, g)
+    }
+
+    /// [`Self::solve_with_contact`] for the law in `self.contact` (not the linear one),
+    /// out of line: the sensed step loop's ([`super::ANY_LAW`]), in the AVX2 build where
+    /// the loop runs in it.
+    #[inline(always)]
+    pub(super) fn solve_with_contact_out_of_line(
         &mut self,
         at: &Projected<'_, D, M>,
     ) -> Result<[f64; M], SimError> {
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
             // SAFETY: `avx2` is set only where the CPU reports AVX2 (see `Core::new`).
-            return unsafe { self.contact_iteration_avx2(at) };
+            return unsafe { self.contact_avx2(at) };
         }
-        self.contact_iteration_baseline(at)
+        self.contact_baseline(at)
     }
 
     #[inline(never)]
-    fn contact_iteration_baseline(
-        &mut self,
-        at: &Projected<'_, D, M>,
-    ) -> Result<[f64; M], SimError> {
-        self.contact_iteration(at)
+    fn contact_baseline(&mut self, at: &Projected<'_, D, M>) -> Result<[f64; M], SimError> {
+        self.contact_by_law(at)
     }
 
     /// # Safety
@@ -80,48 +98,37 @@ impl<const D: usize, const M: usize> Core<D, M> {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     #[inline(never)]
-    unsafe fn contact_iteration_avx2(
-        &mut self,
-        at: &Projected<'_, D, M>,
-    ) -> Result<[f64; M], SimError> {
-        self.contact_iteration(at)
+    unsafe fn contact_avx2(&mut self, at: &Projected<'_, D, M>) -> Result<[f64; M], SimError> {
+        self.contact_by_law(at)
     }
 
-    /// [`Self::solve_with_contact`]'s iteration.
     #[inline(always)]
-    fn contact_iteration(&mut self, at: &Projected<'_, D, M>) -> Result<[f64; M], SimError> {
-        let Projected { qr, wy0, wu, dt } = *at;
-        let h4 = dt * dt / 4.0;
-        let mut state = [Engaged::Front; M];
-        let wq = self.wt.dots(qr);
-        for j in 0..M {
-            state[j] = self.engaged(j, -wq[j]);
+    fn contact_by_law(&mut self, at: &Projected<'_, D, M>) -> Result<[f64; M], SimError> {
+        if self.contact == ContactModel::Backlash {
+            self.solve_with_contact::<BACKLASH>(at)
+        } else {
+            self.solve_with_contact::<SEPARATION>(at)
         }
+    }
+
+    /// The passes after the first: each mesh whose corrector puts it on another side
+    /// moves there, once a step, and the system is solved again, until none moves.
+    #[cold]
+    #[inline(never)]
+    fn contact_passes_after<const LAW: u8>(
+        &mut self,
+        at: &Projected<'_, D, M>,
+        wq: &[f64; M],
+        mut state: [f64; M],
+        mut now: [f64; M],
+        mut g: [f64; M],
+    ) -> Result<[f64; M], SimError> {
         let mut changed = [false; M];
         loop {
-            let mut wu_offset = *wu;
-            for j in 0..M {
-                self.mesh_k[j] = match state[j] {
-                    Engaged::Front => self.geometric_k[j],
-                    Engaged::Open => 0.0,
-                    Engaged::Back => {
-                        wu_offset[j] -= self.backlash[j];
-                        self.geometric_k[j]
-                    }
-                };
-            }
-            let g = self.solve_meshes(&self.factor_mesh(), wy0, &wu_offset, dt)?;
             let mut again = false;
             for j in 0..M {
-                // w_j·y = w_j·y₀ − (G g)_j.
-                let mut wy = wy0[j];
-                for k in 0..M {
-                    wy -= self.g[j][k] * g[k];
-                }
-                let c = -(wq[j] + h4 * wy);
-                let now = self.engaged(j, c);
-                if now != state[j] && !changed[j] {
-                    state[j] = now;
+                if now[j] != state[j] && !changed[j] {
+                    state[j] = now[j];
                     changed[j] = true;
                     again = true;
                 }
@@ -129,6 +136,57 @@ impl<const D: usize, const M: usize> Core<D, M> {
             if !again {
                 return Ok(g);
             }
+            (g, now) = self.contact_pass::<LAW>(at, wq, &state)?;
         }
+    }
+
+    /// One pass: the meshes' solve g with the sides `state`, and the sides of the
+    /// corrector's compression c_j = −(w_j·q̃ + dt²/4 w_j·y) (`wq` = W q̃, carrier frame).
+    #[inline(always)]
+    fn contact_pass<const LAW: u8>(
+        &mut self,
+        at: &Projected<'_, D, M>,
+        wq: &[f64; M],
+        state: &[f64; M],
+    ) -> Result<([f64; M], [f64; M]), SimError> {
+        let Projected { wy0, wu, dt, .. } = *at;
+        let mut wu_offset = [0.0; M];
+        for j in 0..M {
+            // x − 0.0 is x, bit for bit: the drive flank's and open mesh's offset.
+            let offset = if LAW == BACKLASH && state[j] == BACK_FLANK {
+                self.backlash[j]
+            } else {
+                0.0
+            };
+            wu_offset[j] = wu[j] - offset;
+            self.mesh_k[j] = if state[j] == OPEN {
+                0.0
+            } else {
+                self.geometric_k[j]
+            };
+        }
+        let fac = self.factor_mesh();
+        let g = self.solve_meshes(&fac, wy0, &wu_offset, dt)?;
+        // w_j·y = w_j·y₀ − (G g)_j = C⁻¹_jj g_j − (w_j·u + offset_j)/c_k by row j of the
+        // capacitance system: M products instead of M² (callgrind: −4 and −25
+        // instructions a step under `separation` and `backlash`). Its rounding moves c by
+        // ≈ 3e-23 m (yang2017: C⁻¹ g ≈ 1e6 m/s² for 3e2 N at 1e9 N/m, the solve's
+        // residual ≈ 1e-16 of it, times dt²/4), of the order of the sum's own; c only
+        // decides the sides, it enters no force. A mesh of zero stiffness (open, or no
+        // tooth pair in contact by the stiffness function, as a broken tooth's) has
+        // C⁻¹ g = ∞ · 0: its row is summed.
+        let mut wy: [f64; M] =
+            std::array::from_fn(|j| fac.c_inv[j] * g[j] - wu_offset[j] * self.inv_c_k);
+        if self.mesh_k.contains(&0.0) {
+            for j in (0..M).filter(|&j| self.mesh_k[j] == 0.0) {
+                wy[j] = wy0[j];
+                for k in 0..M {
+                    wy[j] -= self.g[j][k] * g[k];
+                }
+            }
+        }
+        let h4 = dt * dt / 4.0;
+        let c: [f64; M] = std::array::from_fn(|j| -(wq[j] + h4 * wy[j]));
+        Ok((g, sides::<LAW, M>(&c, &self.backlash)))
     }
 }

@@ -1,9 +1,10 @@
 //! The step loop compiled twice, for the baseline x86-64 instruction set and for AVX2,
-//! and the choice between them at run time.
+//! and the choice between them at run time (the plain loop once per contact law, see
+//! `by_law!`).
 
 use super::super::config::SimError;
 use super::super::sensor::Sensors;
-use super::Core;
+use super::{ANY_LAW, Core};
 use crate::mesh::MeshModel;
 
 impl<const D: usize, const M: usize> Core<D, M> {
@@ -11,22 +12,23 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// instruction sets compile; one function for both kinds of step: two, the plain
     /// steps took ≈ 10 instructions more, callgrind).
     #[inline(always)]
-    pub(super) fn run(
+    pub(super) fn run<const LAW: u8>(
         &mut self,
         mesh: &MeshModel,
         plain: u64,
         forced: u64,
     ) -> Result<(), SimError> {
         for _ in 0..plain {
-            self.step_once::<false>(mesh)?;
+            self.step_once::<false, LAW>(mesh)?;
         }
         for _ in 0..forced {
-            self.step_once::<true>(mesh)?;
+            self.step_once::<true, LAW>(mesh)?;
         }
         Ok(())
     }
 
-    /// `steps` steps, each state handed to `sensors`.
+    /// `steps` steps, each state handed to `sensors` (the contact law read at run time:
+    /// [`ANY_LAW`]).
     #[inline(always)]
     pub(super) fn run_sensed(
         &mut self,
@@ -38,13 +40,13 @@ impl<const D: usize, const M: usize> Core<D, M> {
             let mut f = [0.0; M];
             let elastic = sensors.elastic_forces();
             for _ in 0..steps {
-                self.step_once::<true>(mesh)?;
+                self.step_once::<true, ANY_LAW>(mesh)?;
                 let f = self.sensor_forces(elastic, &mut f);
                 sensors.push(&self.step_state(f));
             }
         } else {
             for _ in 0..steps {
-                self.step_once::<false>(mesh)?;
+                self.step_once::<false, ANY_LAW>(mesh)?;
                 sensors.push(&self.step_state(&self.mesh_force));
             }
         }
@@ -57,13 +59,13 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// the results are bit-identical to the baseline build's (tested below).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    pub(super) fn run_avx2(
+    pub(super) fn run_avx2<const LAW: u8>(
         &mut self,
         mesh: &MeshModel,
         plain: u64,
         forced: u64,
     ) -> Result<(), SimError> {
-        self.run(mesh, plain, forced)
+        self.run::<LAW>(mesh, plain, forced)
     }
 
     /// [`Self::run_sensed`] compiled for AVX2 (see [`Self::run_avx2`]).
@@ -97,6 +99,7 @@ mod tests {
     use super::super::fixture::{CONTACT_LAWS, Rig};
     use super::*;
     use crate::dynamics::model;
+    use crate::gearset::ContactModel;
 
     /// The AVX2 build of the step loop and the baseline one give the same bits: 20 000
     /// steps (0.02 s: start-up, the load switching on, the broken tooth's impulses) of
@@ -128,6 +131,43 @@ mod tests {
                 "{contact:?}: {:?}",
                 base.1
             );
+        }
+    }
+
+    /// The sensed loop's step, which reads the contact law at run time and runs the
+    /// contact iteration out of line ([`ANY_LAW`]), gives the bits of the plain loop's,
+    /// compiled for the law (`by_law!`): 150 000 steps (0.15 s: past the load switching
+    /// on at ≈ 0.1 s, where the broken tooth's impulses open meshes under `separation`
+    /// and `backlash`), under each law, step by step.
+    #[test]
+    fn the_law_read_at_run_time_steps_as_the_law_compiled_in() {
+        for contact in CONTACT_LAWS {
+            let rig = Rig::new(contact);
+            let (mut compiled, mut read) = (rig.core(), rig.core());
+            let mut open = 0;
+            for step in 0..150_000 {
+                by_law!(contact, LAW => compiled.step_once::<false, LAW>(&rig.mesh)).unwrap();
+                read.step_once::<false, ANY_LAW>(&rig.mesh).unwrap();
+                assert_eq!(
+                    (
+                        compiled.a.map(f64::to_bits),
+                        compiled.mesh_k.map(f64::to_bits)
+                    ),
+                    (read.a.map(f64::to_bits), read.mesh_k.map(f64::to_bits)),
+                    "{contact:?}, step {step}"
+                );
+                open += (0..6)
+                    .filter(|&j| read.mesh_k[j] == 0.0 && read.geometric_k[j] > 0.0)
+                    .count();
+            }
+            assert_eq!(compiled.q.map(f64::to_bits), read.q.map(f64::to_bits));
+            assert_eq!(compiled.v.map(f64::to_bits), read.v.map(f64::to_bits));
+            // Not a trivial pass: the contact laws opened meshes, the linear one none.
+            if contact == ContactModel::Linear {
+                assert_eq!(open, 0);
+            } else {
+                assert!(open > 1000, "{contact:?}: {open} open mesh-steps");
+            }
         }
     }
 }

@@ -71,7 +71,11 @@ impl<const M: usize> MeshVecs<M> {
         lanes(&mut s, &v[4], std::array::from_fn(|j| x[planet(j)]));
         lanes(&mut s, &v[5], std::array::from_fn(|j| x[planet(j) + 1]));
         lanes(&mut s, &v[6], std::array::from_fn(|j| x[planet(j) + 2]));
-        s
+        // `black_box` (an identity) keeps the lanes together: without it the compiler
+        // sometimes merged the sums into their consumer's loop and computed them one mesh
+        // at a time, in scalar code (the linear step ≈ 90 instructions more, callgrind,
+        // after an unrelated edit).
+        std::hint::black_box(s)
     }
 }
 

@@ -24,6 +24,32 @@
 // than nested zips and compile to the same unrolled code.
 #![allow(clippy::needless_range_loop)]
 
+/// `$body` with the constant `$law` (a `u8`) set to the code of the contact law `$model`
+/// ([`LINEAR`], [`SEPARATION`], [`BACKLASH`]): the plain step loop is compiled once per
+/// law, so the law's test and the contact iteration's code leave the linear law's step,
+/// and the iteration's first pass is inlined into the other laws' (out of line, it cost
+/// `separation` ≈ 20 % more time than the linear step; inlined into a step shared by all
+/// laws, the linear step ≈ 60 instructions more, callgrind). The sensed loop reads the
+/// law at run time ([`ANY_LAW`]).
+macro_rules! by_law {
+    ($model:expr, $law:ident => $body:expr) => {
+        match $model {
+            $crate::gearset::ContactModel::Linear => {
+                const $law: u8 = $crate::dynamics::kernel::LINEAR;
+                $body
+            }
+            $crate::gearset::ContactModel::Separation => {
+                const $law: u8 = $crate::dynamics::kernel::SEPARATION;
+                $body
+            }
+            $crate::gearset::ContactModel::Backlash => {
+                const $law: u8 = $crate::dynamics::kernel::BACKLASH;
+                $body
+            }
+        }
+    };
+}
+
 mod api;
 mod capacitance;
 mod contact;
@@ -85,6 +111,17 @@ pub trait Kernel: std::fmt::Debug + Send {
     fn load_on_since(&self) -> Option<f64>;
     fn set_state(&mut self, mesh: &MeshModel, q: &[f64], v: &[f64], a: &[f64]);
 }
+
+/// The step loop's code of [`ContactModel::Linear`] (see `by_law!`).
+const LINEAR: u8 = 0;
+/// The step loop's code of [`ContactModel::Separation`].
+const SEPARATION: u8 = 1;
+/// The step loop's code of [`ContactModel::Backlash`].
+const BACKLASH: u8 = 2;
+/// The code of a step loop that reads the law at run time and runs the contact iteration
+/// out of line: the sensed loop's (compiled once per law, the transfer path's step took
+/// ≈ 200 instructions more, callgrind: its vectorisation changed, not its work).
+const ANY_LAW: u8 = 3;
 
 /// The ring's and sun's coordinates (x, y, θ each): in A0 (mass and supports, no mesh)
 /// each is coupled to no other coordinate.
@@ -302,10 +339,15 @@ impl<const D: usize, const M: usize> Core<D, M> {
         self.mesh_k = self.geometric_k;
     }
 
-    /// One step; with `FORCES` it also leaves the mesh forces of its new state in
-    /// `mesh_force` (see [`forces`]), which the other steps do not pay for.
+    /// One step under the contact law `LAW` (`self.contact`'s code, see `by_law!`, or
+    /// [`ANY_LAW`]); with
+    /// `FORCES` it also leaves the mesh forces of its new state in `mesh_force` (see
+    /// [`forces`]), which the other steps do not pay for.
     #[inline(always)]
-    fn step_once<const FORCES: bool>(&mut self, mesh: &MeshModel) -> Result<(), SimError> {
+    fn step_once<const FORCES: bool, const LAW: u8>(
+        &mut self,
+        mesh: &MeshModel,
+    ) -> Result<(), SimError> {
         let p = &self.p;
         let dt = p.dt;
         let (h2, h4) = (dt / 2.0, dt * dt / 4.0);
@@ -368,19 +410,22 @@ impl<const D: usize, const M: usize> Core<D, M> {
         let y0 = self.solve_free(&rhs);
         let wy0 = self.wt.dots(&y0);
         let wu = self.wt.dots(&u);
-        let g = if self.contact == ContactModel::Linear {
+        let linear = LAW == LINEAR || (LAW == ANY_LAW && self.contact == ContactModel::Linear);
+        let g = if linear {
             self.solve_meshes(&self.factor_mesh(), &wy0, &wu, dt)?
         } else {
-            let mut qr = qt;
-            for b in CENTRAL_TRANSLATIONS {
-                rotate(&mut qr, b, cs, sn);
-            }
-            self.solve_with_contact(&Projected {
-                qr: &qr,
+            let at = Projected {
+                qt: &qt,
+                rot: (sn, cs),
                 wy0: &wy0,
                 wu: &wu,
                 dt,
-            })?
+            };
+            if LAW == ANY_LAW {
+                self.solve_with_contact_out_of_line(&at)?
+            } else {
+                self.solve_with_contact::<LAW>(&at)?
+            }
         };
         let mut y = self.with_meshes(y0, &g);
         self.keep_forces::<FORCES>(&g);
