@@ -24,31 +24,8 @@
 // than nested zips and compile to the same unrolled code.
 #![allow(clippy::needless_range_loop)]
 
-/// `$body` with the constant `$law` (a `u8`) set to the code of the contact law `$model`
-/// ([`LINEAR`], [`SEPARATION`], [`BACKLASH`]): the plain step loop is compiled once per
-/// law, so the law's test and the contact iteration's code leave the linear law's step,
-/// and the iteration's first pass is inlined into the other laws' (out of line, it cost
-/// `separation` ≈ 20 % more time than the linear step; inlined into a step shared by all
-/// laws, the linear step ≈ 60 instructions more, callgrind). The sensed loop reads the
-/// law at run time ([`ANY_LAW`]).
-macro_rules! by_law {
-    ($model:expr, $law:ident => $body:expr) => {
-        match $model {
-            $crate::gearset::ContactModel::Linear => {
-                const $law: u8 = $crate::dynamics::kernel::LINEAR;
-                $body
-            }
-            $crate::gearset::ContactModel::Separation => {
-                const $law: u8 = $crate::dynamics::kernel::SEPARATION;
-                $body
-            }
-            $crate::gearset::ContactModel::Backlash => {
-                const $law: u8 = $crate::dynamics::kernel::BACKLASH;
-                $body
-            }
-        }
-    };
-}
+#[macro_use]
+mod law;
 
 mod api;
 mod capacitance;
@@ -70,6 +47,7 @@ use crate::gearset::ContactModel;
 use crate::mesh::{MeshModel, ToothMemo};
 use contact::Projected;
 use dispatch::has_avx2;
+use law::{ANY_LAW, BACKLASH, LINEAR, SEPARATION};
 use layout::{Bearing, MeshVec, MeshVecs, mesh_layout, rotate};
 pub use params::StepParams;
 use rotation::CarrierRotation;
@@ -111,17 +89,6 @@ pub trait Kernel: std::fmt::Debug + Send {
     fn load_on_since(&self) -> Option<f64>;
     fn set_state(&mut self, mesh: &MeshModel, q: &[f64], v: &[f64], a: &[f64]);
 }
-
-/// The step loop's code of [`ContactModel::Linear`] (see `by_law!`).
-const LINEAR: u8 = 0;
-/// The step loop's code of [`ContactModel::Separation`].
-const SEPARATION: u8 = 1;
-/// The step loop's code of [`ContactModel::Backlash`].
-const BACKLASH: u8 = 2;
-/// The code of a step loop that reads the law at run time and runs the contact iteration
-/// out of line: the sensed loop's (compiled once per law, the transfer path's step took
-/// ≈ 200 instructions more, callgrind: its vectorisation changed, not its work).
-const ANY_LAW: u8 = 3;
 
 /// The ring's and sun's coordinates (x, y, θ each): in A0 (mass and supports, no mesh)
 /// each is coupled to no other coordinate.
