@@ -30,10 +30,12 @@ use super::{Core, DECOUPLED, coupled};
 /// the right-hand side was formed, for the pivots' divisions to overlap A0⁻¹b: the same
 /// bits, no gain measured, so the step factors it where it solves.)
 pub(super) struct Factored<const M: usize> {
-    /// The eliminated rows: entry (i, k), k > i, is U's (back-substitution's).
-    upper: [[f64; M]; M],
-    /// The multipliers: entry (i, j), i > j, is row j's factor for row i.
-    lower: [[f64; M]; M],
+    /// The eliminated matrix by columns: entry i of column k, k > i, is U's (i, k)
+    /// (back-substitution's).
+    upper_cols: [[f64; M]; M],
+    /// The multipliers by columns: entry i of column j, i > j, is row j's factor for row
+    /// i; 0 for i ≤ j.
+    lower_cols: [[f64; M]; M],
     pivot_inv: [f64; M],
     /// C⁻¹'s diagonal, 1/(c_k k_j) in 1/kg (+∞ for an open mesh).
     pub(super) c_inv: [f64; M],
@@ -41,22 +43,30 @@ pub(super) struct Factored<const M: usize> {
     pub(super) ok: bool,
 }
 
-/// Factors (G + diag(`c_inv`)); `stiffness_ok` is whether the stiffnesses behind `c_inv`
-/// were finite and ≥ 0. Each row update runs over the entries right of the pivot (those
-/// left of it are never read again), a loop of fixed length for each pivot that the
-/// compiler unrolls and vectorises (against ≈ 520 instructions a step when every update
-/// ran over the whole row and ≈ 640 for an LDLᵀ with triangular inner loops, callgrind).
+/// Factors (G + diag(`c_inv`)), G given by columns (`g_cols[k][i]` = G_ik);
+/// `stiffness_ok` is whether the stiffnesses behind `c_inv` were finite and ≥ 0.
+///
+/// The matrix is kept by columns and each pivot's row update runs down the columns to
+/// its right, all rows in the lanes at once: column k's entries i > j less l_i times row
+/// j's entry k, with l_i = 0 in the rows i ≤ j (those rows are final; x − 0·r is x, r
+/// finite: an off-diagonal entry), and the 4-lane blocks wholly above the pivot skipped.
+/// Each entry gets the operations of the row-by-row elimination in the same order: the
+/// same bits. Fixed-length lane loops that the compiler unrolls and vectorises (the
+/// row-by-row update ran over the entries right of the pivot, loops of falling length
+/// that came out scalar: callgrind, ≈ 270 instructions a step for the factorisation;
+/// ≈ 520 when every update ran over the whole row and ≈ 640 for an LDLᵀ with triangular
+/// inner loops).
 #[inline(always)]
 pub(super) fn factor_capacitance<const M: usize>(
-    g: &[[f64; M]; M],
+    g_cols: &[[f64; M]; M],
     c_inv: [f64; M],
     stiffness_ok: bool,
 ) -> Factored<M> {
-    let mut h = *g;
+    let mut h = *g_cols;
     for i in 0..M {
         h[i][i] += c_inv[i];
     }
-    let mut lower = [[0.0; M]; M];
+    let mut lower_cols = [[0.0; M]; M];
     let mut pivot_inv = [0.0; M];
     // Every pivot is checked after the elimination, not inside it: an early return kept
     // the whole of `h` in memory around each pivot (≈ 26 instructions a pivot, callgrind),
@@ -67,20 +77,25 @@ pub(super) fn factor_capacitance<const M: usize>(
         let d = h[j][j];
         pivots[j] = d;
         pivot_inv[j] = 1.0 / d;
-        let row = h[j];
-        for i in j + 1..M {
-            let l = h[i][j] * pivot_inv[j];
-            lower[i][j] = l;
-            for k in j + 1..M {
-                h[i][k] -= l * row[k];
+        let first = (j + 1) / 4 * 4;
+        let mut l = [0.0; M];
+        for i in first..M {
+            l[i] = h[j][i] * pivot_inv[j];
+        }
+        lower_cols[j] = l;
+        for k in j + 1..M {
+            let r = h[k][j];
+            for i in first..M {
+                let updated = h[k][i] - l[i] * r;
+                h[k][i] = if i > j { updated } else { h[k][i] };
             }
         }
     }
     // d > 0 is false for a NaN; an open mesh's +∞ passes.
     let ok = pivots.iter().fold(stiffness_ok, |ok, &d| ok & (d > 0.0));
     Factored {
-        upper: h,
-        lower,
+        upper_cols: h,
+        lower_cols,
         pivot_inv,
         c_inv,
         ok,
@@ -94,13 +109,13 @@ impl<const M: usize> Factored<M> {
     pub(super) fn solve(&self, x: &mut [f64; M]) {
         for j in 0..M {
             for i in j + 1..M {
-                x[i] -= self.lower[i][j] * x[j];
+                x[i] -= self.lower_cols[j][i] * x[j];
             }
         }
         for i in (0..M).rev() {
             let mut v = x[i];
             for k in i + 1..M {
-                v -= self.upper[i][k] * x[k];
+                v -= self.upper_cols[k][i] * x[k];
             }
             x[i] = v * self.pivot_inv[i];
         }
@@ -118,7 +133,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             .iter()
             .fold(true, |ok, &k| ok & (k >= 0.0) & (k * 0.0 == 0.0));
         let c_inv = self.mesh_k.map(|k| 1.0 / (self.c_k * k.abs()));
-        factor_capacitance(&self.g, c_inv, ok)
+        factor_capacitance(&self.g_cols, c_inv, ok)
     }
 
     /// y0 = A0⁻¹ b, column by column in their order (vectorisable). The ring's and sun's
@@ -202,13 +217,80 @@ mod tests {
 
     /// Factors and solves; whether the factorisation accepted the matrix.
     fn solve_capacitance<const M: usize>(
-        g: &[[f64; M]; M],
+        g_cols: &[[f64; M]; M],
         c_inv: [f64; M],
         x: &mut [f64; M],
     ) -> bool {
-        let f = factor_capacitance(g, c_inv, true);
+        let f = factor_capacitance(g_cols, c_inv, true);
         f.solve(x);
         f.ok
+    }
+
+    /// The row-by-row elimination the column form replaced (the reference of the test
+    /// below): multipliers, eliminated rows, reciprocal pivots.
+    type RowFactors<const M: usize> = ([[f64; M]; M], [[f64; M]; M], [f64; M]);
+
+    fn factor_by_rows<const M: usize>(g_cols: &[[f64; M]; M], c_inv: [f64; M]) -> RowFactors<M> {
+        let mut h: [[f64; M]; M] = std::array::from_fn(|i| std::array::from_fn(|k| g_cols[k][i]));
+        for i in 0..M {
+            h[i][i] += c_inv[i];
+        }
+        let (mut lower, mut pivot_inv) = ([[0.0; M]; M], [0.0; M]);
+        for j in 0..M {
+            pivot_inv[j] = 1.0 / h[j][j];
+            let row = h[j];
+            for i in j + 1..M {
+                let l = h[i][j] * pivot_inv[j];
+                lower[i][j] = l;
+                for k in j + 1..M {
+                    h[i][k] -= l * row[k];
+                }
+            }
+        }
+        (lower, h, pivot_inv)
+    }
+
+    /// The column elimination gives every multiplier, eliminated entry and pivot of the
+    /// row-by-row one bit for bit (the step's outputs rest on it): yang2017's G, which is
+    /// symmetric only to rounding, with the paper's stiffness range, one mesh open, and
+    /// 8 meshes (two 4-lane blocks a column) of entries over six decades.
+    #[test]
+    fn the_column_elimination_has_the_row_elimination_s_bits() {
+        fn check<const M: usize>(g_cols: &[[f64; M]; M], c_inv: [f64; M]) {
+            let f = factor_capacitance(g_cols, c_inv, true);
+            let (lower, upper, pivot_inv) = factor_by_rows(g_cols, c_inv);
+            for i in 0..M {
+                assert_eq!(
+                    f.pivot_inv[i].to_bits(),
+                    pivot_inv[i].to_bits(),
+                    "pivot {i}"
+                );
+                for k in i + 1..M {
+                    let (u, l) = (f.upper_cols[k][i], f.lower_cols[i][k]);
+                    assert_eq!(u.to_bits(), upper[i][k].to_bits(), "U {i} {k}: {u}");
+                    assert_eq!(l.to_bits(), lower[k][i].to_bits(), "L {k} {i}: {l}");
+                }
+            }
+        }
+        let gs = GearSet::load("yang2017").unwrap();
+        let model = Model::new(&gs, gs.mass_matrix);
+        let core = Core::<18, 6>::new(&model, StepParams::for_run(&gs, &RunConfig::paper(237.0)));
+        for k in [
+            [4.0e8, 5.0e8, 3.0e8, 6.0e8, 2.0e8, 5.5e8],
+            [4.0e8, 0.0, 3.0e8, 6.0e8, 2.0e8, 5.5e8],
+        ] {
+            check(&core.g_cols, k.map(|k| 1.0 / (core.c_k * k)));
+        }
+        // A Gram matrix plus a diagonal: positive definite, not symmetric bit for bit.
+        let w: [[f64; 8]; 11] = std::array::from_fn(|r| {
+            std::array::from_fn(|j| {
+                ((r * 8 + j) as f64 * 0.61).sin() * 10f64.powi((r + j) as i32 % 6)
+            })
+        });
+        let g_cols: [[f64; 8]; 8] = std::array::from_fn(|k| {
+            std::array::from_fn(|i| (0..11).map(|r| w[r][i] * w[r][k]).sum())
+        });
+        check(&g_cols, std::array::from_fn(|j| 1.0 + j as f64));
     }
 
     #[test]
@@ -246,7 +328,7 @@ mod tests {
             let n = kept.len();
             let h = nalgebra::DMatrix::from_fn(n, n, |a, b| {
                 let (i, j) = (kept[a], kept[b]);
-                core.g[i][j] + if i == j { 1.0 / (core.c_k * k[i]) } else { 0.0 }
+                core.g_cols[j][i] + if i == j { 1.0 / (core.c_k * k[i]) } else { 0.0 }
             });
             let want = h
                 .lu()

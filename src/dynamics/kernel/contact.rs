@@ -181,7 +181,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             for j in (0..M).filter(|&j| self.mesh_k[j] == 0.0) {
                 wy[j] = wy0[j];
                 for k in 0..M {
-                    wy[j] -= self.g[j][k] * g[k];
+                    wy[j] -= self.g_cols[k][j] * g[k];
                 }
             }
         }

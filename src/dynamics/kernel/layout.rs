@@ -5,12 +5,20 @@
 use super::super::model;
 
 /// A planet bearing's spring (three entries: the carrier's x, y and one of the planet's
-/// ζ, η), constant stiffness; `planet_dof` is that planet coordinate's index.
+/// ζ, η, at [`bearing_dof`]), constant stiffness.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Bearing {
-    pub(super) planet_dof: usize,
     pub(super) val: [f64; 3],
     pub(super) k: f64,
+}
+
+/// The planet coordinate of bearing `n` in the model's order ([`model::Model::new`]: two
+/// a planet, its ζ then its η). Known from the number, so that the step's loop over the
+/// bearings unrolls with fixed indices (it read them from memory, scalar loads and
+/// stores: callgrind ≈ 130 instructions a step for yang2017's six bearings).
+#[inline(always)]
+pub(super) const fn bearing_dof(n: usize) -> usize {
+    model::planet(n / 2) + n % 2
 }
 
 /// A mesh direction (seven entries, carrier frame) in the model's layout
@@ -21,6 +29,28 @@ pub(super) struct Bearing {
 #[derive(Debug, Clone, Copy)]
 pub(super) struct MeshVec {
     pub(super) val: [f64; 7],
+}
+
+/// The model's planet bearings (its springs of more than one entry) in the step's
+/// layout, two a planet, or none where the preset's planet bearings have no stiffness
+/// (the model then has no such springs).
+pub(super) fn planet_bearings<const M: usize>(springs: &[model::Spring]) -> Option<[Bearing; M]> {
+    let mut bearings = Vec::new();
+    for s in springs.iter().filter(|s| s.v.len != 1) {
+        let n = bearings.len();
+        assert_eq!(
+            (s.v.len, s.v.idx[..3].to_vec()),
+            (3, vec![model::CARRIER, model::CARRIER + 1, bearing_dof(n)]),
+            "a spring of more than one entry is a planet bearing, number {n} in the model's layout"
+        );
+        bearings.push(Bearing {
+            val: [s.v.val[0], s.v.val[1], s.v.val[2]],
+            k: s.k,
+        });
+    }
+    <[Bearing; M]>::try_from(bearings)
+        .map_err(|b| assert!(b.is_empty(), "{} planet bearings for {M} meshes", b.len()))
+        .ok()
 }
 
 /// The coordinates of mesh `j` of a model with `m` meshes, in [`MeshVec`]'s order.
@@ -98,7 +128,41 @@ pub(super) fn rotate<const D: usize>(x: &mut [f64; D], b: usize, c: f64, s: f64)
 
 #[cfg(test)]
 mod tests {
+    use super::super::{Core, StepParams};
     use super::*;
+    use crate::dynamics::RunConfig;
+    use crate::dynamics::model::Model;
+    use crate::gearset::GearSet;
+
+    /// The bearings' coordinates the step computes are the model's (three and five
+    /// planets), and a preset without planet bearing stiffness (the model then has no
+    /// such springs) gives a kernel without them.
+    #[test]
+    fn bearings_sit_where_the_model_puts_them() {
+        for planets in [3, 5] {
+            let mut gs = GearSet::load("yang2017").unwrap();
+            gs.planet_angles_rad = (0..planets)
+                .map(|p| std::f64::consts::TAU * p as f64 / planets as f64)
+                .collect();
+            let model = Model::new(&gs, gs.mass_matrix);
+            let dofs: Vec<usize> = (model.springs.iter())
+                .filter(|s| s.v.len == 3)
+                .map(|s| s.v.idx[2])
+                .collect();
+            assert_eq!(dofs, (0..2 * planets).map(bearing_dof).collect::<Vec<_>>());
+        }
+        let mut gs = GearSet::load("yang2017").unwrap();
+        let params = StepParams::for_run(&gs, &RunConfig::paper(237.0));
+        let model = Model::new(&gs, gs.mass_matrix);
+        assert!(
+            Core::<18, 6>::new(&model, params.clone())
+                .bearings
+                .is_some()
+        );
+        gs.bearings_n_per_m.0.planet = 0.0;
+        let model = Model::new(&gs, gs.mass_matrix);
+        assert!(Core::<18, 6>::new(&model, params).bearings.is_none());
+    }
 
     #[test]
     fn lockstep_dots_are_each_mesh_s_sequential_sum() {

@@ -48,7 +48,7 @@ use crate::mesh::{MeshModel, ToothMemo};
 use contact::Projected;
 use dispatch::has_avx2;
 use law::{ANY_LAW, BACKLASH, LINEAR, SEPARATION};
-use layout::{Bearing, MeshVec, MeshVecs, mesh_layout, rotate};
+use layout::{Bearing, MeshVec, MeshVecs, bearing_dof, mesh_layout, planet_bearings, rotate};
 pub use params::StepParams;
 use rotation::CarrierRotation;
 
@@ -118,8 +118,9 @@ pub struct Core<const D: usize, const M: usize> {
     mass_off: Vec<(usize, usize, f64)>,
     /// −k_ii of the single-entry supports.
     neg_diag_k: [f64; D],
-    /// The planet bearings' springs, in the model's order.
-    bearings: Vec<Bearing>,
+    /// The planet bearings' springs, in the model's order (two a planet, see
+    /// [`bearing_dof`]); none where the preset's planet bearings have no stiffness.
+    bearings: Option<[Bearing; M]>,
     /// The mesh directions, transposed (the products of all meshes in lockstep).
     wt: MeshVecs<M>,
     /// A0⁻¹'s coupled block by columns, both indices in [`coupled`] order: column c,
@@ -130,7 +131,8 @@ pub struct Core<const D: usize, const M: usize> {
     a0_inv_diag: [f64; D],
     /// Z = A0⁻¹ W by columns.
     z_cols: [[f64; D]; M],
-    g: [[f64; M]; M],
+    /// G = WᵀZ by columns (`g_cols[k][i]` = G_ik; G is symmetric but not bit for bit).
+    g_cols: [[f64; M]; M],
     q: [f64; D],
     v: [f64; D],
     a: [f64; D],
@@ -175,25 +177,10 @@ impl<const D: usize, const M: usize> Core<D, M> {
         let c_k = p.beta * dt / 2.0 + dt * dt / 4.0;
         let a_m = 1.0 + p.alpha * dt / 2.0;
         let mut diag_k = [0.0; D];
-        let mut bearings = Vec::new();
-        for s in &model.springs {
-            match s.v.len {
-                1 => diag_k[s.v.idx[0]] += s.k * s.v.val[0] * s.v.val[0],
-                3 => {
-                    assert_eq!(
-                        s.v.idx[..2],
-                        [model::CARRIER, model::CARRIER + 1],
-                        "a three-entry spring is a planet bearing"
-                    );
-                    bearings.push(Bearing {
-                        planet_dof: s.v.idx[2],
-                        val: [s.v.val[0], s.v.val[1], s.v.val[2]],
-                        k: s.k,
-                    });
-                }
-                n => unreachable!("the model has no {n}-entry supports"),
-            }
+        for s in model.springs.iter().filter(|s| s.v.len == 1) {
+            diag_k[s.v.idx[0]] += s.k * s.v.val[0] * s.v.val[0];
         }
+        let bearings = planet_bearings(&model.springs);
         let mut w = [MeshVec { val: [0.0; 7] }; M];
         for (j, (dst, v)) in w.iter_mut().zip(&model.mesh_vectors).enumerate() {
             assert_eq!(
@@ -257,7 +244,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             }),
             a0_inv_diag: std::array::from_fn(|i| a0_inv[(i, i)]),
             z_cols: std::array::from_fn(|j| std::array::from_fn(|i| z[(i, j)])),
-            g: std::array::from_fn(|i| std::array::from_fn(|j| g[(i, j)])),
+            g_cols: std::array::from_fn(|k| std::array::from_fn(|i| g[(i, k)])),
             q: [0.0; D],
             v: [0.0; D],
             a: [0.0; D],
@@ -367,8 +354,8 @@ impl<const D: usize, const M: usize> Core<D, M> {
             rhs[i] -= p.alpha * m * vr[j];
         }
         let (cx, cy) = (model::CARRIER, model::CARRIER + 1);
-        for s in &self.bearings {
-            let i = s.planet_dof;
+        for (n, s) in self.bearings.iter().flatten().enumerate() {
+            let i = bearing_dof(n);
             let f = s.k * (s.val[0] * u[cx] + s.val[1] * u[cy] + s.val[2] * u[i]);
             rhs[cx] -= f * s.val[0];
             rhs[cy] -= f * s.val[1];
