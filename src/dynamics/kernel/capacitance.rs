@@ -34,7 +34,9 @@ pub(super) struct Factored<const M: usize> {
     /// (back-substitution's).
     upper_cols: [[f64; M]; M],
     /// The multipliers by columns: entry i of column j, i > j, is row j's factor for row
-    /// i; 0 for i ≤ j.
+    /// i. The entries i ≤ j are never read (those in the pivot's 4-lane block hold the
+    /// products the elimination computes and discards — NaN on an open mesh's diagonal,
+    /// ∞ · 0 — the rest 0).
     lower_cols: [[f64; M]; M],
     pivot_inv: [f64; M],
     /// C⁻¹'s diagonal, 1/(c_k k_j) in 1/kg (+∞ for an open mesh).
@@ -48,8 +50,11 @@ pub(super) struct Factored<const M: usize> {
 ///
 /// The matrix is kept by columns and each pivot's row update runs down the columns to
 /// its right, all rows in the lanes at once: column k's entries i > j less l_i times row
-/// j's entry k, with l_i = 0 in the rows i ≤ j (those rows are final; x − 0·r is x, r
-/// finite: an off-diagonal entry), and the 4-lane blocks wholly above the pivot skipped.
+/// j's entry k, the rows i ≤ j (final) kept by a select with a fixed mask, and the 4-lane
+/// blocks wholly above the pivot skipped. The multipliers of the rows i ≤ j in the
+/// pivot's block are not zeroed (that made the compiler emit a `vmovq` which valgrind
+/// cannot decode, README): they are whatever h_ji/d is, NaN on an open mesh's diagonal
+/// (∞ · 0), and the select discards them.
 /// Each entry gets the operations of the row-by-row elimination in the same order: the
 /// same bits. Fixed-length lane loops that the compiler unrolls and vectorises (the
 /// row-by-row update ran over the entries right of the pivot, loops of falling length
