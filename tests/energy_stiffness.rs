@@ -70,7 +70,7 @@ fn healthy_mesh_stiffness_matches_the_reference() {
     close(max_r, 7.9933e8, 3e-3, "ring max");
     close(min_r, 4.4483e8, 3e-3, "ring min");
     close(
-        m.ring_pair.contact_ratio(),
+        m.curve(MeshKind::Ring).contact_ratio(),
         1.8337,
         1e-4,
         "ring contact ratio",
@@ -87,21 +87,21 @@ fn healthy_mesh_stiffness_matches_the_reference() {
     // Single-pair stiffness at 5 points from the start to the end of the path, as
     // tabulated (sun 27 / planet 35); X = 0 is the planet's root, the sun's tip, i.e. the
     // end s_E of the notes' path, so the list runs backwards. 0.2 %: interpolation.
-    let e = m.sun_pair.contact_ratio();
+    let e = m.curve(MeshKind::Sun).contact_ratio();
     let want = [2.1054e8, 2.8668e8, 3.1456e8, 2.8431e8, 2.1026e8];
     for (i, w) in want.iter().enumerate() {
         close(
-            m.sun_pair.at(e * i as f64 / 4.0),
+            m.curve(MeshKind::Sun).at(e * i as f64 / 4.0),
             *w,
             2e-3,
             "sun single pair",
         );
     }
     let want_r = [2.5126e8, 3.7928e8, 4.5126e8, 4.2877e8, 3.3785e8];
-    let er = m.ring_pair.contact_ratio();
+    let er = m.curve(MeshKind::Ring).contact_ratio();
     for (i, w) in want_r.iter().enumerate() {
         close(
-            m.ring_pair.at(er * i as f64 / 4.0),
+            m.curve(MeshKind::Ring).at(er * i as f64 / 4.0),
             *w,
             2e-3,
             "ring single pair",
@@ -173,13 +173,13 @@ fn a_spall_removes_its_share_of_the_face_width() {
     eprintln!("spall: mesh min {:.5e}", stats(&s).2);
     close(stats(&s).2, 2.7598e8, 3e-3, "mesh min with the spall");
     // Inside the spall, tooth 1's pair against the healthy pair.
-    let e = healthy.sun_pair.contact_ratio();
+    let e = healthy.curve(MeshKind::Sun).contact_ratio();
     for f in [start + 0.01, (start + end) / 2.0, end - 0.01] {
         let x = f * e;
         let phi = -x * TAU / 35.0;
         let faulty = m.contacts(MeshKind::Sun, 0, phi);
         let pair = faulty.iter().find(|c| c.planet_tooth == 1).unwrap();
-        let ratio = pair.stiffness_n_per_m / healthy.sun_pair.at(x);
+        let ratio = pair.stiffness_n_per_m / healthy.curve(MeshKind::Sun).at(x);
         eprintln!("spall: pair ratio {ratio:.4} at {f:.3}");
         assert!((0.891..=0.895).contains(&ratio), "ratio {ratio} at {f}");
     }

@@ -9,6 +9,7 @@
 pub mod energy;
 mod fault_curves;
 pub mod faults;
+mod lanes;
 mod model;
 mod pair;
 mod phasing;

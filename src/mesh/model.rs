@@ -2,8 +2,9 @@
 //! per-tooth curves precomputed so that the step only looks them up.
 
 use super::energy::{EnergyStage, PairMods};
-use super::fault_curves::{FaultCurve, Inside, MeshFaults};
+use super::fault_curves::{FaultCurve, Inside, MeshFaults, SLOT_HEALTHY};
 use super::faults::{self, Effect, Fault, FaultError, Gear, MeshContext, Rule};
+use super::lanes::MeshLanes;
 use super::pair::{PairCurve, PairStiffness, in_contact_range};
 use super::phasing::MeshPhasing;
 use super::{MeshKind, MeshState, PairContact};
@@ -18,10 +19,17 @@ fn mesh_index(kind: MeshKind, planet: usize, planets: usize) -> usize {
     }
 }
 
+/// γ = −φ z_p/2π + `offset_pitch`, a mesh's contact position in pitches (z_p =
+/// `planet_teeth`), before its split into ⌊γ⌋ and X.
+#[inline(always)]
+pub(super) fn contact_gamma(planet_teeth: f64, offset_pitch: f64, planet_spin_rad: f64) -> f64 {
+    -planet_spin_rad * planet_teeth / std::f64::consts::TAU + offset_pitch
+}
+
 /// ⌊γ⌋ and X = γ − ⌊γ⌋ for γ = −φ z_p/2π + `offset_pitch` (a mesh's contact position).
 #[inline(always)]
 fn contact_position(planet_teeth: u32, offset_pitch: f64, planet_spin_rad: f64) -> (f64, f64) {
-    let gamma = -planet_spin_rad * f64::from(planet_teeth) / std::f64::consts::TAU + offset_pitch;
+    let gamma = contact_gamma(f64::from(planet_teeth), offset_pitch, planet_spin_rad);
     let base = floor(gamma);
     (base, gamma - base)
 }
@@ -71,6 +79,8 @@ pub struct ToothMemo {
     central: [u32; 3],
     /// Which fault curve each of them uses (`MeshFaults::slot`).
     slot: [u8; 3],
+    /// Every slot [`SLOT_HEALTHY`]: no pair at `base` holds a faulted tooth.
+    pub(super) healthy: bool,
 }
 
 impl ToothMemo {
@@ -80,6 +90,7 @@ impl ToothMemo {
         planet: [0; 3],
         central: [0; 3],
         slot: [0; 3],
+        healthy: false,
     };
 }
 
@@ -87,11 +98,12 @@ impl ToothMemo {
 /// into the 2N mesh stiffnesses. Order of meshes: sun–planet 1..N, then ring–planet 1..N.
 #[derive(Debug, Clone)]
 pub struct MeshModel {
-    /// Healthy pair curve of the sun–planet meshes.
-    pub sun_pair: PairCurve,
+    /// Healthy pair curve of the sun–planet meshes ([`Self::curve`]; private, as the
+    /// lanes hold its constants).
+    sun_pair: PairCurve,
     /// Healthy pair curve of the ring–planet meshes.
-    pub ring_pair: PairCurve,
-    pub planet_teeth: u32,
+    ring_pair: PairCurve,
+    planet_teeth: u32,
     pub sun_teeth: u32,
     pub ring_teeth: u32,
     pub phasing: MeshPhasing,
@@ -104,6 +116,11 @@ pub struct MeshModel {
     pub energy: Option<Box<EnergyStage>>,
     mean_n_per_m: [f64; 2],
     faulted: Vec<MeshFaults>,
+    /// The meshes with a fault, in the 2N order (their stiffness from the fault curves).
+    pub(super) faulted_meshes: Vec<usize>,
+    /// Every mesh's healthy stiffness in lanes (the paper model's parabolas or the
+    /// energy model's tables).
+    lanes: Option<MeshLanes>,
 }
 
 impl MeshModel {
@@ -173,6 +190,8 @@ impl MeshModel {
             energy,
             mean_n_per_m: mean,
             faulted: vec![MeshFaults::default(); 2 * n],
+            faulted_meshes: Vec::new(),
+            lanes: None,
         };
         for f in &faults {
             for kind in [MeshKind::Sun, MeshKind::Ring] {
@@ -202,7 +221,21 @@ impl MeshModel {
                 }
             }
         }
+        model.faulted_meshes = (0..2 * n)
+            .filter(|&j| !model.faulted[j].is_empty())
+            .collect();
+        let meshes: Vec<&PairCurve> = [&model.sun_pair, &model.ring_pair]
+            .iter()
+            .flat_map(|&c| std::iter::repeat_n(c, n))
+            .collect();
+        model.lanes = MeshLanes::new(model.planet_teeth, &meshes);
         Ok(model)
+    }
+
+    /// The lanes of the healthy meshes, where the model has them.
+    #[cfg(test)]
+    pub(super) fn lanes(&self) -> Option<&MeshLanes> {
+        self.lanes.as_ref()
     }
 
     fn fault_curve(&self, kind: MeshKind, f: &Fault, effect: &Effect) -> FaultCurve {
@@ -348,6 +381,7 @@ impl MeshModel {
             memo.slot[j] = faults.slot(t, c);
             (t, c) = self.older(kind, t, c);
         }
+        memo.healthy = memo.slot == [SLOT_HEALTHY; 3];
         memo.base = base;
     }
 
@@ -496,6 +530,50 @@ impl MeshModel {
         let spins = planet_spin_rad;
         self.kind_stiffness(MeshKind::Sun, spins, faults_sun, out_sun, memo_sun);
         self.kind_stiffness(MeshKind::Ring, spins, faults_ring, out_ring, memo_ring);
+    }
+
+    /// [`Self::all_stiffness`] for a kernel of M = 2N meshes, with each mesh's planet spin
+    /// given (`mesh_spin_rad[j]` for mesh j, so the sun's and the ring's mesh of a planet
+    /// hold the same spin): every mesh's healthy sum in lanes ([`MeshLanes`]), then each
+    /// faulted mesh's own where a faulted tooth is in contact; the same bits as
+    /// [`Self::all_stiffness`] (tests in `lanes`). Spins so large that the lanes'
+    /// rounding is not exact take [`Self::all_stiffness`].
+    #[inline(always)]
+    pub fn all_stiffness_lanes<const M: usize>(
+        &self,
+        mesh_spin_rad: &[f64; M],
+        out: &mut [f64; M],
+        memo: &mut [ToothMemo; M],
+    ) {
+        let n = M / 2;
+        let offsets = (
+            &self.phasing.sun_offset_pitch[..],
+            &self.phasing.ring_offset_pitch[..],
+        );
+        match self
+            .lanes
+            .as_ref()
+            .and_then(|l| l.sums(mesh_spin_rad, offsets))
+        {
+            Some((k, base)) => {
+                *out = k;
+                for &j in &self.faulted_meshes {
+                    // No pair at this ⌊γ⌋ holds a faulted tooth: the lanes' healthy sum
+                    // is the faulted sum (each pair's term the healthy one, in order).
+                    if memo[j].base == base[j] && memo[j].healthy {
+                        continue;
+                    }
+                    let (kind, p) = if j < n {
+                        (MeshKind::Sun, j)
+                    } else {
+                        (MeshKind::Ring, j - n)
+                    };
+                    let (pair, faults, base, x) = self.position(kind, p, mesh_spin_rad[j]);
+                    out[j] = self.faulted_sum(kind, p, (pair, faults), (base, x), &mut memo[j]);
+                }
+            }
+            None => self.all_stiffness(&mesh_spin_rad[..n], out, memo),
+        }
     }
 
     /// [`Self::all_stiffness`] for the meshes of one kind: each mesh's sum is

@@ -44,8 +44,28 @@ impl PairStiffness {
     /// Eq. 3 at `x` ∈ [0, e].
     #[inline(always)]
     fn inside(&self, x: f64) -> f64 {
-        (self.a * x + self.b) * x + self.k_min_n_per_m
+        parabola(self.a, self.b, self.k_min_n_per_m, x)
     }
+
+    /// Eq. 3's coefficients (a, b, k_min) of k(X) = (a X + b) X + k_min, N/m per pitch²,
+    /// N/m per pitch and N/m: what [`super::lanes`] evaluates mesh by mesh in lanes.
+    pub(super) fn coefficients(&self) -> (f64, f64, f64) {
+        (self.a, self.b, self.k_min_n_per_m)
+    }
+}
+
+/// Eq. 3 in Horner's form, (a x + b) x + k_min: one expression for the pair's own
+/// evaluation and the lanes' (the same operations, the same bits).
+#[inline(always)]
+pub(super) fn parabola(a: f64, b: f64, k_min: f64, x: f64) -> f64 {
+    (a * x + b) * x + k_min
+}
+
+/// a + f (b − a): the table's linear interpolation between samples a and b, one
+/// expression for the table's own lookup and the lanes' (the same bits).
+#[inline(always)]
+pub(super) fn lerp(a: f64, b: f64, f: f64) -> f64 {
+    a + f * (b - a)
 }
 
 /// A pair stiffness sampled at equal steps over [0, e], linearly interpolated.
@@ -111,7 +131,13 @@ impl PairTable {
         let [a, b] = v[i..i + 2] else {
             unreachable!("a two-element slice")
         };
-        a + f * (b - a)
+        lerp(a, b, f)
+    }
+
+    /// The samples, 1/(sample spacing) in 1/pitch and the last sample an interval starts
+    /// at: what [`super::lanes`] interpolates mesh by mesh in lanes.
+    pub(super) fn parts(&self) -> (&[f64], f64, i32) {
+        (&self.values_n_per_m, self.inv_step, self.last_start)
     }
 
     /// ∫_0^e k dx by the trapezoid rule (exact for the interpolant): the mean mesh stiffness

@@ -21,16 +21,20 @@ const BACK_FLANK: f64 = 2.0;
 /// The sides of meshes of compression `c` (m): the drive flank at c ≥ 0, else open, or
 /// (under `LAW` = [`BACKLASH`]) the back flank below −`backlash_m`. A NaN
 /// compression is open under `separation` and on the back flank under `backlash`.
+///
+/// As a sum of two selects, [`FRONT`] + [`OPEN`] where c ≥ 0 fails + 1 more where
+/// c ≥ −b fails ([`BACK_FLANK`] = 2; b ≥ 0, so the second fails only where the first
+/// does): lanes of compares and blends (an `if` chain came out as branches, ≈ 16
+/// instructions a call more, callgrind).
 #[inline(always)]
 fn sides<const LAW: u8, const M: usize>(c: &[f64; M], backlash_m: &[f64; M]) -> [f64; M] {
+    const { assert!(FRONT == 0.0 && OPEN == 1.0 && BACK_FLANK == 2.0) };
     std::array::from_fn(|j| {
-        if c[j] >= 0.0 {
-            FRONT
-        } else if LAW != BACKLASH || c[j] >= -backlash_m[j] {
-            OPEN
-        } else {
-            BACK_FLANK
-        }
+        let apart = if c[j] >= 0.0 { FRONT } else { OPEN };
+        // Inside the dead zone or pressed (false for NaN); under `separation` never beyond.
+        let within = LAW != BACKLASH || c[j] >= -backlash_m[j];
+        let beyond = if within { 0.0 } else { 1.0 };
+        apart + beyond
     })
 }
 
@@ -188,5 +192,68 @@ impl<const D: usize, const M: usize> Core<D, M> {
         let h4 = dt * dt / 4.0;
         let c: [f64; M] = std::array::from_fn(|j| -(wq[j] + h4 * wy[j]));
         Ok((g, sides::<LAW, M>(&c, &self.backlash)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The law's sides as the `if` chain the selects replaced.
+    fn sides_by_chain(law: u8, c: f64, b: f64) -> f64 {
+        if c >= 0.0 {
+            FRONT
+        } else if law != BACKLASH || c >= -b {
+            OPEN
+        } else {
+            BACK_FLANK
+        }
+    }
+
+    #[test]
+    fn the_sides_selects_are_the_if_chain() {
+        // Both zeros, the dead zone's edge and its neighbours, NaN and the infinities,
+        // under both laws, with a sun and a ring backlash.
+        let b = [50e-6, 20e-6];
+        let edge = -50e-6f64;
+        let cs = [
+            0.0,
+            -0.0,
+            1e-9,
+            -1e-9,
+            edge,
+            edge.next_up(),
+            edge.next_down(),
+            -20e-6,
+            -1.0,
+            f64::NAN,
+            f64::INFINITY,
+            -f64::INFINITY,
+        ];
+        for &c in &cs {
+            let c2 = [c, c];
+            let (sep, back) = (
+                sides::<SEPARATION, 2>(&c2, &b),
+                sides::<BACKLASH, 2>(&c2, &b),
+            );
+            for j in 0..2 {
+                assert_eq!(
+                    sep[j],
+                    sides_by_chain(SEPARATION, c, b[j]),
+                    "separation, {c}"
+                );
+                assert_eq!(
+                    back[j],
+                    sides_by_chain(BACKLASH, c, b[j]),
+                    "backlash, {c}, b {}",
+                    b[j]
+                );
+            }
+        }
+        // Every side occurs.
+        let all = cs.map(|c| sides::<BACKLASH, 2>(&[c, c], &b)[0]);
+        for side in [FRONT, OPEN, BACK_FLANK] {
+            assert!(all.contains(&side), "{side}");
+        }
     }
 }

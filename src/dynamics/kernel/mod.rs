@@ -283,13 +283,12 @@ impl<const D: usize, const M: usize> Core<D, M> {
         self.wt.dots(&xr)
     }
 
+    /// Inlined, so that the step loop's AVX2 build evaluates the meshes' lanes 4 wide.
+    #[inline(always)]
     fn update_mesh(&mut self, mesh: &MeshModel, x: &[f64; D]) {
-        let n = M / 2;
-        let mut spins = [0.0; M];
-        for (p, s) in spins[..n].iter_mut().enumerate() {
-            *s = x[model::planet(p) + 2];
-        }
-        mesh.all_stiffness(&spins[..n], &mut self.geometric_k, &mut self.tooth_memo);
+        // Mesh j's planet is j mod N (the sun's meshes, then the ring's).
+        let spins: [f64; M] = std::array::from_fn(|j| x[model::planet(j % (M / 2)) + 2]);
+        mesh.all_stiffness_lanes(&spins, &mut self.geometric_k, &mut self.tooth_memo);
         self.mesh_k = self.geometric_k;
     }
 
