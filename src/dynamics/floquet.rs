@@ -127,14 +127,7 @@ fn monodromy(gs: &GearSet, speed_rpm: f64, dt_s: f64) -> Result<Monodromy, Stabi
     // step sits exactly on a tooth pair's entry or exit, where the perturbation's own
     // tiny spin would pick a side of the jump in k.
     let phase = |n: f64, base: &MeshModel, mesh: &mut MeshModel| {
-        let shift = (n + 0.5) / steps as f64;
-        let (ph, b) = (&mut mesh.phasing, &base.phasing);
-        for (o, b) in ph.sun_offset_pitch.iter_mut().zip(&b.sun_offset_pitch) {
-            *o = b + shift;
-        }
-        for (o, b) in ph.ring_offset_pitch.iter_mut().zip(&b.ring_offset_pitch) {
-            *o = b + shift;
-        }
+        mesh.shift_phase_offsets(base.phasing(), (n + 0.5) / steps as f64);
     };
     let mut mesh = base.clone();
     phase(0.0, &base, &mut mesh);

@@ -55,15 +55,17 @@ enum Curves {
 }
 
 /// The per-mesh constants of the meshes' stiffness in the 2N order (sun–planet 1..N,
-/// ring–planet 1..N), padded to [`MAX_MESHES`]: the pair curves', which the model keeps
-/// private (fixed once it is built). The phase offsets are read at each call (the
-/// model's `phasing` is public: the Floquet analysis shifts it step by step).
+/// ring–planet 1..N), padded to [`MAX_MESHES`], derived from the model's private pair
+/// curves and phasing (the model refreshes the offsets when the Floquet analysis shifts
+/// them, [`Self::set_offsets`]).
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct MeshLanes {
     /// z_p, as `contact_position` converts it.
     planet_teeth: f64,
     /// Number of meshes, 2N.
     meshes: usize,
+    /// Each mesh's phase offset, pitches (the sun's N, then the ring's N).
+    offset_pitch: [f64; MAX_MESHES],
     contact_ratio: [f64; MAX_MESHES],
     /// The most pairs a mesh has in contact at once, ⌊e⌋ + 1 of the largest e (X ≥ 0:
     /// pair j can touch only where j ≤ e); e ≤ 2.5 (the presets' range) gives ≤ 3.
@@ -73,9 +75,13 @@ pub(super) struct MeshLanes {
 
 impl MeshLanes {
     /// The lanes of `meshes` (their pair curves, in the 2N order) on a planet of
-    /// `planet_teeth` teeth; `None` for more than [`MAX_MESHES`] meshes or curves of
-    /// both kinds.
-    pub(super) fn new(planet_teeth: u32, meshes: &[&PairCurve]) -> Option<Self> {
+    /// `planet_teeth` teeth, the phase offsets `offsets` (pitches: the sun meshes', the
+    /// ring meshes'); `None` for more than [`MAX_MESHES`] meshes or curves of both kinds.
+    pub(super) fn new(
+        planet_teeth: u32,
+        meshes: &[&PairCurve],
+        offsets: (&[f64], &[f64]),
+    ) -> Option<Self> {
         let n = meshes.len();
         if n > MAX_MESHES {
             return None;
@@ -98,6 +104,7 @@ impl MeshLanes {
         let mut lanes = Self {
             planet_teeth: f64::from(planet_teeth),
             meshes: n,
+            offset_pitch: zero,
             contact_ratio: zero,
             pairs: 0,
             curves: Curves::Parabola {
@@ -151,12 +158,19 @@ impl MeshLanes {
             }
         }
         lanes.curves = curves;
+        lanes.set_offsets(offsets);
         Some(lanes)
     }
 
+    /// Takes the meshes' phase offsets, pitches: the sun meshes', then the ring meshes'.
+    pub(super) fn set_offsets(&mut self, (sun, ring): (&[f64], &[f64])) {
+        for (dst, &o) in self.offset_pitch.iter_mut().zip(sun.iter().chain(ring)) {
+            *dst = o;
+        }
+    }
+
     /// The healthy stiffness of each of the M meshes, N/m, mesh j's planet at spin
-    /// `mesh_spin_rad[j]` (φ relative to the carrier) and the meshes' phase offsets
-    /// `offsets` (pitches: the sun's N, the ring's N), and each mesh's ⌊γ⌋ (which pairs
+    /// `mesh_spin_rad[j]` (φ relative to the carrier), and each mesh's ⌊γ⌋ (which pairs
     /// are in contact: the faulted meshes' tooth numbering); `None` where some |γ| ≥ 2⁵¹
     /// or is NaN (the caller's mesh-by-mesh path handles those exactly). M must be the
     /// number of meshes the lanes were built with.
@@ -164,21 +178,11 @@ impl MeshLanes {
     pub(super) fn sums<const M: usize>(
         &self,
         mesh_spin_rad: &[f64; M],
-        (sun_offsets, ring_offsets): (&[f64], &[f64]),
     ) -> Option<([f64; M], [f64; M])> {
         const { assert!(M <= MAX_MESHES, "more meshes than the lanes hold") };
         debug_assert_eq!(M, self.meshes, "the lanes' mesh count");
         let lane = |v: &[f64; MAX_MESHES]| -> [f64; M] { std::array::from_fn(|j| v[j]) };
-        let n = M / 2;
-        let (sun_offsets, ring_offsets) = (&sun_offsets[..n], &ring_offsets[..n]);
-        let offset: [f64; M] = std::array::from_fn(|j| {
-            if j < n {
-                sun_offsets[j]
-            } else {
-                ring_offsets[j - n]
-            }
-        });
-        let e = lane(&self.contact_ratio);
+        let (offset, e) = (lane(&self.offset_pitch), lane(&self.contact_ratio));
         let mut gamma = [0.0; M];
         for j in 0..M {
             gamma[j] = contact_gamma(self.planet_teeth, offset[j], mesh_spin_rad[j]);
@@ -265,11 +269,6 @@ mod tests {
         (m, lanes)
     }
 
-    /// The model's phase offsets, as `sums` takes them.
-    fn offsets(m: &MeshModel) -> (&[f64], &[f64]) {
-        (&m.phasing.sun_offset_pitch, &m.phasing.ring_offset_pitch)
-    }
-
     /// The mesh-by-mesh path's stiffness of every mesh at per-mesh spins.
     fn by_mesh<const M: usize>(m: &MeshModel, spins: &[f64; M]) -> [f64; M] {
         let n = M / 2;
@@ -297,9 +296,7 @@ mod tests {
         for i in 0..100_000 {
             let phi = -std::f64::consts::TAU * f64::from(i) / 100_000.0;
             let spins = [phi, phi - 0.3, phi + 1.1, phi, phi - 0.3, phi + 1.1];
-            let (got, _) = lanes
-                .sums(&spins, offsets(&m))
-                .expect("small spins round exactly");
+            let (got, _) = lanes.sums(&spins).expect("small spins round exactly");
             let want = by_mesh(&m, &spins);
             for j in 0..6 {
                 assert_eq!(got[j].to_bits(), want[j].to_bits(), "mesh {j} at {phi}");
@@ -310,17 +307,15 @@ mod tests {
     }
 
     #[test]
-    fn shifted_phase_offsets_are_read_at_each_call() {
-        // The Floquet analysis moves the model's public phase offsets step by step: the
-        // lanes follow them (they keep only the curves).
+    fn shifted_phase_offsets_reach_the_lanes() {
+        // The Floquet analysis shifts the model's phase offsets step by step: the lanes
+        // follow them.
         use crate::mesh::ToothMemo;
         let (mut m, _) = yang();
+        let base = m.phasing().clone();
         let (mut memo, mut out) = ([ToothMemo::EMPTY; 6], [0.0; 6]);
         for i in 0..1000 {
-            let shift = f64::from(i) * 0.013;
-            let ph = &mut m.phasing;
-            ph.sun_offset_pitch.iter_mut().for_each(|o| *o += shift);
-            ph.ring_offset_pitch.iter_mut().for_each(|o| *o -= shift);
+            m.shift_phase_offsets(&base, f64::from(i) * 0.013);
             let spins = [0.2; 6];
             m.all_stiffness_lanes(&spins, &mut out, &mut memo);
             assert_eq!(
@@ -333,13 +328,13 @@ mod tests {
 
     #[test]
     fn large_and_non_finite_spins_are_left_to_the_exact_path() {
-        let (m, lanes) = yang();
+        let (_, lanes) = yang();
         // γ = −φ z/2π: z = 35 puts 2⁵¹ at φ ≈ 4.04e14 rad.
         for bad in [f64::NAN, f64::INFINITY, -f64::INFINITY, 1e15, -1e15] {
             let spins = [0.1, 0.2, bad, 0.1, 0.2, 0.3];
-            assert_eq!(lanes.sums(&spins, offsets(&m)), None, "spin {bad}");
+            assert_eq!(lanes.sums(&spins), None, "spin {bad}");
         }
-        assert!(lanes.sums(&[1e13; 6], offsets(&m)).is_some());
+        assert!(lanes.sums(&[1e13; 6]).is_some());
     }
 
     #[test]
@@ -444,12 +439,11 @@ mod tests {
         ) {
             let (m, lanes) = yang();
             let spins = spins.map(|s| s * scale);
-            let (got, base) = lanes.sums(&spins, offsets(&m)).expect("below 2⁵¹ pitches");
+            let (got, base) = lanes.sums(&spins).expect("below 2⁵¹ pitches");
             let want = by_mesh(&m, &spins);
             for j in 0..6 {
                 prop_assert_eq!(got[j].to_bits(), want[j].to_bits(), "mesh {} at {}", j, spins[j]);
-                let offset = [offsets(&m).0, offsets(&m).1].concat()[j];
-                let gamma = contact_gamma(lanes.planet_teeth, offset, spins[j]);
+                let gamma = contact_gamma(lanes.planet_teeth, lanes.offset_pitch[j], spins[j]);
                 prop_assert_eq!(base[j], gamma.floor());
             }
         }

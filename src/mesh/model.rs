@@ -106,7 +106,9 @@ pub struct MeshModel {
     planet_teeth: u32,
     pub sun_teeth: u32,
     pub ring_teeth: u32,
-    pub phasing: MeshPhasing,
+    /// The meshes' phase offsets and tooth numbering ([`Self::phasing`]; private, as
+    /// the lanes hold the offsets: [`Self::shift_phase_offsets`] moves them).
+    phasing: MeshPhasing,
     pub stiffness_model: StiffnessModel,
     /// The faults that change something (size > 0), checked against the gear set.
     pub faults: Vec<Fault>,
@@ -228,8 +230,30 @@ impl MeshModel {
             .iter()
             .flat_map(|&c| std::iter::repeat_n(c, n))
             .collect();
-        model.lanes = MeshLanes::new(model.planet_teeth, &meshes);
+        let ph = &model.phasing;
+        let offsets = (&ph.sun_offset_pitch[..], &ph.ring_offset_pitch[..]);
+        model.lanes = MeshLanes::new(model.planet_teeth, &meshes, offsets);
         Ok(model)
+    }
+
+    /// The meshes' phasing: offsets and tooth numbering.
+    pub fn phasing(&self) -> &MeshPhasing {
+        &self.phasing
+    }
+
+    /// Sets every mesh's phase offset to `from`'s plus `shift_pitch` pitches (the Floquet
+    /// analysis advances the mesh phase this way instead of the rigid rotation).
+    pub fn shift_phase_offsets(&mut self, from: &MeshPhasing, shift_pitch: f64) {
+        let ph = &mut self.phasing;
+        for (o, b) in ph.sun_offset_pitch.iter_mut().zip(&from.sun_offset_pitch) {
+            *o = b + shift_pitch;
+        }
+        for (o, b) in ph.ring_offset_pitch.iter_mut().zip(&from.ring_offset_pitch) {
+            *o = b + shift_pitch;
+        }
+        if let Some(lanes) = &mut self.lanes {
+            lanes.set_offsets((&ph.sun_offset_pitch, &ph.ring_offset_pitch));
+        }
     }
 
     /// The lanes of the healthy meshes, where the model has them.
@@ -546,15 +570,7 @@ impl MeshModel {
         memo: &mut [ToothMemo; M],
     ) {
         let n = M / 2;
-        let offsets = (
-            &self.phasing.sun_offset_pitch[..],
-            &self.phasing.ring_offset_pitch[..],
-        );
-        match self
-            .lanes
-            .as_ref()
-            .and_then(|l| l.sums(mesh_spin_rad, offsets))
-        {
+        match self.lanes.as_ref().and_then(|l| l.sums(mesh_spin_rad)) {
             Some((k, base)) => {
                 *out = k;
                 for &j in &self.faulted_meshes {
