@@ -42,15 +42,15 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
     }
 
     fn displacement(&self) -> &[f64] {
-        &self.q
+        &self.q.0
     }
 
     fn velocity(&self) -> &[f64] {
-        &self.v
+        &self.v.0
     }
 
     fn acceleration(&self) -> &[f64] {
-        &self.a
+        &self.a.0
     }
 
     fn mesh_stiffness(&self) -> &[f64] {
@@ -89,7 +89,8 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
         self.rotation = CarrierRotation::exact(self.q[model::CARRIER + 2]);
         self.v.copy_from_slice(v);
         self.a.copy_from_slice(a);
-        let q = self.q;
+        let q = self.q.0;
         self.update_mesh(mesh, &q);
+        self.mesh_k = self.geometric_k;
     }
 }

@@ -128,16 +128,15 @@ impl<const M: usize> Factored<M> {
 }
 
 impl<const D: usize, const M: usize> Core<D, M> {
-    /// The capacitance matrix of the current mesh stiffness, factored.
+    /// The capacitance matrix of the mesh stiffness `k` (N/m), factored.
     #[inline(always)]
-    pub(super) fn factor_mesh(&self) -> Factored<M> {
+    pub(super) fn factor_mesh(&self, k: &[f64; M]) -> Factored<M> {
         // 1/(c_k |k|): a zero stiffness of either sign is an open mesh (+∞); a negative,
         // infinite or NaN one fails `ok` (k·0 is 0 for a finite k, NaN otherwise).
-        let ok = self
-            .mesh_k
+        let ok = k
             .iter()
             .fold(true, |ok, &k| ok & (k >= 0.0) & (k * 0.0 == 0.0));
-        let c_inv = self.mesh_k.map(|k| 1.0 / (self.c_k * k.abs()));
+        let c_inv = k.map(|k| 1.0 / (self.c_k * k.abs()));
         factor_capacitance(&self.g_cols, c_inv, ok)
     }
 
@@ -177,7 +176,9 @@ impl<const D: usize, const M: usize> Core<D, M> {
     }
 
     /// g of (C⁻¹ + G) g = Wᵀy0 + `wu_offset`/c_k (`wy0` = Wᵀy0, `wu_offset` = Wᵀu +
-    /// offset), or the error of a stiffness the factorisation refused.
+    /// offset) into `g`, or the error of a stiffness the factorisation refused. (In
+    /// place: how g travels decides how the compiler keeps it, in registers or in memory
+    /// element by element; the callers say which way measured better.)
     #[inline(always)]
     pub(super) fn solve_meshes(
         &self,
@@ -185,19 +186,19 @@ impl<const D: usize, const M: usize> Core<D, M> {
         wy0: &[f64; M],
         wu_offset: &[f64; M],
         dt: f64,
-    ) -> Result<[f64; M], SimError> {
-        let mut g = [0.0; M];
+        g: &mut [f64; M],
+    ) -> Result<(), SimError> {
         for j in 0..M {
             g[j] = wy0[j] + wu_offset[j] * self.inv_c_k;
         }
-        fac.solve(&mut g);
+        fac.solve(g);
         if !fac.ok {
             return Err(SimError::Singular {
                 time_s: (self.step + 1) as f64 * dt,
                 step: self.step + 1,
             });
         }
-        Ok(g)
+        Ok(())
     }
 
     /// y = y0 − Z g.
@@ -322,7 +323,7 @@ mod tests {
         let model = Model::new(&gs, gs.mass_matrix);
         let mut config = RunConfig::paper(237.0);
         config.faults.clear();
-        let mut core = Core::<18, 6>::new(&model, StepParams::for_run(&gs, &config));
+        let core = Core::<18, 6>::new(&model, StepParams::for_run(&gs, &config));
         let rhs = [1.0e6, -2.0e6, 0.5e6, 3.0e6, -1.5e6, 0.25e6];
         for k in [
             [4.0e8, 5.0e8, 3.0e8, 6.0e8, 2.0e8, 5.5e8],
@@ -339,8 +340,7 @@ mod tests {
                 .lu()
                 .solve(&nalgebra::DVector::from_fn(n, |a, _| rhs[kept[a]]))
                 .unwrap();
-            core.mesh_k = k;
-            let fac = core.factor_mesh();
+            let fac = core.factor_mesh(&k);
             assert!(fac.ok);
             let mut x = rhs;
             fac.solve(&mut x);
@@ -357,8 +357,8 @@ mod tests {
             }
         }
         for bad in [f64::NAN, f64::INFINITY, -1.0e8] {
-            core.mesh_k = [4.0e8, bad, 3.0e8, 6.0e8, 2.0e8, 5.5e8];
-            assert!(!core.factor_mesh().ok, "stiffness {bad} accepted");
+            let k = [4.0e8, bad, 3.0e8, 6.0e8, 2.0e8, 5.5e8];
+            assert!(!core.factor_mesh(&k).ok, "stiffness {bad} accepted");
         }
     }
 }

@@ -38,13 +38,11 @@ fn sides<const LAW: u8, const M: usize>(c: &[f64; M], backlash_m: &[f64; M]) -> 
     })
 }
 
-/// What the contact iteration reads of its step: the predictor's displacement `qt`, the
-/// (sin, cos) `rot` of its rotation into the carrier frame, Wᵀy0 of the right-hand side
-/// without the meshes, Wᵀu, and dt (s).
+/// What the contact iteration reads of its step besides W(T q̃) (the predictor's
+/// displacement projected on the mesh directions, carrier frame): Wᵀy0 of the
+/// right-hand side without the meshes, Wᵀu, and dt (s).
 #[derive(Clone, Copy)]
-pub(super) struct Projected<'a, const D: usize, const M: usize> {
-    pub(super) qt: &'a [f64; D],
-    pub(super) rot: (f64, f64),
+pub(super) struct Projected<'a, const M: usize> {
     pub(super) wy0: &'a [f64; M],
     pub(super) wu: &'a [f64; M],
     pub(super) dt: f64,
@@ -61,40 +59,51 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// the small system is solved again (y0 does not depend on the contact states). The
     /// first pass, with the predictor's sides (the one pass of nearly every step), is
     /// inlined into the step loop, which is compiled once per law (see `by_law!`); the
-    /// passes after it run out of line.
+    /// passes after it run out of line. `wq` = W(T q̃), formed by the step while q̃ is in
+    /// registers (formed here from a q̃ handed over by reference, q̃ had to be stored for
+    /// it: ≈ 30 instructions a step, callgrind).
     #[inline(always)]
     pub(super) fn solve_with_contact<const LAW: u8>(
         &mut self,
-        at: &Projected<'_, D, M>,
-    ) -> Result<[f64; M], SimError> {
-        let wq = self.projections_at(at.qt, at.rot);
+        at: &Projected<'_, M>,
+        wq: &[f64; M],
+        g: &mut [f64; M],
+    ) -> Result<(), SimError> {
         let state = sides::<LAW, M>(&wq.map(|x| -x), &self.backlash);
-        let (g, now) = self.contact_pass::<LAW>(at, &wq, &state)?;
+        let now = self.contact_pass::<LAW>(at, wq, &state, g)?;
         if (0..M).fold(true, |same, j| same & (now[j] == state[j])) {
-            return Ok(g);
+            return Ok(());
         }
-        self.contact_passes_after::<LAW>(at, &wq, state, now, g)
+        self.contact_passes_after::<LAW>(at, wq, state, now, g)
     }
 
     /// [`Self::solve_with_contact`] for the law in `self.contact` (not the linear one),
     /// out of line: the sensed step loop's ([`super::ANY_LAW`]), in the AVX2 build where
-    /// the loop runs in it.
+    /// the loop runs in it. W(T q̃) is formed here, from the predictor's displacement `qt`
+    /// and the (sin, cos) `rot` of its rotation into the carrier frame (formed in the
+    /// sensed loop, the loop with the transfer path's forces took ≈ 280 instructions a
+    /// step more, callgrind: its compilation changed, not its work).
     #[inline(always)]
     pub(super) fn solve_with_contact_out_of_line(
         &mut self,
-        at: &Projected<'_, D, M>,
+        at: &Projected<'_, M>,
+        predictor: (&[f64; D], (f64, f64)),
     ) -> Result<[f64; M], SimError> {
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
             // SAFETY: `avx2` is set only where the CPU reports AVX2 (see `Core::new`).
-            return unsafe { self.contact_avx2(at) };
+            return unsafe { self.contact_avx2(at, predictor) };
         }
-        self.contact_baseline(at)
+        self.contact_baseline(at, predictor)
     }
 
     #[inline(never)]
-    fn contact_baseline(&mut self, at: &Projected<'_, D, M>) -> Result<[f64; M], SimError> {
-        self.contact_by_law(at)
+    fn contact_baseline(
+        &mut self,
+        at: &Projected<'_, M>,
+        predictor: (&[f64; D], (f64, f64)),
+    ) -> Result<[f64; M], SimError> {
+        self.contact_by_law(at, predictor)
     }
 
     /// # Safety
@@ -102,17 +111,31 @@ impl<const D: usize, const M: usize> Core<D, M> {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     #[inline(never)]
-    unsafe fn contact_avx2(&mut self, at: &Projected<'_, D, M>) -> Result<[f64; M], SimError> {
-        self.contact_by_law(at)
+    unsafe fn contact_avx2(
+        &mut self,
+        at: &Projected<'_, M>,
+        predictor: (&[f64; D], (f64, f64)),
+    ) -> Result<[f64; M], SimError> {
+        self.contact_by_law(at, predictor)
     }
 
+    /// The out-of-line iteration's body: its own W(T q̃) and g (returned by value: `g`
+    /// handed in by reference had to live in the sensed loop's memory, whose step with
+    /// the transfer path's forces then took ≈ 250 instructions more, callgrind).
     #[inline(always)]
-    fn contact_by_law(&mut self, at: &Projected<'_, D, M>) -> Result<[f64; M], SimError> {
+    fn contact_by_law(
+        &mut self,
+        at: &Projected<'_, M>,
+        (qt, rot): (&[f64; D], (f64, f64)),
+    ) -> Result<[f64; M], SimError> {
+        let wq = self.projections_at(qt, rot);
+        let mut g = [0.0; M];
         if self.contact == ContactModel::Backlash {
-            self.solve_with_contact::<BACKLASH>(at)
+            self.solve_with_contact::<BACKLASH>(at, &wq, &mut g)?;
         } else {
-            self.solve_with_contact::<SEPARATION>(at)
+            self.solve_with_contact::<SEPARATION>(at, &wq, &mut g)?;
         }
+        Ok(g)
     }
 
     /// The passes after the first: each mesh whose corrector puts it on another side
@@ -121,12 +144,12 @@ impl<const D: usize, const M: usize> Core<D, M> {
     #[inline(never)]
     fn contact_passes_after<const LAW: u8>(
         &mut self,
-        at: &Projected<'_, D, M>,
+        at: &Projected<'_, M>,
         wq: &[f64; M],
         mut state: [f64; M],
         mut now: [f64; M],
-        mut g: [f64; M],
-    ) -> Result<[f64; M], SimError> {
+        g: &mut [f64; M],
+    ) -> Result<(), SimError> {
         let mut changed = [false; M];
         loop {
             let mut again = false;
@@ -138,22 +161,23 @@ impl<const D: usize, const M: usize> Core<D, M> {
                 }
             }
             if !again {
-                return Ok(g);
+                return Ok(());
             }
-            (g, now) = self.contact_pass::<LAW>(at, wq, &state)?;
+            now = self.contact_pass::<LAW>(at, wq, &state, g)?;
         }
     }
 
-    /// One pass: the meshes' solve g with the sides `state`, and the sides of the
+    /// One pass: the meshes' solve `g` with the sides `state`, and the sides of the
     /// corrector's compression c_j = −(w_j·q̃ + dt²/4 w_j·y) (`wq` = W q̃, carrier frame).
     #[inline(always)]
     fn contact_pass<const LAW: u8>(
         &mut self,
-        at: &Projected<'_, D, M>,
+        at: &Projected<'_, M>,
         wq: &[f64; M],
         state: &[f64; M],
-    ) -> Result<([f64; M], [f64; M]), SimError> {
-        let Projected { wy0, wu, dt, .. } = *at;
+        g: &mut [f64; M],
+    ) -> Result<[f64; M], SimError> {
+        let Projected { wy0, wu, dt } = *at;
         let mut wu_offset = [0.0; M];
         for j in 0..M {
             // x − 0.0 is x, bit for bit: the drive flank's and open mesh's offset.
@@ -169,35 +193,112 @@ impl<const D: usize, const M: usize> Core<D, M> {
                 self.geometric_k[j]
             };
         }
-        let fac = self.factor_mesh();
-        let g = self.solve_meshes(&fac, wy0, &wu_offset, dt)?;
-        // w_j·y = w_j·y₀ − (G g)_j = C⁻¹_jj g_j − (w_j·u + offset_j)/c_k by row j of the
-        // capacitance system: M products instead of M² (callgrind: −4 and −25
-        // instructions a step under `separation` and `backlash`). Its rounding moves c by
-        // ≈ 3e-23 m (yang2017: C⁻¹ g ≈ 1e6 m/s² for 3e2 N at 1e9 N/m, the solve's
-        // residual ≈ 1e-16 of it, times dt²/4), of the order of the sum's own; c only
-        // decides the sides, it enters no force. A mesh of zero stiffness (open, or no
-        // tooth pair in contact by the stiffness function, as a broken tooth's) has
-        // C⁻¹ g = ∞ · 0: its row is summed.
-        let mut wy: [f64; M] =
-            std::array::from_fn(|j| fac.c_inv[j] * g[j] - wu_offset[j] * self.inv_c_k);
-        if self.mesh_k.contains(&0.0) {
-            for j in (0..M).filter(|&j| self.mesh_k[j] == 0.0) {
-                wy[j] = wy0[j];
-                for k in 0..M {
-                    wy[j] -= self.g_cols[k][j] * g[k];
-                }
-            }
-        }
+        let fac = self.factor_mesh(&self.mesh_k);
+        // Solved into a local and copied (solved in place into `g`: ≈ 38 instructions a
+        // step more under `separation`, callgrind).
+        let mut solved = [0.0; M];
+        self.solve_meshes(&fac, wy0, &wu_offset, dt, &mut solved)?;
+        *g = solved;
+        let wy = self.corrector_projections(&fac.c_inv, g, wy0, &wu_offset);
         let h4 = dt * dt / 4.0;
         let c: [f64; M] = std::array::from_fn(|j| -(wq[j] + h4 * wy[j]));
-        Ok((g, sides::<LAW, M>(&c, &self.backlash)))
+        Ok(sides::<LAW, M>(&c, &self.backlash))
+    }
+
+    /// w_j·y for every mesh (y the step's new acceleration, carrier frame), from the
+    /// capacitance system's solution `g`, its diagonal `c_inv` = C⁻¹ (+∞ for a mesh of zero
+    /// stiffness), Wᵀy0 and Wᵀu + offset.
+    ///
+    /// w_j·y = w_j·y₀ − (G g)_j = C⁻¹_jj g_j − (w_j·u + offset_j)/c_k by row j of the
+    /// capacitance system: M products instead of M² (callgrind: −4 and −25
+    /// instructions a step under `separation` and `backlash`). Its rounding moves c by
+    /// ≈ 3e-23 m (yang2017: C⁻¹ g ≈ 1e6 m/s² for 3e2 N at 1e9 N/m, the solve's
+    /// residual ≈ 1e-16 of it, times dt²/4), of the order of the sum's own; c only
+    /// decides the sides, it enters no force. A mesh of zero stiffness (open, or no
+    /// tooth pair in contact by the stiffness function, as a broken tooth's) has
+    /// C⁻¹ g = ∞ · 0: its row is summed. All rows are summed in the lanes, column by
+    /// column, each row's products in the order of the row's own loop (the same bits),
+    /// and the open meshes' taken: in rattling runs two or three meshes are open in an
+    /// average step, and one row at a time cost ≈ 25 instructions a row (callgrind:
+    /// `separation`, p = 1, ≈ 80 instructions a step).
+    #[inline(always)]
+    fn corrector_projections(
+        &self,
+        c_inv: &[f64; M],
+        g: &[f64; M],
+        wy0: &[f64; M],
+        wu_offset: &[f64; M],
+    ) -> [f64; M] {
+        let mut wy: [f64; M] =
+            std::array::from_fn(|j| c_inv[j] * g[j] - wu_offset[j] * self.inv_c_k);
+        if self.mesh_k.contains(&0.0) {
+            let mut summed = *wy0;
+            for k in 0..M {
+                for j in 0..M {
+                    summed[j] -= self.g_cols[k][j] * g[k];
+                }
+            }
+            for j in 0..M {
+                wy[j] = if self.mesh_k[j] == 0.0 {
+                    summed[j]
+                } else {
+                    wy[j]
+                };
+            }
+        }
+        wy
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The corrector's projections as the row-by-row loop the lanes replaced computed
+    /// them, bit for bit: each open mesh's row summed on its own, the others from their
+    /// diagonal, for every pattern of open meshes (none, one, several, all) of yang2017's
+    /// G, with loads and solutions over eight decades (any change of summation order
+    /// shows in the bits).
+    #[test]
+    fn the_open_meshes_rows_are_summed_as_row_by_row() {
+        let rig = super::super::fixture::Rig::new(ContactModel::Separation);
+        let mut core = rig.core();
+        let vary = |j: usize, s: f64| ((j as f64 + s) * 1.7).sin() * 10f64.powi(j as i32 % 8);
+        let g: [f64; 6] = std::array::from_fn(|j| vary(j, 0.3) * 1e2);
+        let wy0: [f64; 6] = std::array::from_fn(|j| vary(j, 1.1) * 1e5);
+        let wu: [f64; 6] = std::array::from_fn(|j| vary(j, 2.9) * 1e-7);
+        let mut open_rows = 0;
+        for pattern in 0u32..64 {
+            core.mesh_k = std::array::from_fn(|j| {
+                if pattern >> j & 1 == 1 {
+                    0.0
+                } else {
+                    4e8 + 1e7 * j as f64
+                }
+            });
+            let c_inv = core.mesh_k.map(|k| 1.0 / (core.c_k * k));
+            let got = core.corrector_projections(&c_inv, &g, &wy0, &wu);
+            for j in 0..6 {
+                let want = if core.mesh_k[j] == 0.0 {
+                    open_rows += 1;
+                    let mut w = wy0[j];
+                    for k in 0..6 {
+                        w -= core.g_cols[k][j] * g[k];
+                    }
+                    w
+                } else {
+                    c_inv[j] * g[j] - wu[j] * core.inv_c_k
+                };
+                assert_eq!(
+                    got[j].to_bits(),
+                    want.to_bits(),
+                    "pattern {pattern:06b}, mesh {j}"
+                );
+            }
+        }
+        // Half the rows of the 64 patterns are open ones.
+        assert_eq!(open_rows, 6 * 32);
+    }
 
     /// The law's sides as the `if` chain the selects replaced.
     fn sides_by_chain(law: u8, c: f64, b: f64) -> f64 {

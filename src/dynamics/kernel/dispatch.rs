@@ -117,7 +117,7 @@ mod tests {
                 let mut core = rig.core();
                 core.avx2 = avx2;
                 core.advance(&rig.mesh, 20_000, false).unwrap();
-                (core.q, core.v, core.a, core.mesh_k)
+                (core.q.0, core.v.0, core.a.0, core.mesh_k)
             };
             let (wide, base) = (run(true), run(false));
             let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();

@@ -117,6 +117,29 @@ fn lanes<const M: usize>(s: &mut [f64; M], v: &[f64; M], x: [f64; M]) {
     }
 }
 
+/// A state vector of the step (displacement, velocity, acceleration) on its own 32-byte
+/// boundary, padded to one: the corrector's stores and the next predictor's loads then
+/// cut each vector into the same 4-lane pieces. Unaligned and side by side, the compiler
+/// merged the corrector's stores across the three vectors, so the predictor's loads each
+/// spanned two stores, which the CPU cannot forward (perf: ≈ 10 failed store-to-load
+/// forwards a step, the predictor's line ≈ 6–9 % of the step's cycles).
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(32))]
+pub(super) struct StateVec<const D: usize>(pub(super) [f64; D]);
+
+impl<const D: usize> std::ops::Deref for StateVec<D> {
+    type Target = [f64; D];
+    fn deref(&self) -> &[f64; D] {
+        &self.0
+    }
+}
+
+impl<const D: usize> std::ops::DerefMut for StateVec<D> {
+    fn deref_mut(&mut self) -> &mut [f64; D] {
+        &mut self.0
+    }
+}
+
 /// Rotates the (x, y) pair at `b` by −Θ when s = sin Θ, c = cos Θ:
 /// x' = c x + s y, y' = −s x + c y.
 #[inline(always)]

@@ -48,7 +48,9 @@ use crate::mesh::{MeshModel, ToothMemo};
 use contact::Projected;
 use dispatch::has_avx2;
 use law::{ANY_LAW, BACKLASH, LINEAR, SEPARATION};
-use layout::{Bearing, MeshVec, MeshVecs, bearing_dof, mesh_layout, planet_bearings, rotate};
+use layout::{
+    Bearing, MeshVec, MeshVecs, StateVec, bearing_dof, mesh_layout, planet_bearings, rotate,
+};
 pub use params::StepParams;
 use rotation::CarrierRotation;
 
@@ -133,9 +135,9 @@ pub struct Core<const D: usize, const M: usize> {
     z_cols: [[f64; D]; M],
     /// G = WᵀZ by columns (`g_cols[k][i]` = G_ik; G is symmetric but not bit for bit).
     g_cols: [[f64; M]; M],
-    q: [f64; D],
-    v: [f64; D],
-    a: [f64; D],
+    q: StateVec<D>,
+    v: StateVec<D>,
+    a: StateVec<D>,
     mesh_k: [f64; M],
     /// Each mesh's force at the last step's new state, N, positive pressing the drive
     /// flanks together: F_j = k_j (δ_j + β δ̇_j + offset_j), the spring's and Rayleigh's
@@ -245,9 +247,9 @@ impl<const D: usize, const M: usize> Core<D, M> {
             a0_inv_diag: std::array::from_fn(|i| a0_inv[(i, i)]),
             z_cols: std::array::from_fn(|j| std::array::from_fn(|i| z[(i, j)])),
             g_cols: std::array::from_fn(|k| std::array::from_fn(|i| g[(i, k)])),
-            q: [0.0; D],
-            v: [0.0; D],
-            a: [0.0; D],
+            q: StateVec([0.0; D]),
+            v: StateVec([0.0; D]),
+            a: StateVec([0.0; D]),
             mesh_k: [0.0; M],
             mesh_force: [0.0; M],
             geometric_k: [0.0; M],
@@ -283,13 +285,14 @@ impl<const D: usize, const M: usize> Core<D, M> {
         self.wt.dots(&xr)
     }
 
+    /// The stiffness function's k_j at `x` into `geometric_k` (the step copies it to
+    /// `mesh_k` under the linear law at its end, the contact laws' solve sets `mesh_k`).
     /// Inlined, so that the step loop's AVX2 build evaluates the meshes' lanes 4 wide.
     #[inline(always)]
     fn update_mesh(&mut self, mesh: &MeshModel, x: &[f64; D]) {
         // Mesh j's planet is j mod N (the sun's meshes, then the ring's).
         let spins: [f64; M] = std::array::from_fn(|j| x[model::planet(j % (M / 2)) + 2]);
         mesh.all_stiffness_lanes(&spins, &mut self.geometric_k, &mut self.tooth_memo);
-        self.mesh_k = self.geometric_k;
     }
 
     /// One step under the contact law `LAW` (`self.contact`'s code, see `by_law!`, or
@@ -333,6 +336,14 @@ impl<const D: usize, const M: usize> Core<D, M> {
         // Carrier frame at the predicted carrier angle: qr = T q̃, vr = T ṽ,
         // u = T(q̃ + β ṽ).
         let (sn, cs) = self.rotation.advance(qt[th_c]);
+        let linear = LAW == LINEAR || (LAW == ANY_LAW && self.contact == ContactModel::Linear);
+        // The contact laws' W(T q̃) while q̃ is in registers (see `solve_with_contact`;
+        // the sensed loop's out-of-line iteration forms its own).
+        let wq = if LAW == SEPARATION || LAW == BACKLASH {
+            self.projections_at(&qt, (sn, cs))
+        } else {
+            [0.0; M]
+        };
         let mut u = [0.0; D];
         let mut vr = vt;
         for i in 0..D {
@@ -349,35 +360,48 @@ impl<const D: usize, const M: usize> Core<D, M> {
         }
         rhs[th_c] += drive;
         rhs[model::SUN + 2] += sun_torque;
-        for &(i, j, m) in &self.mass_off {
-            rhs[i] -= p.alpha * m * vr[j];
-        }
+        // The carrier's x and y entries in locals, formed as the loop above forms them and
+        // updated in the same order (the same bits): read back from `rhs` as a pair, they
+        // spanned two of its stores, a failed store-to-load forward (perf: ≈ 6–12 % of
+        // the step's cycles on that line).
         let (cx, cy) = (model::CARRIER, model::CARRIER + 1);
+        let [mut rhs_x, mut rhs_y] =
+            [cx, cy].map(|i| self.neg_diag_k[i] * u[i] - self.alpha_mass_diag[i] * vr[i]);
+        for &(i, j, m) in &self.mass_off {
+            let f = p.alpha * m * vr[j];
+            match i {
+                _ if i == cx => rhs_x -= f,
+                _ if i == cy => rhs_y -= f,
+                _ => rhs[i] -= f,
+            }
+        }
         for (n, s) in self.bearings.iter().flatten().enumerate() {
             let i = bearing_dof(n);
             let f = s.k * (s.val[0] * u[cx] + s.val[1] * u[cy] + s.val[2] * u[i]);
-            rhs[cx] -= f * s.val[0];
-            rhs[cy] -= f * s.val[1];
+            rhs_x -= f * s.val[0];
+            rhs_y -= f * s.val[1];
             rhs[i] -= f * s.val[2];
         }
+        (rhs[cx], rhs[cy]) = (rhs_x, rhs_y);
         let y0 = self.solve_free(&rhs);
         let wy0 = self.wt.dots(&y0);
         let wu = self.wt.dots(&u);
-        let linear = LAW == LINEAR || (LAW == ANY_LAW && self.contact == ContactModel::Linear);
         let g = if linear {
-            self.solve_meshes(&self.factor_mesh(), &wy0, &wu, dt)?
+            let mut g = [0.0; M];
+            self.solve_meshes(&self.factor_mesh(&self.geometric_k), &wy0, &wu, dt, &mut g)?;
+            g
         } else {
             let at = Projected {
-                qt: &qt,
-                rot: (sn, cs),
                 wy0: &wy0,
                 wu: &wu,
                 dt,
             };
             if LAW == ANY_LAW {
-                self.solve_with_contact_out_of_line(&at)?
+                self.solve_with_contact_out_of_line(&at, (&qt, (sn, cs)))?
             } else {
-                self.solve_with_contact::<LAW>(&at)?
+                let mut g = [0.0; M];
+                self.solve_with_contact::<LAW>(&at, &wq, &mut g)?;
+                g
             }
         };
         let mut y = self.with_meshes(y0, &g);
@@ -390,6 +414,12 @@ impl<const D: usize, const M: usize> Core<D, M> {
             self.a[i] = y[i];
             self.q[i] = qt[i] + h4 * y[i];
             self.v[i] = vt[i] + h2 * y[i];
+        }
+        if linear {
+            // Here, not where `geometric_k` is written: copied at once, the copy's loads
+            // spanned the lanes' stores, a failed store-to-load forward (perf: ≈ 4–8 % of
+            // the step's cycles); at the step's end those stores have long been written.
+            self.mesh_k = self.geometric_k;
         }
         self.step += 1;
         Ok(())
