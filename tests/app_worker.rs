@@ -128,9 +128,10 @@ fn drop_joins_a_running_thread_that_nobody_reads() {
 }
 
 /// `Command::Pace`: held to 0.25× real time, the thread simulates at most a quarter of
-/// the wall time that passed, plus the one batch (15 ms of stepping, under 0.05 s
-/// simulated even at 3× real time) it runs before it finds itself ahead; and it does
-/// go on (the pace sleeps, it does not stop).
+/// the wall time that passed, plus the 40 samples (1 ms simulated) it steps between two
+/// looks at the pace, within 0.01 s (the stepper's speed does not enter: it stopped a
+/// whole batch, 15 ms of stepping, past the limit before, 0.056 s simulated at 3.7× real
+/// time); and it does go on (the pace sleeps, it does not stop).
 #[test]
 fn the_pace_holds_the_simulation_to_a_multiple_of_real_time() {
     let mut s = setup(237.0, None);
@@ -144,7 +145,7 @@ fn the_pace_holds_the_simulation_to_a_multiple_of_real_time() {
     let simulated_s = samples(&batches) as f64 / FS;
     println!("paced at 0.25×: {simulated_s:.3} s simulated in {wall_s:.3} s");
     assert!(
-        simulated_s <= 0.25 * wall_s + 0.05,
+        simulated_s <= 0.25 * wall_s + 0.01,
         "{simulated_s} s simulated in {wall_s} s"
     );
     assert!(

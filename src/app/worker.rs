@@ -367,7 +367,15 @@ impl Thread {
                         break;
                     }
                 }
-                if !self.running {
+                // Ahead of the pace within the batch: stop here, not a batch later (a whole
+                // batch past the limit was 0.056 s simulated at 0.25× real time once the
+                // stepper ran at 3.7×; `tests/app_worker.rs`).
+                if !self.running
+                    || !self
+                        .pace
+                        .wait_at(Instant::now(), self.run.sim.time_s())
+                        .is_zero()
+                {
                     break;
                 }
             }
