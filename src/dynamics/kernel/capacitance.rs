@@ -178,7 +178,8 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// g of (C⁻¹ + G) g = Wᵀy0 + `wu_offset`/c_k (`wy0` = Wᵀy0, `wu_offset` = Wᵀu +
     /// offset) into `g`, or the error of a stiffness the factorisation refused. (In
     /// place: how g travels decides how the compiler keeps it, in registers or in memory
-    /// element by element; the callers say which way measured better.)
+    /// element by element; the contact pass solves into a local and copies, 38
+    /// instructions a step fewer there, callgrind.)
     #[inline(always)]
     pub(super) fn solve_meshes(
         &self,

@@ -61,7 +61,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// inlined into the step loop, which is compiled once per law (see `by_law!`); the
     /// passes after it run out of line. `wq` = W(T q̃), formed by the step while q̃ is in
     /// registers (formed here from a q̃ handed over by reference, q̃ had to be stored for
-    /// it: ≈ 30 instructions a step, callgrind).
+    /// it: ≈ 40 instructions a step, callgrind).
     #[inline(always)]
     pub(super) fn solve_with_contact<const LAW: u8>(
         &mut self,
@@ -79,10 +79,9 @@ impl<const D: usize, const M: usize> Core<D, M> {
 
     /// [`Self::solve_with_contact`] for the law in `self.contact` (not the linear one),
     /// out of line: the sensed step loop's ([`super::ANY_LAW`]), in the AVX2 build where
-    /// the loop runs in it. W(T q̃) is formed here, from the predictor's displacement `qt`
-    /// and the (sin, cos) `rot` of its rotation into the carrier frame (formed in the
-    /// sensed loop, the loop with the transfer path's forces took ≈ 280 instructions a
-    /// step more, callgrind: its compilation changed, not its work).
+    /// the loop runs in it. W(T q̃) is formed here, as before, from the predictor's
+    /// displacement `qt` and the (sin, cos) `rot` of its rotation into the carrier frame
+    /// (forming it in the sensed loop instead was not measured on its own).
     #[inline(always)]
     pub(super) fn solve_with_contact_out_of_line(
         &mut self,
