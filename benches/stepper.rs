@@ -5,23 +5,16 @@
 //! `energy-demo` with two faults (issue 10); the sensors and sampling of issue 12; and how
 //! long a preset's stiffness tables take.
 
+mod common;
+
+use common::{RPM, warmed};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use gearscope::dynamics::{RunConfig, Simulation};
+use gearscope::dynamics::RunConfig;
 use gearscope::gearset::{ContactModel, GearSet, MeshForce, Sampling, SensorModel};
 use gearscope::mesh::{Fault, MeshModel};
 
-/// A run of `gs` past its start-up (0.2 s: the load and the mesh impulses are on).
-fn warmed(gs: &GearSet, config: &RunConfig) -> Simulation {
-    let mut sim = Simulation::new(gs, config);
-    sim.judge_from(0.2);
-    for _ in 0..8_000 {
-        sim.next_sample().unwrap();
-    }
-    sim
-}
-
 fn steps(c: &mut Criterion) {
-    let mut config = RunConfig::paper(237.0);
+    let mut config = RunConfig::paper(RPM);
     const STEPS: u64 = 100_000;
     let mut group = c.benchmark_group("newmark");
     group.throughput(Throughput::Elements(STEPS));
@@ -41,12 +34,7 @@ fn steps(c: &mut Criterion) {
             0.0,
         ),
     ] {
-        config.faults = vec![Fault::planet_break(0, 1, p)];
-        let mut gs = GearSet::load("yang2017").unwrap();
-        gs.mesh.contact.model = contact;
-        gs.mesh.contact.sun_backlash_m = 50e-6;
-        gs.mesh.contact.ring_backlash_m = 50e-6;
-        let mut sim = warmed(&gs, &config);
+        let mut sim = common::paper(contact, p);
         group.bench_function(name, |b| {
             b.iter(|| {
                 for _ in 0..STEPS {
@@ -119,13 +107,8 @@ fn steps(c: &mut Criterion) {
         });
     }
     // The energy model with a crack and a spall: table lookups instead of the parabola.
-    let gs = GearSet::load("energy-demo").unwrap();
-    let two = [
-        Fault::parse("crack@planet1#1,depth=0.5").unwrap(),
-        Fault::parse("spall@sun#3,start=0.3,length=0.3,width=0.5").unwrap(),
-    ];
-    config.faults = two.to_vec();
-    let mut sim = warmed(&gs, &config);
+    let (gs, two) = common::energy_demo();
+    let mut sim = common::energy(&two);
     group.bench_function("energy_demo_18dof_steps_two_faults", |b| {
         b.iter(|| {
             for _ in 0..STEPS {

@@ -34,6 +34,12 @@ fn rounded_floor(v: f64) -> f64 {
     if r > v { r - 1.0 } else { r }
 }
 
+/// The first M of a padded per-mesh array.
+#[inline(always)]
+fn first<T: Copy, const M: usize>(v: &[T; MAX_MESHES]) -> [T; M] {
+    std::array::from_fn(|j| v[j])
+}
+
 /// The pair curves of the meshes, by mesh, padded to [`MAX_MESHES`].
 #[derive(Debug, Clone, PartialEq)]
 enum Curves {
@@ -45,12 +51,12 @@ enum Curves {
     },
     /// The tables of all meshes' curves, each distinct table once, one after another
     /// (`values`); by mesh, where its table starts, its 1/(sample spacing) in 1/pitch and
-    /// the last sample an interval of it starts at (as f64, the lookup's min in f64).
+    /// the last sample an interval of it starts at.
     Table {
         values_n_per_m: Vec<f64>,
         start: [usize; MAX_MESHES],
         inv_step: [f64; MAX_MESHES],
-        last_start: [f64; MAX_MESHES],
+        last_start: [i32; MAX_MESHES],
     },
 }
 
@@ -97,7 +103,7 @@ impl MeshLanes {
                 values_n_per_m: Vec::new(),
                 start: [0; MAX_MESHES],
                 inv_step: zero,
-                last_start: zero,
+                last_start: [0; MAX_MESHES],
             },
         };
         let mut tables: Vec<(*const f64, usize)> = Vec::new();
@@ -152,9 +158,19 @@ impl MeshLanes {
                         }
                     };
                     inv_step[j] = inv;
-                    last_start[j] = f64::from(last);
+                    last_start[j] = last;
                 }
                 _ => return None,
+            }
+        }
+        // The lookup truncates u = (X + j) (len − 1)/e < pairs (len − 1)/e to an i32
+        // (`sums`): tables too fine for that, or of a contact ratio that is not a positive
+        // number, take the mesh-by-mesh path.
+        if let Curves::Table { inv_step, .. } = &curves {
+            let pairs = lanes.pairs as f64;
+            let fits = |&v: &f64| (0.0..2_147_483_648.0).contains(&(pairs * v));
+            if !inv_step.iter().all(fits) {
+                return None;
             }
         }
         lanes.curves = curves;
@@ -181,7 +197,7 @@ impl MeshLanes {
     ) -> Option<([f64; M], [f64; M])> {
         const { assert!(M <= MAX_MESHES, "more meshes than the lanes hold") };
         debug_assert_eq!(M, self.meshes, "the lanes' mesh count");
-        let lane = |v: &[f64; MAX_MESHES]| -> [f64; M] { std::array::from_fn(|j| v[j]) };
+        let lane = |v: &[f64; MAX_MESHES]| -> [f64; M] { first(v) };
         let (offset, e) = (lane(&self.offset_pitch), lane(&self.contact_ratio));
         let mut gamma = [0.0; M];
         for j in 0..M {
@@ -224,21 +240,25 @@ impl MeshLanes {
                 inv_step,
                 last_start,
             } => {
-                let (inv_step, last) = (lane(inv_step), lane(last_start));
+                let (inv_step, last): ([f64; M], [i32; M]) = (lane(inv_step), first(last_start));
                 for _ in 0..self.pairs {
                     for j in 0..M {
                         // `PairTable::inside`'s lookup: u = X (len − 1)/e, its interval
-                        // min(⌊u⌋, len − 2) (u ≥ 0: ⌊u⌋ is the truncation), f = u − ⌊u⌋.
+                        // i = min(⌊u⌋, len − 2) (u ≥ 0: ⌊u⌋ is the truncation), f = u − i.
+                        // Truncated to an i32 and the min taken there (4 lanes, a
+                        // conversion each way): ⌊u⌋ by `rounded_floor`, the min in f64 and
+                        // a conversion for the index cost ≈ 16 instructions a step more
+                        // for energy-demo's two pairs (callgrind).
                         let u = x[j] * inv_step[j];
-                        let i = rounded_floor(u);
-                        let i = if i > last[j] { last[j] } else { i };
-                        let f = u - i;
-                        // SAFETY: 0 ≤ i ≤ len − 2 of mesh j's table (u ≥ 0, and below
-                        // (X + 3)(len − 1)/e < 2³¹ · 4: exact and in an i32), which starts
-                        // at start[j] in `values`: both samples are in it. The lookup
-                        // runs for pairs past e too (their value is discarded).
+                        // SAFETY: 0 ≤ u < pairs (len − 1)/e < 2³¹ (X ∈ [0, 1) plus the pair's
+                        // number, checked in `new`; u is finite: γ passed `exact`).
+                        let i = unsafe { u.to_int_unchecked::<i32>() }.min(last[j]);
+                        let f = u - f64::from(i);
+                        // SAFETY: 0 ≤ i ≤ len − 2 of mesh j's table, which starts at
+                        // start[j] in `values`: both samples are in it. The lookup runs
+                        // for pairs past e too (their value is discarded).
                         let (a, b) = unsafe {
-                            let at = start[j] + i.to_int_unchecked::<i32>() as u32 as usize;
+                            let at = start[j] + i as u32 as usize;
                             (
                                 *values_n_per_m.get_unchecked(at),
                                 *values_n_per_m.get_unchecked(at + 1),
@@ -369,6 +389,22 @@ mod tests {
             let want = if x == 0.0 { 0.0 } else { x.floor() };
             assert_eq!(rounded_floor(x).to_bits(), want.to_bits(), "⌊{x}⌋");
         }
+    }
+
+    /// The table lookup truncates u = (X + j)(len − 1)/e to an i32: a contact ratio so
+    /// small that u could pass 2³¹, or one that is not a number, gets no lanes (the
+    /// mesh-by-mesh path then evaluates those meshes), and an ordinary one does.
+    #[test]
+    fn tables_whose_lookup_overflows_an_i32_get_no_lanes() {
+        use crate::mesh::pair::{PairCurve, PairTable};
+        let lanes_of = |e: f64| {
+            let curve = PairCurve::Table(PairTable::new(e, vec![1e8, 2e8, 1e8]));
+            MeshLanes::new(35, &[&curve, &curve], (&[0.0], &[0.0]))
+        };
+        assert!(lanes_of(1.6).is_some());
+        // inv_step = 2/e: 2e10 per pitch, u up to 2e10 > 2³¹.
+        assert!(lanes_of(1e-10).is_none());
+        assert!(lanes_of(f64::NAN).is_none());
     }
 
     #[test]

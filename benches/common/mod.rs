@@ -1,0 +1,50 @@
+//! The step benchmarks' cases, shared by `stepper` (criterion, one case at a time) and
+//! `variants` (every case interleaved, against the paper's p = 1 case).
+
+use gearscope::dynamics::{RunConfig, Simulation};
+use gearscope::gearset::{ContactModel, GearSet};
+use gearscope::mesh::Fault;
+
+/// The paper's speed, rpm.
+pub const RPM: f64 = 237.0;
+
+/// A run of `gs` past its start-up (0.2 s: the load and the mesh impulses are on).
+pub fn warmed(gs: &GearSet, config: &RunConfig) -> Simulation {
+    let mut sim = Simulation::new(gs, config);
+    sim.judge_from(0.2);
+    for _ in 0..8_000 {
+        sim.next_sample().unwrap();
+    }
+    sim
+}
+
+/// yang2017 at 237 rpm with planet 1's tooth 1 broken by `p` (0: healthy) under the
+/// contact law `contact` (50 µm backlash on both meshes), warmed up.
+pub fn paper(contact: ContactModel, p: f64) -> Simulation {
+    let mut config = RunConfig::paper(RPM);
+    config.faults = vec![Fault::planet_break(0, 1, p)];
+    let mut gs = GearSet::load("yang2017").unwrap();
+    gs.mesh.contact.model = contact;
+    gs.mesh.contact.sun_backlash_m = 50e-6;
+    gs.mesh.contact.ring_backlash_m = 50e-6;
+    warmed(&gs, &config)
+}
+
+/// `energy-demo` (the energy method's stiffness tables) and its two faults: a crack on
+/// planet 1's tooth 1 and a spall on the sun's tooth 3.
+pub fn energy_demo() -> (GearSet, [Fault; 2]) {
+    let gs = GearSet::load("energy-demo").unwrap();
+    let two = [
+        Fault::parse("crack@planet1#1,depth=0.5").unwrap(),
+        Fault::parse("spall@sun#3,start=0.3,length=0.3,width=0.5").unwrap(),
+    ];
+    (gs, two)
+}
+
+/// `energy-demo` at 237 rpm with `faults`, warmed up.
+pub fn energy(faults: &[Fault]) -> Simulation {
+    let (gs, _) = energy_demo();
+    let mut config = RunConfig::paper(RPM);
+    config.faults = faults.to_vec();
+    warmed(&gs, &config)
+}
