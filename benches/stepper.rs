@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{RPM, warmed};
+use common::{RPM, Run, warmed};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use gearscope::dynamics::RunConfig;
 use gearscope::gearset::{ContactModel, GearSet, MeshForce, Sampling, SensorModel};
@@ -19,7 +19,8 @@ fn steps(c: &mut Criterion) {
     let mut group = c.benchmark_group("newmark");
     group.throughput(Throughput::Elements(STEPS));
     // The p = 1 runs of `separation` and `backlash` rattle (contact flips in many steps,
-    // each a second solve): their worst case; `separation_healthy` keeps contact.
+    // each a second solve): their worst case; `separation_healthy` keeps contact. Each
+    // case's steps are timed within runs of the paper's 5 s (`common::Run`).
     for (name, contact, p) in [
         ("yang2017_18dof_steps", ContactModel::Linear, 1.0),
         (
@@ -34,16 +35,13 @@ fn steps(c: &mut Criterion) {
             0.0,
         ),
     ] {
-        let mut sim = common::paper(contact, p);
+        let mut run = Run::new(move || common::paper(contact, p));
         group.bench_function(name, |b| {
-            b.iter(|| {
-                for _ in 0..STEPS {
-                    sim.step().unwrap();
-                }
-            })
+            b.iter_custom(|iters| (0..iters).map(|_| run.time_steps(STEPS)).sum())
         });
         if contact == ContactModel::Linear {
             // Whole samples: the sensor and the validity monitor on top of 25 steps each.
+            let mut sim = common::paper(contact, p);
             group.bench_function("yang2017_18dof_steps_via_samples", |b| {
                 b.iter(|| {
                     for _ in 0..STEPS / 25 {
@@ -108,13 +106,9 @@ fn steps(c: &mut Criterion) {
     }
     // The energy model with a crack and a spall: table lookups instead of the parabola.
     let (gs, two) = common::energy_demo();
-    let mut sim = common::energy(&two);
+    let mut run = Run::new(move || common::energy(&two));
     group.bench_function("energy_demo_18dof_steps_two_faults", |b| {
-        b.iter(|| {
-            for _ in 0..STEPS {
-                sim.step().unwrap();
-            }
-        })
+        b.iter_custom(|iters| (0..iters).map(|_| run.time_steps(STEPS)).sum())
     });
     group.finish();
     // Building the energy tables of a preset: healthy pairs of both meshes and one table

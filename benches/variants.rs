@@ -5,15 +5,14 @@
 //! "Speed"); here every round times one slice of `SLICE` steps (default 10 000, ≈ 2 ms)
 //! of each case in turn, so each case's time is divided by the paper case's time of the
 //! same round, and the ratio's median over the rounds (default 400) and its quartiles are
-//! reported beside each case's median steps/s. A ratio of 0.9 is 10 % slower.
+//! reported beside each case's median steps/s. A ratio of 0.9 is 10 % slower. Each case
+//! runs from its warmed state to the paper's 5 s and again (`common::Run`).
 
 mod common;
 
-use common::{energy, energy_demo, paper};
-use gearscope::dynamics::Simulation;
+use common::{Run, energy, energy_demo, paper};
 use gearscope::gearset::ContactModel;
 use gearscope::mesh::Fault;
-use std::time::Instant;
 
 /// The value at fraction `q` ∈ [0, 1] of the sorted `v` (nearest rank).
 fn quantile(v: &mut [f64], q: f64) -> f64 {
@@ -42,25 +41,31 @@ fn main() {
     let rounds = count(args.first(), "ROUNDS", 400);
     let slice = count(args.get(1), "SLICE", 10_000);
     let (_, two) = energy_demo();
-    let mut cases: Vec<(&str, Simulation)> = vec![
-        ("paper p = 1 (linear)", paper(ContactModel::Linear, 1.0)),
-        ("separation p = 1", paper(ContactModel::Separation, 1.0)),
-        ("backlash p = 1", paper(ContactModel::Backlash, 1.0)),
-        ("separation healthy", paper(ContactModel::Separation, 0.0)),
-        ("energy-demo, two faults", energy(&two)),
+    let break_1 = [Fault::planet_break(0, 1, 1.0)];
+    let mut cases: Vec<(&str, Run)> = vec![
         (
-            "energy-demo, p = 1",
-            energy(&[Fault::planet_break(0, 1, 1.0)]),
+            "paper p = 1 (linear)",
+            Run::new(|| paper(ContactModel::Linear, 1.0)),
         ),
+        (
+            "separation p = 1",
+            Run::new(|| paper(ContactModel::Separation, 1.0)),
+        ),
+        (
+            "backlash p = 1",
+            Run::new(|| paper(ContactModel::Backlash, 1.0)),
+        ),
+        (
+            "separation healthy",
+            Run::new(|| paper(ContactModel::Separation, 0.0)),
+        ),
+        ("energy-demo, two faults", Run::new(move || energy(&two))),
+        ("energy-demo, p = 1", Run::new(move || energy(&break_1))),
     ];
     let mut seconds = vec![Vec::with_capacity(rounds); cases.len()];
     for _ in 0..rounds {
-        for ((_, sim), s) in cases.iter_mut().zip(&mut seconds) {
-            let start = Instant::now();
-            for _ in 0..slice {
-                sim.step().unwrap();
-            }
-            s.push(start.elapsed().as_secs_f64());
+        for ((_, run), s) in cases.iter_mut().zip(&mut seconds) {
+            s.push(run.time_steps(slice as u64).as_secs_f64());
         }
     }
     println!(

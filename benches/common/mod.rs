@@ -4,9 +4,50 @@
 use gearscope::dynamics::{RunConfig, Simulation};
 use gearscope::gearset::{ContactModel, GearSet};
 use gearscope::mesh::Fault;
+use std::time::{Duration, Instant};
 
 /// The paper's speed, rpm.
 pub const RPM: f64 = 237.0;
+
+/// The paper's run length, s: the step benchmarks time steps of runs no longer than this
+/// ([`Run`]).
+pub const RUN_S: f64 = 5.0;
+
+/// A case's run, started again from its warmed state before it would pass [`RUN_S`]. A
+/// benchmark that stepped one run for as long as it measures (criterion: 5 s of this
+/// machine's time, ≈ 25 s of the run's) timed states no run of the paper's length
+/// reaches, and `separation` at p = 1 rattles until its carrier runs away: NaN from
+/// t = 6.19 s (README, "Speed"), whose steps (the mesh-by-mesh stiffness path, the
+/// rotation's exact `sin_cos`) were what criterion measured for that case.
+pub struct Run {
+    make: Box<dyn Fn() -> Simulation>,
+    sim: Simulation,
+    dt_s: f64,
+}
+
+impl Run {
+    /// The run of the case `make` builds (warmed up, see [`warmed`]).
+    pub fn new(make: impl Fn() -> Simulation + 'static) -> Self {
+        Self {
+            sim: make(),
+            make: Box::new(make),
+            dt_s: RunConfig::paper(RPM).dt_s,
+        }
+    }
+
+    /// The time `steps` steps take; the run is started again first (not timed) where
+    /// they would take it past [`RUN_S`].
+    pub fn time_steps(&mut self, steps: u64) -> Duration {
+        if self.sim.time_s() + steps as f64 * self.dt_s > RUN_S {
+            self.sim = (self.make)();
+        }
+        let start = Instant::now();
+        for _ in 0..steps {
+            self.sim.step().unwrap();
+        }
+        start.elapsed()
+    }
+}
 
 /// A run of `gs` past its start-up (0.2 s: the load and the mesh impulses are on).
 pub fn warmed(gs: &GearSet, config: &RunConfig) -> Simulation {
