@@ -36,7 +36,9 @@ impl Run {
     }
 
     /// The time `steps` steps take; the run is started again first (not timed) where
-    /// they would take it past [`RUN_S`].
+    /// they would take it past [`RUN_S`]. Panics where the run's state is no longer
+    /// finite after them (`step` does not check it; a time of NaN steps is no measure of
+    /// the case).
     pub fn time_steps(&mut self, steps: u64) -> Duration {
         if self.sim.time_s() + steps as f64 * self.dt_s > RUN_S {
             self.sim = (self.make)();
@@ -45,7 +47,14 @@ impl Run {
         for _ in 0..steps {
             self.sim.step().unwrap();
         }
-        start.elapsed()
+        let elapsed = start.elapsed();
+        let state = self.sim.state();
+        assert!(
+            state.displacement.iter().all(|q| q.is_finite()),
+            "the run diverged by t = {} s: its steps' time would be NaN arithmetic's",
+            state.time_s
+        );
+        elapsed
     }
 }
 

@@ -197,8 +197,8 @@ impl MeshLanes {
     ) -> Option<([f64; M], [f64; M])> {
         const { assert!(M <= MAX_MESHES, "more meshes than the lanes hold") };
         debug_assert_eq!(M, self.meshes, "the lanes' mesh count");
-        let lane = |v: &[f64; MAX_MESHES]| -> [f64; M] { first(v) };
-        let (offset, e) = (lane(&self.offset_pitch), lane(&self.contact_ratio));
+        let (offset, e): ([f64; M], [f64; M]) =
+            (first(&self.offset_pitch), first(&self.contact_ratio));
         let mut gamma = [0.0; M];
         for j in 0..M {
             gamma[j] = contact_gamma(self.planet_teeth, offset[j], mesh_spin_rad[j]);
@@ -225,7 +225,8 @@ impl MeshLanes {
                 b,
                 k_min_n_per_m,
             } => {
-                let (a, b, k_min) = (lane(a), lane(b), lane(k_min_n_per_m));
+                let (a, b, k_min): ([f64; M], [f64; M], [f64; M]) =
+                    (first(a), first(b), first(k_min_n_per_m));
                 for _ in 0..self.pairs {
                     for j in 0..M {
                         let v = parabola(a[j], b[j], k_min[j], x[j]);
@@ -240,7 +241,7 @@ impl MeshLanes {
                 inv_step,
                 last_start,
             } => {
-                let (inv_step, last): ([f64; M], [i32; M]) = (lane(inv_step), first(last_start));
+                let (inv_step, last): ([f64; M], [i32; M]) = (first(inv_step), first(last_start));
                 for _ in 0..self.pairs {
                     for j in 0..M {
                         // `PairTable::inside`'s lookup: u = X (len − 1)/e, its interval
