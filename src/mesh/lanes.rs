@@ -34,6 +34,17 @@ fn rounded_floor(v: f64) -> f64 {
     if r > v { r - 1.0 } else { r }
 }
 
+/// What [`MeshLanes::sums`] gives for each of M meshes: the healthy stiffness and where
+/// each mesh's contact is (the faulted meshes' sums start from it).
+pub(super) struct LaneSums<const M: usize> {
+    /// Σ k(X + i) over the pairs in contact, N/m.
+    pub(super) k_n_per_m: [f64; M],
+    /// ⌊γ⌋: which pairs are in contact (the faulted meshes' tooth numbering).
+    pub(super) base: [f64; M],
+    /// X = γ − ⌊γ⌋, pitches: the newest pair's contact position.
+    pub(super) x: [f64; M],
+}
+
 /// The first M of a padded per-mesh array.
 #[inline(always)]
 fn first<T: Copy, const M: usize>(v: &[T; MAX_MESHES]) -> [T; M] {
@@ -185,16 +196,13 @@ impl MeshLanes {
         }
     }
 
-    /// The healthy stiffness of each of the M meshes, N/m, mesh j's planet at spin
-    /// `mesh_spin_rad[j]` (φ relative to the carrier), and each mesh's ⌊γ⌋ (which pairs
-    /// are in contact: the faulted meshes' tooth numbering); `None` where some |γ| ≥ 2⁵¹
-    /// or is NaN (the caller's mesh-by-mesh path handles those exactly). M must be the
-    /// number of meshes the lanes were built with.
+    /// The healthy stiffness of each of the M meshes, mesh j's planet at spin
+    /// `mesh_spin_rad[j]` (φ relative to the carrier), with each mesh's ⌊γ⌋ and X
+    /// ([`LaneSums`]); `None` where some |γ| ≥ 2⁵¹ or is NaN (the caller's
+    /// mesh-by-mesh path handles those exactly). M must be the number of meshes the
+    /// lanes were built with.
     #[inline(always)]
-    pub(super) fn sums<const M: usize>(
-        &self,
-        mesh_spin_rad: &[f64; M],
-    ) -> Option<([f64; M], [f64; M])> {
+    pub(super) fn sums<const M: usize>(&self, mesh_spin_rad: &[f64; M]) -> Option<LaneSums<M>> {
         const { assert!(M <= MAX_MESHES, "more meshes than the lanes hold") };
         debug_assert_eq!(M, self.meshes, "the lanes' mesh count");
         let (offset, e): ([f64; M], [f64; M]) =
@@ -211,11 +219,12 @@ impl MeshLanes {
             return None;
         }
         let base = gamma.map(rounded_floor);
-        let mut x = [0.0; M];
+        let mut x0 = [0.0; M];
         for j in 0..M {
             // X ≥ 0: γ ≥ ⌊γ⌋ exactly, and rounding keeps the sign of the difference.
-            x[j] = gamma[j] - base[j];
+            x0[j] = gamma[j] - base[j];
         }
+        let mut x = x0;
         // Σ k(X + j) in order of j; a pair past e adds +0.0, which leaves the sum's bits
         // (the sum is ≥ 0 and not −0: it starts at +0 and adds curve values ≥ 0).
         let mut k = [0.0; M];
@@ -272,7 +281,11 @@ impl MeshLanes {
                 }
             }
         }
-        Some((k, base))
+        Some(LaneSums {
+            k_n_per_m: k,
+            base,
+            x: x0,
+        })
     }
 }
 
@@ -317,7 +330,10 @@ mod tests {
         for i in 0..100_000 {
             let phi = -std::f64::consts::TAU * f64::from(i) / 100_000.0;
             let spins = [phi, phi - 0.3, phi + 1.1, phi, phi - 0.3, phi + 1.1];
-            let (got, _) = lanes.sums(&spins).expect("small spins round exactly");
+            let got = lanes
+                .sums(&spins)
+                .expect("small spins round exactly")
+                .k_n_per_m;
             let want = by_mesh(&m, &spins);
             for j in 0..6 {
                 assert_eq!(got[j].to_bits(), want[j].to_bits(), "mesh {j} at {phi}");
@@ -331,10 +347,10 @@ mod tests {
     fn shifted_phase_offsets_reach_the_lanes() {
         // The Floquet analysis shifts the model's phase offsets step by step: the lanes
         // follow them.
-        use crate::mesh::ToothMemo;
+        use crate::mesh::MeshMemos;
         let (mut m, _) = yang();
         let base = m.phasing().clone();
-        let (mut memo, mut out) = ([ToothMemo::EMPTY; 6], [0.0; 6]);
+        let (mut memo, mut out) = (MeshMemos::EMPTY, [0.0; 6]);
         for i in 0..1000 {
             m.shift_phase_offsets(&base, f64::from(i) * 0.013);
             let spins = [0.2; 6];
@@ -353,7 +369,7 @@ mod tests {
         // γ = −φ z/2π: z = 35 puts 2⁵¹ at φ ≈ 4.04e14 rad.
         for bad in [f64::NAN, f64::INFINITY, -f64::INFINITY, 1e15, -1e15] {
             let spins = [0.1, 0.2, bad, 0.1, 0.2, 0.3];
-            assert_eq!(lanes.sums(&spins), None, "spin {bad}");
+            assert!(lanes.sums(&spins).is_none(), "spin {bad}");
         }
         assert!(lanes.sums(&[1e13; 6]).is_some());
     }
@@ -414,7 +430,7 @@ mod tests {
         // mesh) and the ring; and the energy model (its tables, and table faults). The
         // spins run forwards and back, so the memos renumber and skip both ways; each
         // step's stiffness of every mesh is `stiffness`'s, bit for bit.
-        use crate::mesh::{Fault, ToothMemo};
+        use crate::mesh::{Fault, MeshMemos};
         let cases = [
             ("yang2017", vec!["break@planet1#1,size=1"]),
             (
@@ -438,12 +454,18 @@ mod tests {
                 MeshModel::healthy(&gs),
             );
             assert!(m.lanes().is_some(), "{preset} has lanes");
-            let (mut memo, mut out) = ([ToothMemo::EMPTY; 6], [0.0; 6]);
+            let (mut memo, mut out) = (MeshMemos::EMPTY, [0.0; 6]);
             // Mesh-steps where the fault changed the stiffness, and where a faulted
             // mesh's numbering said no faulted tooth is in contact (the lanes' sum kept).
             let (mut changed, mut kept) = (0, 0);
             for i in (0..60_000).chain((0..60_000).rev()) {
                 let phi = -0.000_37 * f64::from(i);
+                if i % 5000 == 7 {
+                    // A diverged step (the mesh-by-mesh path renumbers the memos at a
+                    // NaN ⌊γ⌋) between two ordinary ones changes no later bits.
+                    let mut junk = [0.0; 6];
+                    m.all_stiffness_lanes(&[f64::NAN; 6], &mut junk, &mut memo);
+                }
                 let spins = [phi, phi - 0.1, phi - 0.2, phi, phi - 0.1, phi - 0.2];
                 m.all_stiffness_lanes(&spins, &mut out, &mut memo);
                 let (want, well) = (by_mesh(&m, &spins), by_mesh(&healthy, &spins));
@@ -454,7 +476,7 @@ mod tests {
                         "{preset}, mesh {j} at {phi}"
                     );
                     changed += usize::from(out[j] != well[j]);
-                    kept += usize::from(m.faulted_meshes.contains(&j) && memo[j].healthy);
+                    kept += usize::from(m.faulted_mask >> j & 1 == 1 && memo.tooth(j).healthy);
                 }
             }
             // 120 000 steps: each faulted tooth meets its mesh ≈ 7 times for ≈ e/35 of
@@ -476,12 +498,14 @@ mod tests {
         ) {
             let (m, lanes) = yang();
             let spins = spins.map(|s| s * scale);
-            let (got, base) = lanes.sums(&spins).expect("below 2⁵¹ pitches");
+            let LaneSums { k_n_per_m: got, base, x, .. } =
+                lanes.sums(&spins).expect("below 2⁵¹ pitches");
             let want = by_mesh(&m, &spins);
             for j in 0..6 {
                 prop_assert_eq!(got[j].to_bits(), want[j].to_bits(), "mesh {} at {}", j, spins[j]);
                 let gamma = contact_gamma(lanes.planet_teeth, lanes.offset_pitch[j], spins[j]);
                 prop_assert_eq!(base[j], gamma.floor());
+                prop_assert_eq!(x[j].to_bits(), (gamma - gamma.floor()).to_bits());
             }
         }
     }

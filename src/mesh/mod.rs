@@ -15,7 +15,7 @@ mod pair;
 mod phasing;
 
 pub use faults::{Fault, FaultError, FaultKind, Gear, ToothRef};
-pub use model::{MeshModel, ToothMemo};
+pub use model::{MeshMemos, MeshModel, ToothMemo};
 pub use pair::{PairCurve, PairStiffness, PairTable};
 pub use phasing::MeshPhasing;
 

@@ -10,8 +10,10 @@ use super::phasing::MeshPhasing;
 use super::{MeshKind, MeshState, PairContact};
 use crate::gearset::{GearSet, StiffnessModel};
 
+mod lane_memos;
 mod numbering;
 
+pub use lane_memos::MeshMemos;
 pub use numbering::ToothMemo;
 use numbering::floor;
 
@@ -63,8 +65,9 @@ pub struct MeshModel {
     pub energy: Option<Box<EnergyStage>>,
     mean_n_per_m: [f64; 2],
     faulted: Vec<MeshFaults>,
-    /// The meshes with a fault, in the 2N order (their stiffness from the fault curves).
-    pub(super) faulted_meshes: Vec<usize>,
+    /// The meshes with a fault, bit j for mesh j in the 2N order (their stiffness from
+    /// the fault curves): what the lanes' path checks (it has lanes for ≤ 24 meshes).
+    pub(super) faulted_mask: u32,
     /// Every mesh's healthy stiffness in lanes (the paper model's parabolas or the
     /// energy model's tables).
     lanes: Option<MeshLanes>,
@@ -137,7 +140,7 @@ impl MeshModel {
             energy,
             mean_n_per_m: mean,
             faulted: vec![MeshFaults::default(); 2 * n],
-            faulted_meshes: Vec::new(),
+            faulted_mask: 0,
             lanes: None,
         };
         for f in &faults {
@@ -168,9 +171,9 @@ impl MeshModel {
                 }
             }
         }
-        model.faulted_meshes = (0..2 * n)
+        model.faulted_mask = (0..2 * n)
             .filter(|&j| !model.faulted[j].is_empty())
-            .collect();
+            .fold(0, |mask, j| mask | 1u32.checked_shl(j as u32).unwrap_or(0));
         let meshes: Vec<&PairCurve> = [&model.sun_pair, &model.ring_pair]
             .iter()
             .flat_map(|&c| std::iter::repeat_n(c, n))
@@ -298,16 +301,17 @@ impl MeshModel {
     /// A faulted mesh's Σ k over its pairs at ⌊γ⌋ = `base`, X = `x`: [`Self::stiffness`]
     /// with the tooth numbering and each pair's fault curve remembered in `memo` between
     /// calls (the step loop's path: the same sum in the same order, so bit-identical,
-    /// without the modulo operations and the fault searches). Inlined into the step loop
-    /// (a call per mesh cost ≈ 15 instructions of saved registers, callgrind).
+    /// without the modulo operations and the fault searches). `healthy(i, X + i)` is
+    /// pair i's healthy stiffness, N/m (the pair curve's, or the lanes' value of it).
+    /// Inlined into the step loop (a call per mesh cost ≈ 15 instructions of saved
+    /// registers, callgrind).
     #[inline(always)]
     fn faulted_sum(
         &self,
-        kind: MeshKind,
-        planet: usize,
         (pair, faults): (&PairCurve, &MeshFaults),
         (base, x): (f64, f64),
-        memo: &mut ToothMemo,
+        healthy: impl Fn(usize, f64) -> f64,
+        (kind, planet, memo): (MeshKind, usize, &mut ToothMemo),
     ) -> f64 {
         let e = pair.contact_ratio();
         if !in_contact_range(x) {
@@ -322,9 +326,8 @@ impl MeshModel {
             if xi > e {
                 break;
             }
-            // SAFETY: 0 ≤ X ≤ X + j ≤ e (checked above).
-            let healthy = unsafe { pair.inside(xi) };
-            k += faults.eval(memo.slot[j], xi, healthy, memo.planet[j], memo.central[j]);
+            let h = healthy(j, xi);
+            k += faults.eval(memo.slot[j], xi, h, memo.planet[j], memo.central[j]);
             xi += 1.0;
         }
         k
@@ -437,42 +440,6 @@ impl MeshModel {
         self.kind_stiffness(MeshKind::Ring, spins, faults_ring, out_ring, memo_ring);
     }
 
-    /// [`Self::all_stiffness`] for a kernel of M = 2N meshes, with each mesh's planet spin
-    /// given (`mesh_spin_rad[j]` for mesh j, so the sun's and the ring's mesh of a planet
-    /// hold the same spin): every mesh's healthy sum in lanes ([`MeshLanes`]), then each
-    /// faulted mesh's own where a faulted tooth is in contact; the same bits as
-    /// [`Self::all_stiffness`] (tests in `lanes`). Spins so large that the lanes'
-    /// rounding is not exact take [`Self::all_stiffness`].
-    #[inline(always)]
-    pub fn all_stiffness_lanes<const M: usize>(
-        &self,
-        mesh_spin_rad: &[f64; M],
-        out: &mut [f64; M],
-        memo: &mut [ToothMemo; M],
-    ) {
-        let n = M / 2;
-        match self.lanes.as_ref().and_then(|l| l.sums(mesh_spin_rad)) {
-            Some((k, base)) => {
-                *out = k;
-                for &j in &self.faulted_meshes {
-                    // No pair at this ⌊γ⌋ holds a faulted tooth: the lanes' healthy sum
-                    // is the faulted sum (each pair's term the healthy one, in order).
-                    if memo[j].base == base[j] && memo[j].healthy {
-                        continue;
-                    }
-                    let (kind, p) = if j < n {
-                        (MeshKind::Sun, j)
-                    } else {
-                        (MeshKind::Ring, j - n)
-                    };
-                    let (pair, faults, base, x) = self.position(kind, p, mesh_spin_rad[j]);
-                    out[j] = self.faulted_sum(kind, p, (pair, faults), (base, x), &mut memo[j]);
-                }
-            }
-            None => self.all_stiffness(&mesh_spin_rad[..n], out, memo),
-        }
-    }
-
     /// [`Self::all_stiffness`] for the meshes of one kind: each mesh's sum is
     /// [`Self::stiffness`]'s, the same bits (unit test below). The curve and offsets are
     /// looked up once and every slice is cut to one length, so the loop indexes without
@@ -496,7 +463,14 @@ impl MeshModel {
             out[p] = if faulted[p].is_empty() {
                 pair.contact_sum(position.1)
             } else {
-                self.faulted_sum(kind, p, (pair, &faulted[p]), position, &mut memo[p])
+                // SAFETY: 0 ≤ X ≤ X + i ≤ e (`faulted_sum` checks both).
+                let healthy = |_, xi| unsafe { pair.inside(xi) };
+                self.faulted_sum(
+                    (pair, &faulted[p]),
+                    position,
+                    healthy,
+                    (kind, p, &mut memo[p]),
+                )
             };
         }
     }

@@ -192,13 +192,27 @@ impl<const D: usize, const M: usize> Core<D, M> {
                 self.geometric_k[j]
             };
         }
-        let fac = self.factor_mesh(&self.mesh_k);
-        // Solved into a local and copied (solved in place into `g`: ≈ 38 instructions a
-        // step more under `separation`, callgrind).
-        let mut solved = [0.0; M];
-        self.solve_meshes(&fac, wy0, &wu_offset, dt, &mut solved)?;
-        *g = solved;
-        let wy = self.corrector_projections(&fac.c_inv, g, wy0, &wu_offset);
+        let free_flight = self.mesh_k.iter().fold(true, |open, &k| open & (k == 0.0));
+        let wy = if free_flight {
+            // No mesh carries a force. The solve would give what this gives without
+            // factoring: every pivot +∞, so g_j = r_j · (1/∞), the right-hand side's r_j
+            // times +0 (its sign kept, the same bits), and every row of Wᵀy summed,
+            // Wᵀy0 − G g = Wᵀy0 (a ±0 taken from each entry, which changes none but an
+            // exact zero's sign; c only decides the sides). Rattling runs fly in half
+            // their steps and more (README, "Speed").
+            for j in 0..M {
+                g[j] = (wy0[j] + wu_offset[j] * self.inv_c_k) * 0.0;
+            }
+            *wy0
+        } else {
+            let fac = self.factor_mesh(&self.mesh_k);
+            // Solved into a local and copied (solved in place into `g`: ≈ 38 instructions
+            // a step more under `separation`, callgrind).
+            let mut solved = [0.0; M];
+            self.solve_meshes(&fac, wy0, &wu_offset, dt, &mut solved)?;
+            *g = solved;
+            self.corrector_projections(&fac.c_inv, g, wy0, &wu_offset)
+        };
         let h4 = dt * dt / 4.0;
         let c: [f64; M] = std::array::from_fn(|j| -(wq[j] + h4 * wy[j]));
         Ok(sides::<LAW, M>(&c, &self.backlash))
@@ -297,6 +311,58 @@ mod tests {
         }
         // Half the rows of the 64 patterns are open ones.
         assert_eq!(open_rows, 6 * 32);
+    }
+
+    /// A pass with every mesh open (free flight) gives what the factorisation and solve
+    /// it skips give, bit for bit: g (its zeros' signs too) and the sides of the
+    /// corrector's compression, for right-hand sides of both signs over eight decades,
+    /// under both laws.
+    #[test]
+    fn free_flight_is_the_skipped_solve() {
+        fn check<const LAW: u8>(law: ContactModel) {
+            let rig = super::super::fixture::Rig::new(law);
+            let mut core = rig.core();
+            let vary = |j: usize, s: f64| ((j as f64 + s) * 1.7).sin() * 10f64.powi(j as i32 % 8);
+            let dt = 1e-6;
+            for round in 0..40 {
+                let s = f64::from(round);
+                let wy0: [f64; 6] = std::array::from_fn(|j| vary(j, 1.1 + s) * 1e5);
+                let wu: [f64; 6] = std::array::from_fn(|j| vary(j, 2.9 + s) * 1e-7);
+                let wq: [f64; 6] = std::array::from_fn(|j| vary(j, 0.4 + s) * 1e-6);
+                let at = Projected {
+                    wy0: &wy0,
+                    wu: &wu,
+                    dt,
+                };
+                let mut g = [f64::NAN; 6];
+                let sides_got = core
+                    .contact_pass::<LAW>(&at, &wq, &[OPEN; 6], &mut g)
+                    .unwrap();
+                // The full solve of six open meshes (their offsets are 0).
+                let fac = core.factor_mesh(&[0.0; 6]);
+                let mut want = [0.0; 6];
+                core.solve_meshes(&fac, &wy0, &wu, dt, &mut want).unwrap();
+                let wy = core.corrector_projections(&fac.c_inv, &want, &wy0, &wu);
+                let c: [f64; 6] = std::array::from_fn(|j| -(wq[j] + dt * dt / 4.0 * wy[j]));
+                assert_eq!(
+                    g.map(f64::to_bits),
+                    want.map(f64::to_bits),
+                    "{law:?} {round}"
+                );
+                assert_eq!(
+                    sides_got,
+                    sides::<LAW, 6>(&c, &core.backlash),
+                    "{law:?} {round}"
+                );
+                assert_eq!(
+                    wy.map(f64::to_bits),
+                    wy0.map(f64::to_bits),
+                    "{law:?} {round}"
+                );
+            }
+        }
+        check::<SEPARATION>(ContactModel::Separation);
+        check::<BACKLASH>(ContactModel::Backlash);
     }
 
     /// The law's sides as the `if` chain the selects replaced.

@@ -43,7 +43,7 @@ use super::config::SimError;
 use super::model::{self, CENTRAL_TRANSLATIONS, Model};
 use super::sensor::Sensors;
 use crate::gearset::ContactModel;
-use crate::mesh::{MeshModel, ToothMemo};
+use crate::mesh::{MeshMemos, MeshModel};
 use contact::Projected;
 use law::{ANY_LAW, BACKLASH, LINEAR, SEPARATION};
 use layout::{Bearing, MeshVecs, StateVec, bearing_dof, rotate};
@@ -147,8 +147,8 @@ pub struct Core<const D: usize, const M: usize> {
     mesh_force: [f64; M],
     /// k_j from the stiffness function alone, before the contact law.
     geometric_k: [f64; M],
-    /// Each mesh's tooth numbering between steps (see [`ToothMemo`]).
-    tooth_memo: [ToothMemo; M],
+    /// The meshes' tooth numbering between steps (see [`MeshMemos`]).
+    tooth_memo: MeshMemos<M>,
     contact: ContactModel,
     /// Backlash b_j per mesh, m.
     backlash: [f64; M],

@@ -51,7 +51,8 @@ pub struct ToothMemo {
     pub(in crate::mesh) central: [u32; 3],
     /// Which fault curve each of them uses (`MeshFaults::slot`).
     pub(in crate::mesh) slot: [u8; 3],
-    /// Every slot [`SLOT_HEALTHY`]: no pair at `base` holds a faulted tooth.
+    /// Every slot a sum can reach (j ≤ e) [`SLOT_HEALTHY`]: no pair in contact at `base`
+    /// holds a faulted tooth.
     pub(in crate::mesh) healthy: bool,
 }
 
@@ -87,7 +88,12 @@ impl MeshModel {
             memo.slot[j] = faults.slot(t, c);
             (t, c) = self.older(kind, t, c);
         }
-        memo.healthy = memo.slot == [SLOT_HEALTHY; 3];
+        // Only the pairs a sum can reach count: pair j is summed unless X + j > e, and
+        // X ≥ 0, so none with j > e (for e < 2 the third slot's tooth is never in contact;
+        // counting it kept a faulted mesh off the lanes' sum one mesh period in three more,
+        // callgrind: energy-demo with two faults 0.48 → 0.32 recomputed meshes a step).
+        let e = self.kind_curve(kind).0.contact_ratio();
+        memo.healthy = (0..3).all(|j| j as f64 > e || memo.slot[j] == SLOT_HEALTHY);
         memo.base = base;
     }
 
