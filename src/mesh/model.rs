@@ -301,16 +301,13 @@ impl MeshModel {
     /// A faulted mesh's Σ k over its pairs at ⌊γ⌋ = `base`, X = `x`: [`Self::stiffness`]
     /// with the tooth numbering and each pair's fault curve remembered in `memo` between
     /// calls (the step loop's path: the same sum in the same order, so bit-identical,
-    /// without the modulo operations and the fault searches). `healthy(i, X + i)` is
-    /// pair i's healthy stiffness, N/m (the pair curve's, or the lanes' value of it).
-    /// Inlined into the step loop (a call per mesh cost ≈ 15 instructions of saved
-    /// registers, callgrind).
+    /// without the modulo operations and the fault searches). Inlined into the step loop
+    /// (a call per mesh cost ≈ 15 instructions of saved registers, callgrind).
     #[inline(always)]
     fn faulted_sum(
         &self,
         (pair, faults): (&PairCurve, &MeshFaults),
         (base, x): (f64, f64),
-        healthy: impl Fn(usize, f64) -> f64,
         (kind, planet, memo): (MeshKind, usize, &mut ToothMemo),
     ) -> f64 {
         let e = pair.contact_ratio();
@@ -326,8 +323,9 @@ impl MeshModel {
             if xi > e {
                 break;
             }
-            let h = healthy(j, xi);
-            k += faults.eval(memo.slot[j], xi, h, memo.planet[j], memo.central[j]);
+            // SAFETY: 0 ≤ X ≤ X + j ≤ e (checked above).
+            let healthy = unsafe { pair.inside(xi) };
+            k += faults.eval(memo.slot[j], xi, healthy, memo.planet[j], memo.central[j]);
             xi += 1.0;
         }
         k
@@ -463,14 +461,7 @@ impl MeshModel {
             out[p] = if faulted[p].is_empty() {
                 pair.contact_sum(position.1)
             } else {
-                // SAFETY: 0 ≤ X ≤ X + i ≤ e (`faulted_sum` checks both).
-                let healthy = |_, xi| unsafe { pair.inside(xi) };
-                self.faulted_sum(
-                    (pair, &faulted[p]),
-                    position,
-                    healthy,
-                    (kind, p, &mut memo[p]),
-                )
+                self.faulted_sum((pair, &faulted[p]), position, (kind, p, &mut memo[p]))
             };
         }
     }

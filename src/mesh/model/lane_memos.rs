@@ -85,11 +85,8 @@ impl MeshModel {
             let memo = &mut memos.teeth[j];
             // From the lanes' ⌊γ⌋ and X, the same bits as `Self::position` gives (tests
             // in `lanes`).
-            let pair = self.kind_curve(kind).0;
-            // SAFETY: 0 ≤ X ≤ X + i ≤ e (`faulted_sum` checks both).
-            let healthy = |_, xi| unsafe { pair.inside(xi) };
-            let curves = (pair, &self.faulted[j]);
-            out[j] = self.faulted_sum(curves, (base, lanes.x[j]), healthy, (kind, p, memo));
+            let curves = (self.kind_curve(kind).0, &self.faulted[j]);
+            out[j] = self.faulted_sum(curves, (base, lanes.x[j]), (kind, p, memo));
             // No pair at this ⌊γ⌋ holds a faulted tooth: the lanes' healthy sum is the
             // faulted sum (each pair's term the healthy one, in order) until ⌊γ⌋ moves.
             if !(memo.base == base && memo.healthy) {
