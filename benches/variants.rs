@@ -1,7 +1,7 @@
 //! The step's variants against the paper's p = 1 case, interleaved (`cargo bench --bench
 //! variants [-- ROUNDS [SLICE]]`): issue 15 asks for the contact laws' and the energy
 //! model's steps within 10 % of the paper's. Criterion measures one case after another,
-//! seconds apart, and a virtual machine's speed can swing by 10–20 % between them (README,
+//! seconds apart, and a virtual machine's speed can swing by 10–20 % between them (docs/performance.md,
 //! "Speed"); here every round times one slice of `SLICE` steps (default 10 000, ≈ 2 ms)
 //! of each case in turn, so each case's time is divided by the paper case's time of the
 //! same round, and the ratio's median over the rounds (default 400) and its quartiles are

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Recordings as regression baselines (README "Recordings as regression baselines"):
+# Recordings as regression baselines (docs/guide/src/recordings.md):
 # records the paper's three 237-rpm runs (p = 0, 0.2, 1; short: 0.1 s), verifies each
 # with Rerun's own `rerun rrd verify`, checks that a second identical recording passes
 # `rerun rrd compare` (ordered) and `gearscope compare`, and compares each run with its

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Coverage-guided fuzzing (README "Fuzzing"): builds fuzz/ with `cargo afl` (AFL++ on
+# Coverage-guided fuzzing (docs/guide/src/fuzzing.md): builds fuzz/ with `cargo afl` (AFL++ on
 # stable Rust; install it once with `cargo install --locked cargo-afl --version 0.18.2`),
 # runs every target of
 # gearscope::fuzz::TARGETS for FUZZ_SECONDS (default 60) from its seed corpus in
@@ -11,7 +11,10 @@
 #   FUZZ_SECONDS=600 bash scripts/fuzz.sh csv # one target, longer
 #
 # Environment: FUZZ_SECONDS, FUZZ_OUT (AFL++'s output folder; default a temporary one),
-# FUZZ_TARGET_DIR (the instrumented build; default /var/cache/gearscope-fuzz-target).
+# FUZZ_TARGET_DIR (the instrumented build; default /var/cache/gearscope-fuzz-target),
+# AFL_OPT_LEVEL (cargo-afl's opt-level, default 3; scripts/test.sh's smoke run builds at 1:
+# cargo-afl compiles with one codegen unit, and gearscope's step loop at 3 is most of the
+# build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${FUZZ_SECONDS:-60}"

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs everything gearscope needs on a fresh Debian machine (idempotent).
+# Installs everything gearscope needs on a fresh Debian machine (idempotent): the system
+# packages, Rerun's CLI, cargo-afl and mdbook.
 # Rust 1.95 (rustup) is expected to be present: it is the project's only toolchain.
 # The simulation core and headless commands need only the Rust toolchain and a C
 # compiler; the display packages are for the desktop explorer under Xvfb.
@@ -35,9 +36,15 @@ fi
 "$RERUN_VENV/bin/rerun" --version
 command -v cargo >/dev/null || { echo "setup.sh: cargo (Rust 1.95) not found; install it with rustup" >&2; exit 1; }
 cargo --version
-# AFL++ on stable Rust for the fuzzers (scripts/fuzz.sh, README "Fuzzing"): cargo-afl
+# AFL++ on stable Rust for the fuzzers (scripts/fuzz.sh, docs/guide/src/fuzzing.md): cargo-afl
 # builds AFL++ 4.40c while it installs (≈ 1 min on 2 cores).
 if ! cargo afl --version 2>/dev/null | grep -q "cargo-afl 0\.18\.2"; then
   cargo install --locked cargo-afl --version 0.18.2
 fi
 cargo afl --version
+# mdBook for the user guide (docs/guide; scripts/test.sh builds it), without its
+# `serve` and `watch` features (a web server and a file watcher the build does not need).
+if ! mdbook --version 2>/dev/null | grep -q "v0\.5\.4"; then
+  cargo install --locked mdbook --version 0.5.4 --no-default-features --features search
+fi
+mdbook --version

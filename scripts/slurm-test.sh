@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A real Slurm cluster on this machine (README "A Slurm cluster in CI"): starts munged,
+# A real Slurm cluster on this machine (docs/guide/src/cluster.md, "A Slurm cluster in CI"): starts munged,
 # slurmctld and slurmd with a generated single-node configuration, submits
 # scripts/slurm-sweep.sbatch as a 4-task job array over a 2 x 2 grid of short runs and
 # scripts/slurm-merge.sbatch after it (--dependency=afterok), waits for both, checks that
@@ -103,7 +103,7 @@ done
 [ "$state" = "idle" ] || fail "the node is '$state', not idle, after 60 s"
 echo "slurm-test: cluster up ($host, $cpus CPUs) after ${SECONDS} s"
 
-# The README's array script over a 2 x 2 grid, then the merge job after it.
+# The guide's array script over a 2 x 2 grid, then the merge job after it.
 export GEARSCOPE BREAKAGES=0,1 SPEEDS=197,237 DURATION=0.2 OUT_DIR="$work/out"
 array="$(sbatch --parsable --array=0-3 --cpus-per-task=1 \
   --output="$work/out/array-%A_%a.log" "$repo/scripts/slurm-sweep.sbatch")" \

@@ -1,6 +1,6 @@
 //! The fuzz targets' bodies: each takes arbitrary bytes and runs one of gearscope's input
 //! paths on them, returning normally whatever the input (a rejection is an `Err`, never a
-//! panic). `fuzz/` runs them under AFL++ (`cargo afl`, stable Rust; README "Fuzzing");
+//! panic). `fuzz/` runs them under AFL++ (`cargo afl`, stable Rust; the guide's chapter *Fuzzing*, docs/guide/src/fuzzing.md);
 //! `tests/fuzz_corpus.rs` replays the committed seed corpus and every crash found so far.
 
 use std::path::{Path, PathBuf};

@@ -2,7 +2,7 @@
 //! llvmpipe (lavapipe) runs the fragment shader on every 4 × 4 block of pixels that a
 //! triangle touches, however few of its pixels the triangle covers, so the blocks touched,
 //! summed over the triangles, is the frame's shading work (the fps under Xvfb follow it:
-//! README, "Frame rate without a GPU"). Counted exactly: a block is touched when no edge
+//! docs/performance.md, "The explorer"). Counted exactly: a block is touched when no edge
 //! of the triangle has the whole block outside it (separating axes) within the clip
 //! rectangle.
 #![cfg(feature = "gui")]

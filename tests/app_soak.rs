@@ -3,7 +3,7 @@
 //! (after 2 min and after 10 min within 5 %) and, after the first second, no frame's UI
 //! code may take over 100 ms of wall time (a UI thread that blocks or stalls). The
 //! interval between frames is reported, not asserted: under lavapipe it is the software
-//! rasteriser's pace (about 200 ms at 1280×800 on 2 cores, README "Soak"), not a hitch of
+//! rasteriser's pace (about 200 ms at 1280×800 on 2 cores, docs/performance.md), not a hitch of
 //! the explorer's. Ignored by `cargo test` (it takes 10 minutes);
 //! `scripts/soak.sh` runs it. `GEARSCOPE_SOAK_S` shortens the session to try the test
 //! itself (the memory samples then sit at 20 % and at the end of it).

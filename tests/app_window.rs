@@ -68,7 +68,7 @@ fn the_window_runs_the_simulation_and_takes_a_screenshot() {
         s["ui_cpu_ms_per_frame"]["mean"].as_f64().unwrap() > 0.0,
         "{s}"
     );
-    // Freed heap memory is kept between frames on glibc (README, "Freed memory kept for
+    // Freed heap memory is kept between frames on glibc (docs/performance.md; "Freed memory kept for
     // the next frame"), unless the environment sets glibc's own threshold.
     let heap = if !cfg!(all(target_os = "linux", target_env = "gnu")) {
         "unsupported"

@@ -293,20 +293,6 @@ fn interrupted_run_keeps_its_output() {
     }
 }
 
-/// The headless build has no explorer to open by default: help on stdout, exit 2.
-#[cfg(not(feature = "gui"))]
-#[test]
-fn no_command_in_the_headless_build_prints_help() {
-    let o = gearscope(&[]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stdout).contains("simulate"));
-    assert!(
-        stderr(&o).contains("`gui` feature is off"),
-        "{}",
-        stderr(&o)
-    );
-}
-
 #[test]
 fn a_reader_that_stops_early_is_not_a_crash() {
     // `gearscope presets | head -0`: the read end is closed before the program writes
@@ -323,25 +309,4 @@ fn a_reader_that_stops_early_is_not_a_crash() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(0), "{err}");
     assert!(!err.contains("panicked"), "{err}");
-}
-
-/// Without the `record` feature (the headless test run) there is no `record` command, and
-/// `compare` refuses recordings by name instead of failing to decode them.
-#[cfg(not(feature = "record"))]
-#[test]
-fn without_rerun_recordings_are_refused_by_name() {
-    let o = gearscope(&["record", "--out", "x.rrd"]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    let dir = tempfile::tempdir().unwrap();
-    let (a, b) = (dir.path().join("a.rrd"), dir.path().join("b.rrd"));
-    for p in [&a, &b] {
-        std::fs::write(p, b"RRF2").unwrap();
-    }
-    let o = gearscope(&["compare", a.to_str().unwrap(), b.to_str().unwrap()]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("without the `record` feature"),
-        "{}",
-        stderr(&o)
-    );
 }

@@ -252,7 +252,7 @@ fn separation_finds_the_faulty_planet() {
 /// --indicators`. NA4 and ER name planet 1 (5.57 against 3.15 and 2.86; 1.25 against
 /// 0.73 and 0.65 when written). FM4 does not: planet 3's average carries the load its
 /// own mesh takes over while planet 1's broken tooth is in mesh, one clean impulse (FM4
-/// 7.48) where planet 1 has two (5.17) — a finding reported in the README, not asserted
+/// 7.48) where planet 1 has two (5.17) — a finding reported in the guide (analysis.md), not asserted
 /// away. The strongest order line is the second mesh harmonic's neighbourhood
 /// (2 × 95.96, the model's mesh order).
 #[test]

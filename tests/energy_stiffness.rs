@@ -1,5 +1,5 @@
 //! Validation of the energy-method mesh stiffness and its faults against the independent
-//! implementation quoted in `../shared/fault-notes.md` §7 (convention P).
+//! implementation quoted in `docs/guide/src/fault-models.md` §7 (convention P).
 
 use gearscope::gearset::{BUILTIN, GearSet};
 use gearscope::mesh::{Fault, MeshKind, MeshModel};
@@ -51,7 +51,7 @@ fn close(got: f64, want: f64, rel: f64, what: &str) {
 
 #[test]
 fn healthy_mesh_stiffness_matches_the_reference() {
-    // fault-notes §7.3: sun 27 / planet 35 mean 4.6052e8, max 5.4604e8, min 3.0883e8;
+    // fault-models §7.3: sun 27 / planet 35 mean 4.6052e8, max 5.4604e8, min 3.0883e8;
     // planet 35 / ring 97 mean 7.2146e8, max 7.9933e8, min 4.4483e8, ε = 1.8337. The
     // tolerance, 0.3 %, covers the 512-interval table's interpolation and the sampling
     // of the extremes next to the zone jumps (the notes: < 0.01 % for the sampling).
@@ -111,7 +111,7 @@ fn healthy_mesh_stiffness_matches_the_reference() {
 
 #[test]
 fn a_root_crack_lowers_the_engaged_stiffness_as_tabulated() {
-    // fault-notes §7.4 (planet tooth, ν = 45°): minimum of each mesh during the cracked
+    // fault-models §7.4 (planet tooth, ν = 45°): minimum of each mesh during the cracked
     // tooth's engagement, for q/q_ref = 0.25 … 1. 0.5 %: table interpolation plus the
     // minimum's sampling over a revolution at 1000 points per period (the notes' rate:
     // the minimum sits at a zone change, so coarser sampling overstates it).
@@ -156,7 +156,7 @@ fn a_root_crack_lowers_the_engaged_stiffness_as_tabulated() {
 
 #[test]
 fn a_spall_removes_its_share_of_the_face_width() {
-    // fault-notes §7.5: spall on the planet flank meeting the sun over roll lengths
+    // fault-models §7.5: spall on the planet flank meeting the sun over roll lengths
     // 10.419–13.362 mm, w = 4 mm of 20: pair stiffness inside 0.892–0.894 of healthy
     // (default rule), mesh minimum 2.7598e8. The flank fractions follow from the planet's
     // roll lengths in this mesh, 7.1599 (root end of the path) to 16.9500 mm (tip).
@@ -184,7 +184,7 @@ fn a_spall_removes_its_share_of_the_face_width() {
         assert!((0.891..=0.895).contains(&ratio), "ratio {ratio} at {f}");
     }
     // Wider spalls lower the engaged minimum further; a full-width one loses the contact
-    // (zero pair stiffness inside it), the limit of fault-notes §6.2.
+    // (zero pair stiffness inside it), the limit of fault-models §6.2.
     let at = |w: f64| {
         let spec = format!(
             "spall@planet1#1,start={start:.5},length={:.5},width={w}",

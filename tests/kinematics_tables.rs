@@ -4,7 +4,7 @@ use gearscope::gearset::{GearSet, Kinematics};
 
 /// Each printed value must match to half a unit in its last digit, plus (Table 3 only)
 /// the effect of the speed column's own rounding to 0.1 rpm (±0.05 rpm), since the paper
-/// computed f_m from unrounded speeds (model-notes §12: 249.17, 312.7, 503.1).
+/// computed f_m from unrounded speeds (readings §12: 249.17, 312.7, 503.1).
 fn check(row: &[f64; 5], k: &Kinematics, digits: [f64; 4], speed_rounding_rpm: f64) {
     let got = [k.carrier_hz, k.sun_hz, k.mesh_hz, k.planet_hz];
     let per_rpm = [
@@ -40,7 +40,7 @@ fn table3() {
     ];
     for (row, digits) in rows {
         // Row 5's f_c = 3.92 and f_p = 10.8 imply 235.16-235.2 rpm, i.e. the speed behind
-        // that row is only known to ±0.1 rpm (model-notes §12).
+        // that row is only known to ±0.1 rpm (readings §12).
         let speed_rounding = if row[0] == 235.1 { 0.1 } else { 0.05 };
         check(&row, &Kinematics::new(&gs, row[0]), digits, speed_rounding);
     }

@@ -1,4 +1,4 @@
-//! Paper validation: time-varying mesh stiffness (Eqs. 2–14, Figs. 3–5; model-notes §6, §14).
+//! Paper validation: time-varying mesh stiffness (Eqs. 2–14, Figs. 3–5; readings §6, §14).
 
 use gearscope::gearset::GearSet;
 use gearscope::mesh::{Fault, MeshKind, MeshModel};
@@ -34,7 +34,7 @@ fn mean_mesh_stiffness_is_5e8() {
     }
 }
 
-/// Healthy ranges: sun 3.97e8–7.12e8, ring 3.95e8–6.89e8 (model-notes §6, 3 digits;
+/// Healthy ranges: sun 3.97e8–7.12e8, ring 3.95e8–6.89e8 (readings §6, 3 digits;
 /// the ring maximum is 6.8845e8, which the notes round up, hence 0.006e8).
 #[test]
 fn healthy_ranges() {

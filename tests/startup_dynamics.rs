@@ -1,5 +1,5 @@
 //! Paper validation of the dynamic run: start-up (Eqs. 15–17), Table 3's speed slip, and
-//! convergence in the time step (model-notes §14.5, §14.7).
+//! convergence in the time step (readings §14.5, §14.7).
 
 use gearscope::dynamics::{RunConfig, Simulation};
 use gearscope::gearset::GearSet;
@@ -31,7 +31,7 @@ fn startup_time_and_mean_speed_at_237_rpm() {
     assert!((mean - 0.99214).abs() < 1e-5, "mean speed ratio {mean}");
 }
 
-/// With the printed α = 0.01256 the slip is ~0.08 % (model-notes §8: 0.9992).
+/// With the printed α = 0.01256 the slip is ~0.08 % (readings §8: 0.9992).
 #[test]
 fn printed_alpha_gives_small_slip() {
     let gs = GearSet::load("yang2017").unwrap();

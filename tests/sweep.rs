@@ -387,7 +387,7 @@ fn sweep_indicators() {
 /// With the housing sensor (`transfer-path`) the sweep's indicators separate the planets
 /// (McFadden at the preset's sensor angle, as `analyze --planet-separation`): 11 columns a
 /// planet after the TSA's, planet 1's NA4 raised by its broken tooth above the healthy
-/// run's planet 1 (5.6 against 2.3–2.5 in the README's 5-s acceptance run), and the CSV
+/// run's planet 1 (5.6 against 2.3–2.5 in the guide's 5-s acceptance run, sweeps.md), and the CSV
 /// round-trips them to the digits written (1e-12 relative).
 #[test]
 fn sweep_planet_indicators() {

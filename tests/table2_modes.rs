@@ -17,7 +17,7 @@ fn assert_close(got: &[f64], want: &[f64], rel: f64, abs: f64, what: &str) {
     }
 }
 
-/// Case C of model-notes §5 reproduces all 12 values to 0.002 %; the issue asks for 0.01 %.
+/// Case C of readings §5 reproduces all 12 values to 0.002 %; the issue asks for 0.01 %.
 /// The 0.05 Hz absolute part covers the table's own rounding to 0.1 Hz on the small modes.
 #[test]
 fn yang2017_reproduces_table2_within_0_01_percent() {
@@ -57,7 +57,7 @@ fn frequencies_do_not_depend_on_carrier_angle_or_flank() {
 }
 
 /// Table 1 taken literally (k_rτ = 1e10, r_bp = 50.2 mm) gives rotational modes
-/// 0, 1378, 1894, 7105, 11822, 66935 Hz (model-notes §5, values rounded to 1 Hz).
+/// 0, 1378, 1894, 7105, 11822, 66935 Hz (readings §5, values rounded to 1 Hz).
 #[test]
 fn printed_preset_misses_table2_as_the_notes_say() {
     let gs = GearSet::load("yang2017-printed").unwrap();
@@ -71,7 +71,7 @@ fn printed_preset_misses_table2_as_the_notes_say() {
     );
 }
 
-/// The consistent mass matrix gives the LP99 frequencies (model-notes §3): rotational
+/// The consistent mass matrix gives the LP99 frequencies (readings §3): rotational
 /// mode 2 at 1475.75 Hz and mode 5 at 7462.8 Hz. 0.1 %: LP99's own data (k_ru r_br² =
 /// 1.89e7 N m/rad, r_c = 88.4 mm) differ slightly from yang2017's.
 #[test]
@@ -98,7 +98,7 @@ fn consistent_mass_matrix_gives_lp99_rotational_modes() {
     );
 }
 
-/// J_lss = φᵀMφ = 0.12422 kg m² for case C (model-notes §14.2, given to 5 digits).
+/// J_lss = φᵀMφ = 0.12422 kg m² for case C (readings §14.2, given to 5 digits).
 #[test]
 fn rigid_mode_inertia_matches_eq17() {
     let gs = GearSet::load("yang2017").unwrap();

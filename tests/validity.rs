@@ -147,7 +147,7 @@ fn separation_at_237_rpm_reports_its_contact_loss_and_rattles_with_the_papers_da
     // in carrier speed after 0.03 s and 10 rpm after 0.14 s; one swings 120–335 rpm for
     // the 3 s, the other reverses the carrier after 0.8 s and runs away (the load torque
     // −T_s (θ̇_c/Ω)² keeps its sign when the carrier turns backwards) until the state is
-    // NaN at 1.0972 s (README, "Model validity"). Either way the run must not pass for a
+    // NaN at 1.0972 s (docs/guide/src/validity.md). Either way the run must not pass for a
     // result: an invalid verdict that names the swing, or the divergence error with its
     // time.
     let mut gs = GearSet::load("yang2017").unwrap();

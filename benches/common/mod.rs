@@ -17,7 +17,7 @@ pub const RUN_S: f64 = 5.0;
 /// benchmark that stepped one run for as long as it measures (criterion: 5 s of this
 /// machine's time, ≈ 25 s of the run's) timed states no run of the paper's length
 /// reaches, and `separation` at p = 1 rattles until its carrier runs away: NaN from
-/// t = 6.19 s (README, "Speed"), whose steps (the mesh-by-mesh stiffness path, the
+/// t = 6.19 s (docs/performance.md), whose steps (the mesh-by-mesh stiffness path, the
 /// rotation's exact `sin_cos`) were what criterion measured for that case.
 pub struct Run {
     make: Box<dyn Fn() -> Simulation>,

@@ -17,6 +17,7 @@ use crate::signal::{Analysis, AnalysisOptions, Analyzer};
 pub struct Trace {
     /// The newest analysis window (Hz spectra).
     pub signal_m_per_s2: Vec<f64>,
+    /// Its sample rate, Hz.
     pub fs_hz: f64,
     /// The newest carrier revolutions and their angle, for the diagnostics.
     pub revolutions: Option<(Vec<f64>, CarrierAngle)>,
@@ -25,9 +26,13 @@ pub struct Trace {
 /// One request: the run, and what is shown beside it.
 #[derive(Debug, Clone)]
 pub struct Request {
+    /// The running simulation's signal.
     pub run: Trace,
+    /// The healthy twin's signal, when it is compared.
     pub healthy: Option<Trace>,
+    /// The measured record's window, when one is open.
     pub measured: Option<Trace>,
+    /// The window, band and spectrum settings of the analysis.
     pub options: AnalysisOptions,
     /// Order spectra, TSA (and planet separation) of each trace's revolutions.
     pub diagnostics: Option<DiagnosticsOptions>,
@@ -38,6 +43,7 @@ pub struct Request {
 /// What one trace gave.
 #[derive(Debug, Clone)]
 pub struct TraceOutcome {
+    /// The trace's statistics and spectra, or why they could not be computed.
     pub analysis: Result<Analysis, String>,
     /// When asked for (and the trace had revolutions to give).
     pub diagnostics: Option<Result<Diagnostics, String>>,
@@ -46,8 +52,11 @@ pub struct TraceOutcome {
 /// A request's result.
 #[derive(Debug, Clone)]
 pub struct Outcome {
+    /// What the running simulation's trace gave.
     pub run: TraceOutcome,
+    /// What the healthy twin's trace gave, when it was sent.
     pub healthy: Option<TraceOutcome>,
+    /// What the measured record's trace gave, when it was sent.
     pub measured: Option<TraceOutcome>,
     /// The spectrogram panel's frames, when asked for.
     pub spectrogram: Option<spectrogram::Frames>,

@@ -28,6 +28,7 @@ pub struct LiveOptions {
     pub spectrum_max_hz: f64,
     /// Envelope spectrum up to, Hz.
     pub envelope_max_hz: f64,
+    /// Show the frame-time overlay.
     pub debug_overlay: bool,
     /// Show the spectrogram panel (switched on by a run-up).
     pub spectrogram: bool,
@@ -60,7 +61,9 @@ impl Default for LiveOptions {
 /// What the panel shows of the loaded gear set.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GearSetFacts {
+    /// Number of planets.
     pub planets: usize,
+    /// Teeth of a planet (the faulty tooth's range in the controls).
     pub planet_teeth: u32,
     /// The preset's Rayleigh α (1/s) and β (s), the starting values of the overrides.
     pub damping: (f64, f64),
@@ -124,7 +127,7 @@ pub fn show(
             }
         })
         .response
-        .on_hover_text("yang2017: the paper's gear box with the documented errata (model-notes); yang2017-printed: the values as printed; rig2017: the test rig (assumed values).");
+        .on_hover_text("yang2017: the paper's gear box with the documented errata (docs/guide/src/readings.md); yang2017-printed: the values as printed; rig2017: the test rig (assumed values).");
     ui.horizontal(|ui| {
         ui.label("or TOML file");
         ui.text_edit_singleline(&mut s.preset)
@@ -207,7 +210,7 @@ pub fn show(
             ui.selectable_value(&mut s.mass_matrix, Some(MassMatrixVariant::Consistent), "consistent");
         })
         .response
-        .on_hover_text("diagonal: the paper's mass matrix, which reproduces Table 2; consistent: with the frame-transport cross terms (model-notes §3).");
+        .on_hover_text("diagonal: the paper's mass matrix, which reproduces Table 2; consistent: with the frame-transport cross terms (readings §3).");
     ui.checkbox(&mut s.compare_healthy, "compare with healthy")
         .on_hover_text("Also simulate p = 0 and overlay it in grey in every plot (halves the simulation speed).");
     ui.horizontal(|ui| {

@@ -101,7 +101,7 @@ mod tests {
         assert!(o.cursors.iter().any(|c| c.label == "f_m"));
         gs.sensor.model = SensorModel::TransferPath;
         let s = options(&gs, &k).separation.unwrap();
-        // The model's mesh order z_p r_br / r_bp, 0.04 % below z_r = 96 (see the README).
+        // The model's mesh order z_p r_br / r_bp, 0.04 % below z_r = 96 (the guide's chapter *The model*, "The mesh rate").
         assert!((s.mesh_order - 96.0).abs() < 0.05, "{}", s.mesh_order);
         assert_eq!(s.planet_angles_rad.len(), 3);
     }

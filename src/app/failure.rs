@@ -32,13 +32,16 @@ pub fn take_finished(handle: &mut Option<JoinHandle<()>>) -> Option<String> {
 /// Which background thread failed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Thread {
+    /// The simulation thread (`gearscope-sim`).
     Simulation,
+    /// The analysis thread (`gearscope-analysis`).
     Analysis,
 }
 
 /// A failed thread as the banner shows it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ThreadFailure {
+    /// The thread that failed.
     pub thread: Thread,
     /// The panic's message.
     pub message: String,
@@ -47,6 +50,7 @@ pub struct ThreadFailure {
 }
 
 impl ThreadFailure {
+    /// The failure of `thread` with the panic's `message`, during a run of `settings`.
     pub fn new(thread: Thread, message: String, settings: &Settings) -> Self {
         Self {
             thread,

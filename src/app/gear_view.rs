@@ -21,7 +21,9 @@ pub struct GearViewOptions {
     pub view: Option<View>,
     /// Vibration displacements drawn × this.
     pub exaggeration: f64,
+    /// Draw the lines of action of the meshes.
     pub line_of_action: bool,
+    /// Label the faulted teeth.
     pub labels: bool,
 }
 
@@ -45,6 +47,7 @@ pub struct FaultLabel {
     pub angle_rad: f64,
     /// Distance of the label from the body's centre, m.
     pub radius_m: f64,
+    /// The label's text (gear, tooth and fault).
     pub label: String,
 }
 
@@ -97,10 +100,13 @@ impl FaultLabel {
 
 /// What the pane needs to draw one frame.
 pub struct GearViewInput<'a> {
+    /// The tessellated gear set.
     pub scene: &'a Arc<Scene>,
+    /// The bodies' transforms and tooth lights at the shown instant.
     pub frame: &'a Frame,
     /// The faulted teeth, labelled beside them.
     pub faults: Vec<FaultLabel>,
+    /// The caption under the view.
     pub caption: String,
     /// The transfer-path sensor on the housing, when the run has one.
     pub sensor: Option<SensorMark>,
@@ -109,6 +115,7 @@ pub struct GearViewInput<'a> {
 /// The housing accelerometer of the transfer-path model, for drawing.
 #[derive(Debug, Clone, Copy)]
 pub struct SensorMark {
+    /// The sensor's position and window on the housing.
     pub sensor: crate::gearset::Sensor,
     /// Radius at which it sits (the drawn housing), m.
     pub housing_radius_m: f64,

@@ -8,7 +8,7 @@
 //! `gearscope app --run` session under Xvfb (lavapipe) put 35 % of the UI thread's time in
 //! the kernel, almost all of it that (page faults in the rasteriser's vertex stage,
 //! `madvise` from `free`); in three interleaved 20-s sessions the UI thread took 15.2–19.5
-//! ms of CPU a frame before, 9.6–12.7 ms with the top of the heap kept (README, "Freed
+//! ms of CPU a frame before, 9.6–12.7 ms with the top of the heap kept (docs/performance.md; "Freed
 //! memory kept for the next frame"). The memory kept is what
 //! the frames already used at their peak, so the resident size stays flat instead of
 //! sawing up and down.

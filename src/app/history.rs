@@ -16,13 +16,16 @@ pub struct History {
     sample_capacity: usize,
     pose_capacity: usize,
     sample_rate_hz: f64,
+    /// Sample times, s.
     pub times_s: VecDeque<f64>,
+    /// The analysed sensor's signal, m/s².
     pub signal_m_per_s2: VecDeque<f32>,
     /// The sensor whose signal `signal_m_per_s2` holds (the analysed one: the transfer
     /// path for `transfer-path`, else the ring sensor), set by each batch.
     pub signal_sensor: SensorModel,
     /// Per mesh (sun–planet 1..N, ring–planet 1..N), N/m.
     pub stiffness_n_per_m: Vec<VecDeque<f32>>,
+    /// Carrier speed at each sample, rpm.
     pub carrier_rpm: VecDeque<f32>,
     /// The carrier angle at each sample, revolutions from the run's first sample: the
     /// carrier speed integrated by the trapezoid rule as `analyze` integrates a simulated
@@ -32,7 +35,9 @@ pub struct History {
     last_carrier: Option<(f64, f64)>,
     /// The healthy twin's signal and stiffness (empty when not compared).
     pub healthy_signal_m_per_s2: VecDeque<f32>,
+    /// The healthy twin's mesh stiffnesses, as `stiffness_n_per_m` (empty when not compared).
     pub healthy_stiffness_n_per_m: Vec<VecDeque<f32>>,
+    /// The bodies' poses, every few samples (the gear view's frames).
     pub poses: VecDeque<Pose>,
     /// Changes whenever the series do (a new history, each [`Self::extend`]); unique
     /// across histories, so that a decimated copy can tell it is stale.

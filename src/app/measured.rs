@@ -14,11 +14,13 @@ use crate::signal::angle::CarrierAngle;
 /// What to open and how to read it (the options `analyze` takes for the same file).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeasuredSpec {
+    /// The WAV or CSV file.
     pub path: PathBuf,
     /// WAV channel or CSV column (default: as `analyze` picks).
     pub selection: Selection,
     /// Sample rate, Hz (default: the WAV header's or the CSV time column's).
     pub fs_hz: Option<f64>,
+    /// Where the carrier angle comes from (tach, speed column, constant speed).
     pub angle: AngleSource,
 }
 
@@ -38,16 +40,31 @@ impl MeasuredSpec {
 /// Why a record could not be opened.
 #[derive(Debug, thiserror::Error)]
 pub enum MeasuredError {
+    /// The file could not be read.
     #[error(transparent)]
     Read(#[from] ReadError),
+    /// The CSV (its path) has no time column and no `--fs` was given.
     #[error("`{0}` has no time column: give the sample rate with --fs")]
     NoRate(String),
+    /// The `--fs` given is not a finite rate above 0 Hz.
     #[error("--fs {0}: allowed a finite rate above 0 Hz")]
     BadRate(f64),
+    /// The carrier angle could not be formed.
     #[error("`{path}`: {source}")]
-    Angle { path: String, source: AngleError },
+    Angle {
+        /// The file.
+        path: String,
+        /// Why not.
+        source: AngleError,
+    },
+    /// The carrier angle covers fewer than two samples.
     #[error("`{path}` ({from}): the carrier angle spans no two samples")]
-    NoAngle { path: String, from: String },
+    NoAngle {
+        /// The file.
+        path: String,
+        /// Where the angle came from (a phrase).
+        from: String,
+    },
 }
 
 /// The opened record.
@@ -55,8 +72,11 @@ pub enum MeasuredError {
 pub struct Measured {
     /// File name and channel/column, for legends.
     pub name: String,
+    /// The record's samples, m/s² (or the file's own unit).
     pub samples_m_per_s2: Vec<f64>,
+    /// Its sample rate, Hz.
     pub fs_hz: f64,
+    /// The carrier angle at each sample.
     pub angle: CarrierAngle,
     /// Where the carrier angle came from (a phrase).
     pub angle_from: String,

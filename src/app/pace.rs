@@ -23,7 +23,9 @@ pub enum PaceChoice {
     /// a GPU.
     #[default]
     Auto,
+    /// No pacing: the simulation runs as fast as it can.
     Off,
+    /// At most this many × real time.
     Times(f64),
 }
 

@@ -4,6 +4,7 @@
 
 /// Slowest and fastest playback, × real time.
 pub const SLOWEST: f64 = 1e-3;
+/// The fastest playback, × real time.
 pub const FASTEST: f64 = 1.0;
 
 /// Where the animation is and how it moves.
@@ -11,6 +12,7 @@ pub const FASTEST: f64 = 1.0;
 pub struct Playback {
     /// Shown instant, s of simulated time.
     pub time_s: f64,
+    /// The animation moves by itself (at `speed` × real time).
     pub playing: bool,
     /// Stick to the newest simulated instant.
     pub live: bool,

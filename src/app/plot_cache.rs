@@ -20,7 +20,9 @@ use super::history::{History, decimate_series};
 /// A time series of the history.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Series {
+    /// The analysed sensor's signal.
     Signal,
+    /// The healthy twin's signal.
     HealthySignal,
     /// A mesh's stiffness (sun–planet 1..N, ring–planet 1..N).
     Stiffness(usize),

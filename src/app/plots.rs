@@ -61,7 +61,7 @@ pub fn plot<'a>(ui: &egui::Ui, id: &str, height: f32) -> Plot<'a> {
         .show_background(backgrounds(ui.ctx()))
 }
 
-/// Sets what [`backgrounds`] answers for `ctx`.
+/// Sets what `backgrounds` answers for `ctx`.
 pub fn set_backgrounds(ctx: &egui::Context, on: bool) {
     ctx.data_mut(|d| d.insert_temp(backgrounds_id(), on));
 }
@@ -237,8 +237,11 @@ pub fn waveform(
 /// A spectrum up to `max_x` (Hz, or carrier orders for an order spectrum) with the
 /// cursors and labelled peaks that fall in view.
 pub struct SpectrumPlot<'a> {
+    /// The plot's egui id (unique in the window).
     pub id: &'a str,
+    /// The run's spectrum.
     pub spectrum: &'a Spectrum,
+    /// The healthy twin's spectrum, drawn in grey.
     pub healthy: Option<&'a Spectrum>,
     /// A measured record's (its legend name, its spectrum).
     pub measured: Option<(&'a str, &'a Spectrum)>,
@@ -246,8 +249,11 @@ pub struct SpectrumPlot<'a> {
     pub cursors: &'a [Cursor],
     /// The labelled peaks of the run, [x, amplitude].
     pub marked: Vec<[f64; 2]>,
+    /// Right end of the x axis, in the spectrum's unit.
     pub max_x: f64,
+    /// The x axis's label.
     pub x_label: &'a str,
+    /// The y axis's label.
     pub y_label: &'a str,
     /// The run's legend name.
     pub run_label: &'a str,
@@ -266,6 +272,7 @@ pub fn labelled(peaks: &[Peak]) -> Vec<[f64; 2]> {
 const MAX_CURSORS: usize = 40;
 
 impl SpectrumPlot<'_> {
+    /// Draws the plot, `height` points high, with the cursors and peaks that fall in view.
     pub fn show(&self, ui: &mut egui::Ui, height: f32) {
         let b = buckets(ui);
         let line = |s: &Spectrum| {

@@ -25,23 +25,30 @@ pub struct Settings {
     pub faults: Vec<String>,
     /// Mesh-stiffness model; None keeps the preset's.
     pub stiffness_model: Option<StiffnessModel>,
+    /// Set carrier speed, rpm.
     pub set_speed_rpm: f64,
     /// Run the paper's run-up ([`crate::dynamics::PAPER_RUN_UP`]) instead of the constant
     /// set speed.
     pub run_up: bool,
     /// Sensor model and sampling; None keeps the preset's.
     pub sensor: Option<SensorModel>,
+    /// Point sampling or anti-alias filtered; None keeps the preset's.
     pub sampling: Option<Sampling>,
     /// Housing angle of the transfer-path sensor, degrees; None keeps the preset's.
     pub sensor_angle_deg: Option<f64>,
     /// Rayleigh damping C = αM + βK; None keeps the preset's.
     pub alpha_per_s: Option<f64>,
+    /// Rayleigh β, s; None keeps the preset's.
     pub beta_s: Option<f64>,
+    /// Integration time step, µs.
     pub dt_us: f64,
+    /// Sensor sample rate, Hz.
     pub sample_rate_hz: f64,
+    /// Mass matrix; None keeps the preset's.
     pub mass_matrix: Option<MassMatrixVariant>,
     /// Demodulation band: None = automatic (kurtogram).
     pub band_hz: Option<[f64; 2]>,
+    /// Simulate a healthy (p = 0) twin beside the run.
     pub compare_healthy: bool,
     /// History kept for scrubbing and plots, s of simulated time.
     pub history_s: f64,
@@ -86,14 +93,20 @@ impl Default for Settings {
 /// Why settings cannot run, with the offending value.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SettingsError {
+    /// The preset cannot be loaded or does not take the faults (the reason).
     #[error("{0}")]
     GearSet(String),
+    /// The run configuration is out of range (the reason).
     #[error("{0}")]
     Config(String),
+    /// A control's value is out of its range.
     #[error("{option} = {value} is out of range: allowed {allowed}")]
     Range {
+        /// The control's option name.
         option: &'static str,
+        /// The value given.
         value: String,
+        /// The allowed range.
         allowed: &'static str,
     },
 }

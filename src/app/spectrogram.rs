@@ -19,7 +19,9 @@ const DB_RANGE: f64 = 60.0;
 /// What the analysis thread gets for the panel.
 #[derive(Debug, Clone)]
 pub struct Input {
+    /// The newest seconds of the analysed signal, m/s².
     pub signal_m_per_s2: Vec<f64>,
+    /// The carrier speed at each of those samples, rpm.
     pub carrier_rpm: Vec<f64>,
     /// Time of the first sample, s.
     pub t0_s: f64,
@@ -28,8 +30,11 @@ pub struct Input {
 /// What it hands back: the STFT and each frame's time and mean carrier speed.
 #[derive(Debug, Clone)]
 pub struct Frames {
+    /// The short-time spectra, dB-ready amplitudes.
     pub spectrogram: Spectrogram,
+    /// Each frame's centre time, s.
     pub times_s: Vec<f64>,
+    /// Each frame's mean carrier speed, rpm.
     pub rpm: Vec<f64>,
 }
 

@@ -50,9 +50,13 @@ pub struct FrameStats {
 /// A summary, for the overlay and the JSON report.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct Summary {
+    /// Frames drawn after the first second.
     pub frames: usize,
+    /// Mean CPU time of the UI code a frame, ms.
     pub cpu_ms_mean: f64,
+    /// 95th percentile of it, ms.
     pub cpu_ms_p95: f64,
+    /// Longest of it, ms.
     pub cpu_ms_max: f64,
     /// Frames per second of wall time: (frames − 1) over the time from the first frame's
     /// start to the last one's (0 with fewer than two frames).

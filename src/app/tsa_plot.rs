@@ -12,7 +12,9 @@ use crate::signal::indicators::Indicators;
 /// The diagnostics of each trace shown (None: not computed, or failed).
 #[derive(Clone, Copy)]
 pub struct TsaTraces<'a> {
+    /// The running simulation's diagnostics.
     pub run: &'a Diagnostics,
+    /// The healthy twin's, when compared.
     pub healthy: Option<&'a Diagnostics>,
     /// Its legend name and diagnostics.
     pub measured: Option<(&'a str, &'a Diagnostics)>,

@@ -14,6 +14,7 @@ use crate::render::{AdapterChoice, AdapterSwitch, GearPipeline, Msaa, adapter};
 /// How the window starts.
 #[derive(Debug, Clone)]
 pub struct AppOptions {
+    /// The run's settings (preset, speed, faults, dt …).
     pub settings: Settings,
     /// Start the simulation at once.
     pub run: bool,
@@ -37,17 +38,22 @@ pub struct AppOptions {
     pub measured: Option<super::measured::Measured>,
     /// Start with the orders and TSA views, over this many revolutions.
     pub orders: bool,
+    /// Start with the TSA view.
     pub tsa: bool,
+    /// Carrier revolutions the orders and TSA views take.
     pub revolutions: f64,
 }
 
 /// Why the window, or what it was asked to write, failed.
 #[derive(Debug, thiserror::Error)]
 pub enum AppError {
+    /// The window (eframe) failed.
     #[error("the window failed: {0}")]
     Window(#[from] eframe::Error),
+    /// A screenshot or the stats file could not be written (the reason).
     #[error("{0}")]
     Output(String),
+    /// No usable graphics adapter (the reason).
     #[error("{0}")]
     Adapter(String),
 }
@@ -171,7 +177,7 @@ impl eframe::App for Window {
 /// without their dark backgrounds ([`super::plots::set_backgrounds`]), the largest
 /// opaque areas of a frame besides the gears: together 42 % fewer blocks shaded in the
 /// explorer's main window at 1280 × 800 (`tests/app_raster_cost.rs`), llvmpipe's time a
-/// frame −40 to −50 % (README, "Frame rate without a GPU").
+/// frame −40 to −50 % (docs/performance.md, "The explorer").
 pub fn flatten(style: &mut egui::Style) {
     let v = &mut style.visuals;
     v.window_corner_radius = egui::CornerRadius::ZERO;

@@ -26,7 +26,9 @@ pub const JUDGE_FROM_S: f64 = 1.0;
 /// What a run simulates.
 #[derive(Debug, Clone)]
 pub struct RunSetup {
+    /// The gear set, faults applied.
     pub gear_set: GearSet,
+    /// The run configuration (speed, dt, sensors, contact law …).
     pub config: RunConfig,
     /// Also simulate the same run with p = 0 ("compare with healthy").
     pub with_healthy: bool,
@@ -41,15 +43,19 @@ pub struct RunSetup {
 pub enum Command {
     /// Run (or go on running).
     Run,
+    /// Pause (the state is kept).
     Pause,
     /// Start again from t = 0 with this setup, paused; its batches carry `run`, the id
     /// the UI chose, so the two sides cannot disagree on which run is current.
     Reset {
+        /// The id the UI chose for the new run.
         run: u64,
+        /// What the new run simulates.
         setup: Box<RunSetup>,
     },
     /// Hold the simulation to at most this many × real time (None: as fast as it goes).
     Pace(Option<f64>),
+    /// End the thread.
     Shutdown,
     /// Makes the thread panic with this message: the failure path the explorer reports
     /// and recovers from (a test-only command; nothing in the window sends it).
@@ -59,6 +65,7 @@ pub enum Command {
 /// Why the simulation is not running.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Halt {
+    /// Paused by the UI.
     Paused,
     /// The run reached its duration.
     Finished,
@@ -71,9 +78,11 @@ pub enum Halt {
 pub struct Batch {
     /// Counts resets: batches of an older run are stale.
     pub run: u64,
+    /// The run's samples.
     pub samples: Vec<Sample>,
     /// The healthy (p = 0) twin's samples, same times, when enabled.
     pub healthy: Vec<Sample>,
+    /// The bodies' poses (animation frames).
     pub poses: Vec<Pose>,
     /// Simulated seconds per wall second over the last batch.
     pub speed_x_real_time: f64,

@@ -18,7 +18,7 @@ use super::parse::band_choice;
 /// Open the explorer window: the stage animated, the simulation live, linked plots.
 ///
 /// Under a headless Linux box run `scripts/setup.sh` once, then start it under Xvfb (see
-/// the README); `--exit-after` with `--screenshot` and `--stats-out` script a session.
+/// the README's set-up); `--exit-after` with `--screenshot` and `--stats-out` script a session.
 #[derive(Debug, clap::Args)]
 pub struct Args {
     #[command(flatten)]

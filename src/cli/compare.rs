@@ -44,12 +44,19 @@ fn read(p: &Path) -> Result<Table, CompareError> {
     #[cfg(feature = "record")]
     return compare::rrd::read(p);
     #[cfg(not(feature = "record"))]
-    Err(CompareError::Unreadable {
+    Err(without_rerun(p))
+}
+
+/// A build without the `record` feature (Rerun) refuses a recording by name instead of
+/// failing to decode it. Compiled in that build and in the tests of every build.
+#[cfg(any(test, not(feature = "record")))]
+fn without_rerun(p: &Path) -> CompareError {
+    CompareError::Unreadable {
         path: p.display().to_string(),
         reason: "this gearscope was built without the `record` feature (Rerun), which \
                  reads .rrd files: build it with the default features"
             .into(),
-    })
+    }
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -206,4 +213,18 @@ fn text(r: &Report, all: bool) -> String {
         r.series_compared
     ));
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What the headless build answers to `compare a.rrd b.rrd`: the file named, the
+    /// feature named (the run exits 2 through `run`'s usage error).
+    #[test]
+    fn without_rerun_a_recording_is_refused_by_name() {
+        let e = without_rerun(Path::new("a.rrd")).to_string();
+        assert!(e.contains("`a.rrd`"), "{e}");
+        assert!(e.contains("without the `record` feature"), "{e}");
+    }
 }

@@ -112,12 +112,40 @@ fn no_command() -> anyhow::Result<()> {
     app::run(app::Args::default())
 }
 
-/// Without the explorer there is nothing to do by default: print the help (exit 2).
 #[cfg(not(feature = "gui"))]
 fn no_command() -> anyhow::Result<()> {
+    without_explorer(&mut std::io::stdout())
+}
+
+/// Without the explorer there is nothing to do by default: the help on `out`, and a usage
+/// error (exit 2) that says why. Compiled in the headless build, and in the tests of
+/// every build (the default build's CI tests it here; the headless build is checked by
+/// clippy, not tested).
+#[cfg(any(test, not(feature = "gui")))]
+fn without_explorer(out: &mut impl std::io::Write) -> anyhow::Result<()> {
     use clap::CommandFactory;
-    Cli::command().print_help()?;
+    write!(out, "{}", Cli::command().render_help())?;
     Err(args::usage(
         "no command given (this build has no desktop explorer: the `gui` feature is off)",
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The headless build's answer to no command: the help (naming the commands), then a
+    /// usage error, exit status 2, that names the missing feature.
+    #[test]
+    fn without_the_explorer_no_command_prints_help_and_a_usage_error() {
+        let mut out = Vec::new();
+        let e = without_explorer(&mut out).unwrap_err();
+        let help = String::from_utf8(out).unwrap();
+        assert!(
+            help.contains("simulate") && help.contains("analyze"),
+            "{help}"
+        );
+        assert!(e.is::<UsageError>(), "{e}");
+        assert!(e.to_string().contains("`gui` feature is off"), "{e}");
+    }
 }

@@ -22,12 +22,22 @@ pub use table::{Series, Table};
 /// Errors reading a file to compare.
 #[derive(Debug, thiserror::Error)]
 pub enum CompareError {
+    /// A file cannot be read as a recording or a CSV.
     #[error("cannot read `{path}`: {reason}")]
-    Unreadable { path: String, reason: String },
+    Unreadable {
+        /// The file.
+        path: String,
+        /// Why not.
+        reason: String,
+    },
+    /// The two files cannot be compared (different kinds of file).
     #[error("cannot compare `{baseline}` with `{new}`: {reason}")]
     Incompatible {
+        /// The baseline file.
         baseline: String,
+        /// The new file.
         new: String,
+        /// Why they cannot be compared.
         reason: String,
     },
 }
@@ -35,7 +45,9 @@ pub enum CompareError {
 /// The tolerance of a comparison: |new − baseline| ≤ atol + rtol·|baseline|.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Tolerance {
+    /// Relative tolerance (of the baseline's value).
     pub rtol: f64,
+    /// Absolute tolerance, in the series' unit.
     pub atol: f64,
 }
 
@@ -63,7 +75,9 @@ pub struct Difference {
     pub row: usize,
     /// The value's position within the row (0 for scalars).
     pub index: usize,
+    /// The baseline's value there.
     pub baseline: f64,
+    /// The new file's value there.
     pub new: f64,
 }
 
@@ -71,13 +85,18 @@ pub struct Difference {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
+    /// Every value within the tolerance, every key and text equal.
     Match,
+    /// Something differs.
     Differs,
+    /// The series is only in the baseline.
     OnlyInBaseline,
+    /// The series is only in the new file.
     OnlyInNew,
 }
 
 impl Status {
+    /// The status as the report prints it (`match`, `differs`, …).
     pub fn name(self) -> &'static str {
         match self {
             Self::Match => "match",
@@ -95,23 +114,31 @@ pub struct SeriesReport {
     pub entity: String,
     /// Component (or column name).
     pub component: String,
+    /// The verdict on the series.
     pub status: Status,
     /// What the key of a row is: a timeline's name, a column's, or `row`.
     pub key: String,
+    /// Rows in the baseline.
     pub rows_baseline: usize,
+    /// Rows in the new file.
     pub rows_new: usize,
     /// Numbers compared.
     pub values: usize,
     /// Numbers outside the tolerance.
     pub values_differing: usize,
+    /// Where the largest absolute difference is.
     pub max_abs_diff: Option<Difference>,
+    /// Where the largest relative difference is.
     pub max_rel_diff: Option<Difference>,
     /// Rows whose keys differ, and the largest key difference.
     pub keys_differing: usize,
+    /// The largest key difference (in the key's unit).
     pub max_key_diff: f64,
     /// Rows whose number of values differs.
     pub shape_differing: usize,
+    /// Texts compared.
     pub texts: usize,
+    /// Texts that differ.
     pub texts_differing: usize,
     /// The first differing text, as "row R: `baseline line` vs `new line`".
     pub first_text_difference: Option<String>,
@@ -120,26 +147,40 @@ pub struct SeriesReport {
 /// A run parameter that differs (absent on one side: `None`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ParameterDifference {
+    /// The parameter's name.
     pub name: String,
+    /// Its value in the baseline.
     pub baseline: Option<String>,
+    /// Its value in the new file.
     pub new: Option<String>,
 }
 
 /// The comparison of two files.
 #[derive(Debug, Clone, Serialize)]
 pub struct Report {
+    /// The baseline file's path.
     pub baseline: String,
+    /// The new file's path.
     pub new: String,
     /// What wrote each file (e.g. "Rerun 0.36.3", "CSV").
     pub format_baseline: String,
+    /// What wrote the new file.
     pub format_new: String,
+    /// The tolerance the values were compared with.
     pub tolerance: Tolerance,
+    /// True when every series matches.
     pub matches: bool,
+    /// Series compared.
     pub series_compared: usize,
+    /// Series that differ (or are on one side only).
     pub series_differing: usize,
+    /// The run parameters that differ.
     pub parameters_differing: Vec<ParameterDifference>,
+    /// The baseline's validity verdict, when it states one.
     pub validity_baseline: Option<String>,
+    /// The new file's validity verdict, when it states one.
     pub validity_new: Option<String>,
+    /// Every series' comparison.
     pub series: Vec<SeriesReport>,
 }
 

@@ -13,12 +13,14 @@ pub struct Series {
     pub keys: Vec<f64>,
     /// Row r's values are `values[starts[r]..starts[r + 1]]`.
     pub starts: Vec<usize>,
+    /// Every row's numbers, one after the other.
     pub values: Vec<f64>,
     /// (row, text) in order.
     pub texts: Vec<(usize, String)>,
 }
 
 impl Series {
+    /// An empty series keyed by `key` (compared when `key_compared`).
     pub fn new(key: &str, key_compared: bool) -> Self {
         Self {
             key: key.to_string(),
@@ -30,10 +32,12 @@ impl Series {
         }
     }
 
+    /// Its number of rows.
     pub fn rows(&self) -> usize {
         self.keys.len()
     }
 
+    /// Row `row`'s numbers.
     pub fn row_values(&self, row: usize) -> &[f64] {
         &self.values[self.starts[row]..self.starts[row + 1]]
     }
@@ -56,15 +60,20 @@ impl Series {
 /// validity verdict.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
+    /// The file read.
     pub path: String,
     /// What wrote it: "Rerun 0.36.3", "CSV".
     pub format: String,
+    /// Its series by (entity, component).
     pub series: BTreeMap<(String, String), Series>,
+    /// The run parameters it states, by name.
     pub parameters: BTreeMap<String, String>,
+    /// Its validity verdict, when it states one.
     pub validity: Option<String>,
 }
 
 impl Table {
+    /// An empty table of the file at `path`, written by `format`.
     pub fn new(path: &str, format: &str) -> Self {
         Self {
             path: path.to_string(),

@@ -114,7 +114,9 @@ impl RunConfig {
 pub struct ConfigError {
     /// The option's name (the CLI flag without dashes).
     pub option: &'static str,
+    /// The value given.
     pub value: String,
+    /// The allowed range.
     pub allowed: String,
 }
 
@@ -123,8 +125,18 @@ pub struct ConfigError {
 pub enum SimError {
     /// The state became NaN or infinite.
     #[error("the simulation diverged (NaN/Inf) at t = {time_s:.6} s, step {step}")]
-    Diverged { time_s: f64, step: u64 },
+    Diverged {
+        /// Simulated time of the failing step, s.
+        time_s: f64,
+        /// Its number.
+        step: u64,
+    },
     /// The Newmark matrix lost positive definiteness (non-physical parameters).
     #[error("the Newmark system became singular at t = {time_s:.6} s, step {step}")]
-    Singular { time_s: f64, step: u64 },
+    Singular {
+        /// Simulated time of the failing step, s.
+        time_s: f64,
+        /// Its number.
+        step: u64,
+    },
 }

@@ -47,6 +47,7 @@ pub const UNSTABLE_ABOVE: f64 = 1.0 + 1e-6;
 /// The stability of the linearised model at one speed.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Stability {
+    /// The carrier speed, rpm.
     pub speed_rpm: f64,
     /// The largest |multiplier| over one mesh period, the rigid angle excluded.
     pub max_multiplier: f64,
@@ -66,10 +67,13 @@ pub struct Stability {
 /// Why the multipliers could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StabilityError {
+    /// The run configuration is out of range.
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// A Newmark step of the period map failed.
     #[error("the Newmark step failed while computing the monodromy matrix: {0}")]
     Step(#[from] SimError),
+    /// The rigid angle's column of the period map is off by this residual.
     #[error("the rigid angle is not invariant under the period map (residual {0:.3e})")]
     NotInvariant(f64),
     /// An overflow (e.g. absurd loads): the eigenvalue iteration would not end on it.
@@ -199,8 +203,11 @@ pub fn stability(gs: &GearSet, speed_rpm: f64, dt_s: f64) -> Result<Stability, S
 /// equations, where instability regions of a periodically stiffened system open).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Crossing {
+    /// The carrier speed at which the orders cross, rpm.
     pub speed_rpm: f64,
+    /// The mesh harmonic h.
     pub harmonic: u32,
+    /// The natural frequency f_n crossed, Hz.
     pub natural_hz: f64,
     /// 1: h f_m = f_n; 2: h f_m = 2 f_n.
     pub multiple: u32,

@@ -1,4 +1,4 @@
-//! Modal analysis at mean mesh stiffness (Table 2; model-notes §5, A17).
+//! Modal analysis at mean mesh stiffness (Table 2; readings §5, A17).
 
 use nalgebra::{DMatrix, SymmetricEigen};
 use serde::Serialize;
@@ -37,6 +37,7 @@ pub struct ModalResult {
 /// Errors of the eigen-analysis.
 #[derive(Debug, thiserror::Error)]
 pub enum ModalError {
+    /// The mass matrix has a non-positive eigenvalue.
     #[error("the mass matrix is not positive definite")]
     MassNotPositiveDefinite,
 }

@@ -1,4 +1,4 @@
-//! Assembly of the planar 3(N+3)-DOF model (model-notes §2–4).
+//! Assembly of the planar 3(N+3)-DOF model (readings §2–4).
 //!
 //! Coordinates q = [x_c, y_c, θ_c, x_r, y_r, θ_r, x_s, y_s, θ_s, (ζ_n, η_n, φ_n) n = 1..N].
 //! Central members use fixed axes; planet n uses the frame revolving with the
@@ -29,8 +29,11 @@ pub const CENTRAL_TRANSLATIONS: [usize; 3] = [CARRIER, RING, SUN];
 /// A sparse vector with at most 7 entries (a mesh spring touches 7 coordinates).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SparseVec {
+    /// The coordinates of the entries (the first `len`).
     pub idx: [usize; 7],
+    /// The entries' values.
     pub val: [f64; 7],
+    /// Number of entries in use.
     pub len: usize,
 }
 
@@ -61,7 +64,9 @@ impl SparseVec {
 /// A spring of constant stiffness.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Spring {
+    /// The spring's direction: its deflection is v·q.
     pub v: SparseVec,
+    /// Its stiffness, N/m (or N m/rad).
     pub k: f64,
 }
 
@@ -69,7 +74,9 @@ pub struct Spring {
 /// 2N mesh directions (carrier frame; sun meshes first, then ring meshes).
 #[derive(Debug, Clone)]
 pub struct Model {
+    /// Degrees of freedom, 3(N + 3).
     pub dof: usize,
+    /// Number of planets N.
     pub planets: usize,
     /// M, kg and kg m² (constant in these coordinates).
     pub mass: DMatrix<f64>,

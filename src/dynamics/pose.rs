@@ -10,9 +10,13 @@ use crate::gearset::GearSet;
 /// The bodies' poses for one animation frame, fixed axes (m, rad).
 #[derive(Debug, Clone)]
 pub struct Pose {
+    /// Simulated time, s.
     pub time_s: f64,
+    /// Carrier x, y (m) and angle (rad).
     pub carrier: [f64; 3],
+    /// Ring x, y (m) and angle (rad).
     pub ring: [f64; 3],
+    /// Sun x, y (m) and angle (rad).
     pub sun: [f64; 3],
     /// Planet centre and absolute spin angle.
     pub planets: Vec<[f64; 3]>,

@@ -24,7 +24,9 @@ pub struct SpeedProfile {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("invalid value `{text}` for --speed-profile: {reason}")]
 pub struct ProfileError {
+    /// The profile as given.
     pub text: String,
+    /// What is wrong with it.
     pub reason: String,
 }
 

@@ -73,7 +73,9 @@ impl Sample {
 /// The state of the simulation, fixed-frame coordinates (see [`model`] for the layout).
 #[derive(Debug, Clone, Copy)]
 pub struct StateView<'a> {
+    /// Simulated time, s.
     pub time_s: f64,
+    /// Steps taken.
     pub step: u64,
     /// q: m and rad.
     pub displacement: &'a [f64],

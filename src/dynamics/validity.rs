@@ -45,8 +45,11 @@ pub const GROWTH_INVALID: f64 = 3.0;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Verdict {
+    /// Inside the model's assumptions.
     Valid,
+    /// Usable with care: a reason is named.
     Warning,
+    /// Outside the model: not a result.
     Invalid,
 }
 
@@ -65,6 +68,7 @@ impl Verdict {
 /// serialise as `null`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Validity {
+    /// The verdict.
     pub verdict: Verdict,
     /// Why the run is not `valid`, in words (empty when it is).
     pub reasons: Vec<String>,
@@ -82,6 +86,7 @@ pub struct Validity {
     /// Per mesh (sun–planet 1..N, ring–planet 1..N, the CSV's order): share of the
     /// judged steps with the teeth apart.
     pub contact_loss_fraction: Vec<f64>,
+    /// The largest of `contact_loss_fraction`.
     pub contact_loss_max: f64,
     /// The contact law of the run.
     pub contact: &'static str,

@@ -15,7 +15,7 @@
 //!
 //! The back flank uses the same k(t) as the drive flank (the simplification of the
 //! papers above: the two flanks' contact ratios and phases are not modelled apart).
-//! δ is evaluated at the Newmark predictor, where the stepper evaluates k (model-notes
+//! δ is evaluated at the Newmark predictor, where the stepper evaluates k (readings
 //! §15), so the law switches at most once per step.
 
 use serde::{Deserialize, Serialize};
@@ -47,6 +47,7 @@ impl ContactModel {
 /// The contact law and the backlash of each mesh type.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct Contact {
+    /// The contact law.
     pub model: ContactModel,
     /// Backlash b of the sun–planet meshes along the line of action, m (`backlash` only).
     pub sun_backlash_m: f64,

@@ -17,8 +17,11 @@ use super::GearSet;
 /// and the explorer share.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GearShapes {
+    /// The sun as drawn.
     pub sun: GearShape,
+    /// The ring as drawn.
     pub ring: GearShape,
+    /// A planet as drawn.
     pub planet: GearShape,
 }
 
@@ -75,8 +78,11 @@ fn involute_angle(base: f64, r: f64) -> f64 {
 /// How a gear is drawn.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GearShape {
+    /// Number of teeth.
     pub teeth: u32,
+    /// Base circle radius, m.
     pub base_radius_m: f64,
+    /// Pressure angle, rad.
     pub pressure_angle_rad: f64,
     /// Ring gear (teeth pointing inwards).
     pub internal: bool,
@@ -181,7 +187,7 @@ impl GearShape {
 
     /// A root crack drawn as a line: from its mouth on the `+` flank at the base circle
     /// (or just above the root) into the tooth, at `angle_rad` to the centreline and
-    /// toward the root, `depth` of the way to the centreline (fault-notes §6.1's q/q_ref).
+    /// toward the root, `depth` of the way to the centreline (fault-models §6.1's q/q_ref).
     pub fn crack_line(&self, centre: f64, depth: f64, angle_rad: f64) -> Vec<[f64; 2]> {
         let (root, tip) = self.root_tip_radii_m();
         let r_m = if self.internal {

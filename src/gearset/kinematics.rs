@@ -26,7 +26,7 @@ pub struct Kinematics {
     pub ratio: f64,
     /// The mesh rate of the dynamic model, z_p (r_br/r_bp) f_c: the model drives the
     /// contact position by the planet's spin, which follows the base radii, and Table 1's
-    /// base radii are not exactly proportional to the tooth counts (model-notes §14.6).
+    /// base radii are not exactly proportional to the tooth counts (readings §14.6).
     pub model_mesh_hz: f64,
     /// Which central gears have a fault: their f_sf / f_rf cursors are drawn.
     #[serde(skip)]
@@ -36,7 +36,9 @@ pub struct Kinematics {
 /// Central gears with a fault (cursors for f_sf, f_rf).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct FaultyCentral {
+    /// The sun has a fault.
     pub sun: bool,
+    /// The ring has a fault.
     pub ring: bool,
 }
 

@@ -1,7 +1,7 @@
 //! Gear sets as data: presets (TOML), validation and kinematics.
 //!
 //! A [`GearSet`] holds every parameter of the paper's Table 1 in SI units, plus the
-//! readings that the paper leaves open (see `../shared/model-notes.md`): each one is a
+//! readings that the paper leaves open (see `docs/guide/src/readings.md`): each one is a
 //! field here and a commented line in the preset, never a constant in the code.
 
 mod contact;
@@ -28,21 +28,36 @@ pub use tooth::{ActivePath, GearCircles, StiffnessModel, ToothParams, involute};
 pub enum GearSetError {
     /// The name is neither a built-in preset nor an existing file.
     #[error("unknown preset `{name}`: not a built-in preset ({available}) and no such file")]
-    Unknown { name: String, available: String },
+    Unknown {
+        /// The name given.
+        name: String,
+        /// The built-in presets' names.
+        available: String,
+    },
     /// The file could not be read.
     #[error("cannot read preset file `{path}`: {message}")]
-    Io { path: String, message: String },
+    Io {
+        /// The file.
+        path: String,
+        /// Why it could not be read.
+        message: String,
+    },
     /// The TOML is malformed, has a missing or unknown field, or a field of the wrong type.
     #[error("preset `{source_name}`: {message}")]
     Parse {
+        /// The preset's name or file.
         source_name: String,
+        /// The TOML parser's message.
         message: String,
     },
     /// A field has a value outside its allowed range.
     #[error("preset `{source_name}`: field `{field}` {reason}")]
     Invalid {
+        /// The preset's name or file.
         source_name: String,
+        /// The field, as `table.key`.
         field: String,
+        /// What is wrong with its value, and the allowed range.
         reason: String,
     },
 }
@@ -50,17 +65,24 @@ pub enum GearSetError {
 /// Tooth counts.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Teeth {
+    /// Teeth of the sun, z_s.
     pub sun: u32,
+    /// Teeth of each planet, z_p.
     pub planet: u32,
+    /// Teeth of the ring, z_r.
     pub ring: u32,
 }
 
 /// One value per body type (carrier, ring, sun, each planet).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Bodies {
+    /// The carrier's value.
     pub carrier: f64,
+    /// The ring's value.
     pub ring: f64,
+    /// The sun's value.
     pub sun: f64,
+    /// Each planet's value.
     pub planet: f64,
 }
 
@@ -105,7 +127,7 @@ pub struct Damping {
     pub beta_s: f64,
 }
 
-/// Which mass matrix the dynamic model uses (model-notes §3, A15).
+/// Which mass matrix the dynamic model uses (readings §3, A15).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum MassMatrixVariant {
@@ -119,28 +141,40 @@ pub enum MassMatrixVariant {
 /// A documented departure from the paper's printed value.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Erratum {
+    /// The preset field it concerns.
     pub field: String,
+    /// The value as the paper prints it.
     pub printed: String,
+    /// The value the preset uses.
     pub used: String,
+    /// Why (the evidence, with the guide's readings section).
     pub reason: String,
 }
 
 /// A planetary gear stage, SI units throughout.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GearSet {
+    /// The preset's name (`yang2017`, or the file's `name`).
     pub name: String,
+    /// One line on what it is.
     pub description: String,
+    /// Tooth counts.
     pub teeth: Teeth,
     /// Planet position angles ψ_n, rad (counter-clockwise from +x).
     pub planet_angles_rad: Vec<f64>,
+    /// Masses, kg.
     pub mass_kg: Bodies,
     /// Moments of inertia about the body's own axis, kg m².
     pub inertia_kg_m2: Bodies,
     /// Carrier radius r_c (centre distance used for the orbital inertia), m.
     pub carrier_radius_m: f64,
+    /// Ring base radius r_br, m.
     pub ring_base_radius_m: f64,
+    /// Sun base radius r_bs, m.
     pub sun_base_radius_m: f64,
+    /// Planet base radius r_bp, m.
     pub planet_base_radius_m: f64,
+    /// Pressure angle α, rad.
     pub pressure_angle_rad: f64,
     /// Contact ratio e of Eq. 3 (the paper model uses one for both meshes; with `[tooth]`
     /// it is the sun–planet mesh's, from the geometry).
@@ -154,15 +188,21 @@ pub struct GearSet {
     pub sensor_radius_m: f64,
     /// The sensor model, its housing position and its sampling (`[sensor]`).
     pub sensor: Sensor,
+    /// Mesh-stiffness parameters.
     pub mesh: MeshParams,
+    /// Bearing stiffnesses, N/m.
     pub bearings_n_per_m: Bearings,
+    /// Torsional stiffnesses to ground, N m/rad.
     pub torsion_n_m_per_rad: Torsion,
+    /// Rayleigh damping.
     pub damping: Damping,
+    /// Which mass matrix the dynamic model uses.
     pub mass_matrix: MassMatrixVariant,
     /// Eq. 15: drive torque per set speed, N m per rpm (the paper: 1 N m / 10 rpm).
     pub drive_torque_n_m_per_rpm: f64,
     /// "ratio" of Eq. 16.
     pub load_ratio: f64,
+    /// The documented departures from the paper's printed values.
     pub errata: Vec<Erratum>,
     /// The preset's `[[faults]]` as fault specs (`KIND@GEAR#TOOTH,key=value…`), parsed
     /// and checked by the mesh module when a run is configured.

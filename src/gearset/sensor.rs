@@ -17,7 +17,7 @@
 //!   window shape and width, the sun path and the scaling mass as documented parameters.
 //!
 //! Sampling: `point` takes the sensor value at every (1/fs)/dt-th integration step, with
-//! no anti-alias filter (the paper's scheme, model-notes §15); `antialiased` low-pass
+//! no anti-alias filter (the paper's scheme, readings §15); `antialiased` low-pass
 //! filters the per-step signal (a Kaiser-windowed FIR, see [`crate::signal::decimator`])
 //! and then decimates it, as a data-acquisition system does.
 
@@ -107,7 +107,9 @@ impl MeshForce {
 /// The sensor of a gear set, SI units.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Sensor {
+    /// Which sensor signals a run computes.
     pub model: SensorModel,
+    /// Point sampling or anti-alias filtered.
     pub sampling: Sampling,
     /// Angle of the housing accelerometer, rad, in [0, 2π) (counter-clockwise from +x,
     /// the frame of the planet angles).

@@ -1,7 +1,7 @@
 //! Standard spur-tooth geometry, the `[tooth]` table of a preset (issue 10).
 //!
 //! Circles, form circles and the active path of contact of rack-generated standard gears
-//! (no profile shift, standard centre distance), after `../shared/fault-notes.md` §1.1,
+//! (no profile shift, standard centre distance), after `docs/guide/src/fault-models.md` §1.1,
 //! §3.1, §4.2 and §4.3. The mesh module's energy-method stiffness builds on these; the
 //! preset uses them to derive base radii, carrier radius and contact ratio.
 
@@ -75,26 +75,31 @@ pub struct ToothParams {
     pub youngs_modulus_pa: f64,
     /// Poisson's ratio ν.
     pub poisson_ratio: f64,
-    /// Hub bore radius of the sun, m (Sainsot's r_int, fault-notes §2.4).
+    /// Hub bore radius of the sun, m (Sainsot's r_int, fault-models §2.4).
     pub sun_bore_radius_m: f64,
     /// Hub bore radius of each planet, m.
     pub planet_bore_radius_m: f64,
     /// Outer radius of the ring's rim, m (drawing and mass; the rim itself is rigid).
     pub ring_rim_outer_radius_m: f64,
-    /// Constant foundation compliance of a ring tooth, m/N (fault-notes §3.3: 0, a rigid
+    /// Constant foundation compliance of a ring tooth, m/N (fault-models §3.3: 0, a rigid
     /// rim, by default).
     pub ring_foundation_compliance_m_per_n: f64,
 }
 
-/// The circles of one gear (fault-notes §1.1 external, §3.1 internal), m.
+/// The circles of one gear (fault-models §1.1 external, §3.1 internal), m.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GearCircles {
+    /// Number of teeth.
     pub teeth: u32,
     /// Internal gear (ring): tip inside, root outside.
     pub internal: bool,
+    /// Pitch circle radius, m.
     pub pitch_radius_m: f64,
+    /// Base circle radius, m.
     pub base_radius_m: f64,
+    /// Tip circle radius, m.
     pub tip_radius_m: f64,
+    /// Root circle radius, m.
     pub root_radius_m: f64,
     /// Roll length of the form circle (start of the involute) of an external gear, m.
     pub form_roll_m: f64,
@@ -102,7 +107,7 @@ pub struct GearCircles {
     pub tip_roll_m: f64,
 }
 
-/// The active path of contact along the line of action (fault-notes §4.2–4.3), m.
+/// The active path of contact along the line of action (fault-models §4.2–4.3), m.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActivePath {
     /// s_A: start, measured from the first gear's base tangent point (the sun for the
@@ -176,7 +181,7 @@ impl ToothParams {
 
     /// Active path of the internal planet–ring mesh, s measured from the planet's base
     /// tangent point: s_E = s_tip,p, s_A = max(s_tip,r − a sin α0, s_form,p) (clipped at
-    /// the planet's form circle, fault-notes §4.3).
+    /// the planet's form circle, fault-models §4.3).
     pub fn internal_path(
         &self,
         planet: &GearCircles,
@@ -326,7 +331,7 @@ pub(crate) fn check_stage(
     Ok(())
 }
 
-/// fault-notes §7's tooth: m = 2 mm, L = 20 mm, ρ = c*m/(1 − sin 20°), 35 mm bores.
+/// fault-models §7's tooth: m = 2 mm, L = 20 mm, ρ = c*m/(1 − sin 20°), 35 mm bores.
 #[cfg(test)]
 pub(crate) fn notes_tooth() -> ToothParams {
     ToothParams {
@@ -353,7 +358,7 @@ mod tests {
         let t = notes_tooth();
         let a0 = 20f64.to_radians();
         let p = t.circles(35, false, a0);
-        // fault-notes §7.1 (5 significant digits).
+        // fault-models §7.1 (5 significant digits).
         assert!((p.base_radius_m - 32.8892e-3).abs() < 1e-7);
         assert!((p.form_roll_m - 6.1231e-3).abs() < 1e-7);
         assert!((p.tip_roll_m - 16.9499e-3).abs() < 1e-7);
@@ -382,7 +387,7 @@ pub enum StiffnessModel {
     /// Eqs. 2–4: a parabola per tooth pair, scaled to the preset's mean stiffness.
     #[default]
     Paper,
-    /// Potential-energy method from the `[tooth]` geometry (fault-notes §1–4).
+    /// Potential-energy method from the `[tooth]` geometry (fault-models §1–4).
     Energy,
 }
 

@@ -13,7 +13,12 @@ use crate::signal::angle::CarrierAngle;
 #[derive(Debug, Clone, PartialEq)]
 pub enum AngleSource {
     /// `--tach CHANNEL|COLUMN --tach-ppr N`: a WAV channel (1-based) or a CSV column.
-    Tach { name: String, ppr: u32 },
+    Tach {
+        /// The WAV channel (1-based) or the CSV column.
+        name: String,
+        /// Pulses per carrier revolution.
+        ppr: u32,
+    },
     /// `--speed-column NAME`: a CSV column in rpm.
     SpeedColumn(String),
     /// `--speed RPM`: constant.
@@ -28,24 +33,44 @@ pub enum AngleSource {
 /// Why no carrier angle could be made; each message names the option at fault.
 #[derive(Debug, thiserror::Error)]
 pub enum AngleError {
+    /// `--tach` on a WAV input is not a channel number (the text given).
     #[error("invalid value `{0}` for --tach: a WAV input takes a channel number, 1-based")]
     TachChannel(String),
+    /// The tach gave no carrier angle.
     #[error("--tach {name} (--tach-ppr {ppr}): {source}")]
     Tach {
+        /// The tach's channel or column.
         name: String,
+        /// Its pulses per revolution.
         ppr: u32,
+        /// Why its pulses gave no angle.
         source: SignalError,
     },
+    /// The speed column gave no carrier angle.
     #[error("--speed-column {name}: {source}")]
-    SpeedColumn { name: String, source: SignalError },
+    SpeedColumn {
+        /// The column.
+        name: String,
+        /// Why not.
+        source: SignalError,
+    },
+    /// The constant speed gave no carrier angle.
     #[error("--speed {rpm}: {source}")]
-    Constant { rpm: f64, source: SignalError },
+    Constant {
+        /// The speed given, rpm.
+        rpm: f64,
+        /// Why not.
+        source: SignalError,
+    },
+    /// The file's `carrier_speed_rpm` column gave no carrier angle.
     #[error("column carrier_speed_rpm: {0}")]
     FileSpeed(SignalError),
+    /// No source of the carrier angle was given, and the file has none.
     #[error(
         "no carrier angle: give --speed RPM, --speed-column NAME or --tach CHANNEL|COLUMN [--tach-ppr N]"
     )]
     Missing,
+    /// The file (or its tach or speed column) could not be read.
     #[error(transparent)]
     Read(#[from] ReadError),
 }

@@ -28,37 +28,66 @@ pub struct Selection {
 /// Errors while reading a signal.
 #[derive(Debug, thiserror::Error)]
 pub enum ReadError {
+    /// The file could not be opened or read.
     #[error("cannot read `{path}`: {message}")]
-    Io { path: String, message: String },
+    Io {
+        /// The file.
+        path: String,
+        /// Why not.
+        message: String,
+    },
+    /// A WAV sample format gearscope does not read.
     #[error(
         "`{path}`: unsupported WAV format ({bits}-bit {format}); supported: 16/24/32-bit integer and 32-bit float"
     )]
     WavFormat {
+        /// The file.
         path: String,
+        /// Its bits per sample.
         bits: u16,
+        /// Its sample format (integer or float).
         format: String,
     },
+    /// A channel the file does not have.
     #[error("`{path}`: channel {channel} requested, the file has {channels} (1..={channels})")]
     Channel {
+        /// The file.
         path: String,
+        /// The channel asked for, 1-based.
         channel: usize,
+        /// The channels it has.
         channels: usize,
     },
+    /// A column the file does not have.
     #[error("`{path}`: no column `{column}`; columns: {available}")]
     Column {
+        /// The file.
         path: String,
+        /// The column asked for.
         column: String,
+        /// The columns it has.
         available: String,
     },
+    /// A cell that is not a number.
     #[error("`{path}` row {row}, column `{column}`: `{cell}` is not a number")]
     Cell {
+        /// The file.
         path: String,
+        /// Its row, 1-based after the header.
         row: usize,
+        /// Its column.
         column: String,
+        /// Its text.
         cell: String,
     },
+    /// The file is not a signal gearscope can read.
     #[error("`{path}`: {message}")]
-    Format { path: String, message: String },
+    Format {
+        /// The file.
+        path: String,
+        /// What is wrong with it.
+        message: String,
+    },
 }
 
 /// The column names of a CSV's header row (the first line that is neither blank nor a

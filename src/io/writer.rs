@@ -17,7 +17,9 @@ use crate::gearset::SensorModel;
 /// Output format, chosen by the file extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
+    /// Comma-separated text with a header line.
     Csv,
+    /// 32-bit float WAV, one channel per sensor.
     Wav,
 }
 
@@ -35,8 +37,14 @@ impl Format {
 /// Errors while writing an output file.
 #[derive(Debug, thiserror::Error)]
 pub enum WriteError {
+    /// The file could not be created or written.
     #[error("cannot write `{path}`: {message}")]
-    Io { path: String, message: String },
+    Io {
+        /// The file.
+        path: String,
+        /// Why not.
+        message: String,
+    },
 }
 
 /// CSV header names of the 2N mesh stiffness columns: k_sp1.., then k_rp1...

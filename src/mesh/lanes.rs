@@ -7,7 +7,7 @@
 //! X = γ − ⌊γ⌋, then Σ k(X + j) for X + j ≤ e, j = 0, 1, …): the same bits (tests below).
 //!
 //! A mesh-by-mesh loop (the healthy sum, a fault check and a call per mesh) cost ≈ 420
-//! instructions a step for the paper's six meshes (callgrind, README "Speed").
+//! instructions a step for the paper's six meshes (callgrind, docs/performance.md).
 
 use super::model::contact_gamma;
 use super::pair::{PairCurve, lerp, parabola};

@@ -1,5 +1,5 @@
 //! Time-varying mesh stiffness: the paper's parabola per tooth pair (Eqs. 2–14,
-//! model-notes §6–7) or the energy method from tooth geometry (fault-notes), tooth
+//! readings §6–7) or the energy method from tooth geometry (docs/guide/src/fault-models.md), tooth
 //! numbering of every gear, sun/ring phasing and tooth faults on any tooth.
 //!
 //! The contact position X of a mesh is measured in angular pitches: a tooth pair is in

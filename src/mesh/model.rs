@@ -51,11 +51,14 @@ pub struct MeshModel {
     /// Healthy pair curve of the ring–planet meshes.
     ring_pair: PairCurve,
     planet_teeth: u32,
+    /// Teeth of the sun.
     pub sun_teeth: u32,
+    /// Teeth of the ring.
     pub ring_teeth: u32,
     /// The meshes' phase offsets and tooth numbering ([`Self::phasing`]; private, as
     /// the lanes hold the offsets: [`Self::shift_phase_offsets`] moves them).
     phasing: MeshPhasing,
+    /// The pair stiffness's model (`paper` or `energy`).
     pub stiffness_model: StiffnessModel,
     /// The faults that change something (size > 0), checked against the gear set.
     pub faults: Vec<Fault>,

@@ -1,5 +1,5 @@
 //! Mesh phasing between planets and between the two meshes of one planet (Eqs. 8–9,
-//! model-notes §7).
+//! readings §7).
 //!
 //! Every planet starts with tooth 1 in its sun mesh (κ_20^{sp} = 1) and tooth
 //! 1 + Δκ_p in its ring mesh. The planet spacing ψ_n shifts the central gear's tooth

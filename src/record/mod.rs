@@ -132,6 +132,7 @@ pub fn blueprint(planets: usize) -> rerun::blueprint::Blueprint {
 /// Errors of the recorder.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
+    /// Rerun's SDK failed (its message).
     #[error("rerun: {0}")]
     Rerun(String),
 }
@@ -147,6 +148,7 @@ pub struct RecordOptions {
     pub animation_hz: f64,
     /// Start of the analysed window, s.
     pub analyze_from_s: f64,
+    /// The envelope band of the final analysis.
     pub band: BandChoice,
 }
 

@@ -47,7 +47,9 @@ pub enum AdapterSwitch {
     /// What suits the adapter (see the option).
     #[default]
     Auto,
+    /// On whatever the adapter.
     On,
+    /// Off whatever the adapter.
     Off,
 }
 
@@ -78,8 +80,11 @@ impl AdapterSwitch {
 /// The probed adapter and the sample count chosen for it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AdapterChoice {
+    /// The adapter's name as wgpu reports it.
     pub name: String,
+    /// Discrete, integrated or virtual GPU, or a CPU rasteriser.
     pub device_type: wgpu::DeviceType,
+    /// The graphics API (Vulkan, GL, …).
     pub backend: wgpu::Backend,
     /// Samples per pixel of the window and the gear pass.
     pub msaa_samples: u32,

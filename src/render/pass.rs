@@ -39,6 +39,7 @@ const PLANET_RGBA: Vec4 = Vec4::new(0.24, 0.6, 0.36, 1.0);
 /// The view of the gear pane: centre (m) and scale.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct View {
+    /// The point of the gear set at the pane's centre, m.
     pub centre_m: DVec2,
     /// Scale, egui points per metre.
     pub points_per_m: f64,
@@ -199,7 +200,9 @@ impl GearPipeline {
 
 /// The paint callback of one gear pane.
 pub struct GearPaint {
+    /// The tessellated gear set (uploaded once per scene id).
     pub scene: Arc<Scene>,
+    /// The frame's uniforms: view transform, body poses, tooth lights.
     pub globals: Box<Globals>,
 }
 

@@ -21,12 +21,17 @@ use crate::mesh::{Fault, FaultKind, Gear, MeshKind, MeshModel};
 pub const MAX_BODIES: usize = 16;
 /// Tooth light slots (slot 0 is "no tooth").
 pub const MAX_SLOTS: usize = 1024;
+/// Body index of the carrier.
 pub const CARRIER: u32 = 0;
+/// Body index of the ring.
 pub const RING: u32 = 1;
+/// Body index of the sun (the planets follow from 3).
 pub const SUN: u32 = 2;
 /// Vertex flags, mirrored in `shaders/gears.wgsl`.
 pub const FLAG_BROKEN: u32 = 1;
+/// Vertex flag: shaded by its tooth light.
 pub const FLAG_SHADE: u32 = 2;
+/// Vertex flag: part of a line of action.
 pub const FLAG_LINE_OF_ACTION: u32 = 4;
 
 /// One vertex of the scene (mirrors `VertexIn` in `shaders/gears.wgsl`).
@@ -35,9 +40,11 @@ pub const FLAG_LINE_OF_ACTION: u32 = 4;
 pub struct Vertex {
     /// Position in the body's own frame, m.
     pub pos_m: [f32; 2],
+    /// The body that moves it (carrier, ring, sun, planets from 3).
     pub body: u32,
     /// Tooth light slot, 0 for none.
     pub slot: u32,
+    /// `FLAG_*` bits.
     pub flags: u32,
 }
 
@@ -46,10 +53,13 @@ pub struct Vertex {
 pub struct Scene {
     /// Changes whenever the geometry does (the pass re-uploads on a new id).
     pub id: u64,
+    /// Every body's triangles, in body frames.
     pub vertices: Vec<Vertex>,
     /// First light slot of tooth 1 of the ring, the sun and each planet.
     pub ring_slot: u32,
+    /// First light slot of the sun's tooth 1.
     pub sun_slot: u32,
+    /// First light slot of each planet's tooth 1.
     pub planet_slot: Vec<u32>,
     /// Radius of the ring housing, m: what "fit to view" shows.
     pub extent_m: f64,
@@ -366,6 +376,7 @@ impl Scene {
 /// One frame of the scene: body poses (x m, y m, angle rad) and tooth lights.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
+    /// Per body: x (m), y (m), angle (rad).
     pub bodies: Vec<[f64; 3]>,
     /// Per slot: 0 out of contact, 1 + share of its mesh's stiffness in contact.
     pub lights: Vec<f32>,

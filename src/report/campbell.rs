@@ -18,6 +18,7 @@ use crate::signal::stft::{Spectrogram, StftOptions, spectrogram};
 pub struct Crossing {
     /// Harmonic k of the mesh frequency.
     pub order: u32,
+    /// The natural frequency f_n crossed, Hz.
     pub mode_hz: f64,
     /// Carrier speed where k f_m = f_n, rpm.
     pub speed_rpm: f64,
@@ -26,9 +27,11 @@ pub struct Crossing {
 /// A computed Campbell diagram.
 #[derive(Debug, Clone)]
 pub struct Campbell {
+    /// The short-time spectra of the run-up.
     pub spectrogram: Spectrogram,
     /// Mean carrier speed of each frame, rpm.
     pub frame_rpm: Vec<f64>,
+    /// Teeth of the ring (the mesh order z_r of the carrier).
     pub ring_teeth: u32,
     /// Mesh harmonics drawn, 1..=orders.
     pub orders: u32,
@@ -36,14 +39,18 @@ pub struct Campbell {
     pub modes_hz: Vec<f64>,
     /// Crossings inside the diagram's speed and frequency range.
     pub crossings: Vec<Crossing>,
+    /// Top of the frequency axis, Hz.
     pub fmax_hz: f64,
 }
 
 /// Settings of [`compute`].
 #[derive(Debug, Clone)]
 pub struct CampbellOptions {
+    /// The STFT's segment, overlap and window.
     pub stft: StftOptions,
+    /// Top of the frequency axis, Hz.
     pub fmax_hz: f64,
+    /// Mesh harmonics drawn, 1..=orders.
     pub orders: u32,
     /// Colour range below the largest cell, dB.
     pub db_range: f64,

@@ -10,9 +10,13 @@ use crate::sweep::SweepRow;
 
 /// One claim.
 pub struct Claim {
+    /// The paper's section or figure the claim is from.
     pub section: &'static str,
+    /// The claim, in the paper's words or close to them.
     pub claim: String,
+    /// What the paper gives.
     pub paper: String,
+    /// What gearscope measures.
     pub ours: String,
     /// Starts with `reproduced` or `differs`.
     pub verdict: String,
@@ -494,7 +498,7 @@ pub fn markdown(r: &Results, claims: &[Claim]) -> String {
     let _ = writeln!(s, "# Reproduction report: Yang, Jiang & Han (2017)\n");
     let _ = writeln!(
         s,
-        "Preset `yang2017` (model-notes errata). {}: {} breakage sizes x {} speeds, {} s per run, analysed from {} s; sweep time {:.1} s on {} threads. Regenerate with `gearscope reproduce --out DIR`{}.\n",
+        "Preset `yang2017` (Table 1 with the errata of the guide's readings chapter, docs/guide/src/readings.md). {}: {} breakage sizes x {} speeds, {} s per run, analysed from {} s; sweep time {:.1} s on {} threads. Regenerate with `gearscope reproduce --out DIR`{}.\n",
         if r.study.is_full() {
             "The paper's full study"
         } else {
@@ -514,7 +518,7 @@ pub fn markdown(r: &Results, claims: &[Claim]) -> String {
     );
     let _ = writeln!(
         s,
-        "**Verdicts: {reproduced} reproduced, {} differ{}** (of {}). Differences are findings about the model as published, not bugs to tune away (model-notes section 16).\n",
+        "**Verdicts: {reproduced} reproduced, {} differ{}** (of {}). Differences are findings about the model as published, not bugs to tune away (docs/guide/src/readings.md §16).\n",
         claims.len() - reproduced - unresolved,
         if unresolved > 0 {
             format!(", {unresolved} unresolved")

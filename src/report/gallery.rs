@@ -74,13 +74,19 @@ pub const CASES: [(&str, &str, Option<&str>); 10] = [
 /// What one case measured.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GalleryLine {
+    /// The case's figure.
     pub file: PathBuf,
+    /// Its title.
     pub title: String,
+    /// Its faults, as specs.
     pub faults: String,
+    /// RMS of the analysed signal, m/s².
     pub rms: f64,
+    /// Its kurtosis (3 for Gaussian).
     pub kurtosis: f64,
-    /// The strongest envelope line below [`ENVELOPE_MAX_HZ`]: Hz, amplitude, label.
+    /// The strongest envelope line below `ENVELOPE_MAX_HZ`: Hz, amplitude, label.
     pub envelope_line: Option<(f64, f64, Option<String>)>,
+    /// The run's validity verdict.
     pub verdict: Verdict,
     /// Why the verdict is not `valid`.
     pub reasons: Vec<String>,

@@ -25,10 +25,13 @@ pub use stability_map::draw_stability_map;
 /// How much of the study to rerun.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Study {
+    /// The breakage × speed grid of the sweep (Fig. 6).
     pub grid: Grid,
+    /// The sweep's run length, analysis window, band and steps.
     pub sweep: SweepSettings,
     /// Duration and analysis start of the three 237-rpm runs of Figs. 7–9, s.
     pub detail_duration_s: f64,
+    /// Start of their analysed window, s.
     pub detail_from_s: f64,
     /// The healthy run-up of Figure R1.
     pub run_up: RunUpStudy,
@@ -36,6 +39,7 @@ pub struct Study {
     pub symmetry_duration_s: f64,
     /// Length of the broken-tooth run of the diagnostics (Figure R3), s (from 1 s on).
     pub diagnostics_duration_s: f64,
+    /// Threads of the sweep.
     pub jobs: usize,
 }
 
@@ -92,25 +96,41 @@ impl Study {
 
 /// One of the three detailed 237-rpm runs (Figs. 7–9).
 pub struct DetailRun {
+    /// The breakage size p.
     pub breakage: f64,
+    /// The sensor signal, m/s².
     pub signal: Vec<f64>,
+    /// Start of the analysed window, s.
     pub from_s: f64,
+    /// Mean carrier speed over it, rpm.
     pub carrier_rpm_mean: f64,
+    /// Its analysis in the paper's band (1700–2500 Hz).
     pub paper_band: Analysis,
+    /// Its analysis in the kurtogram's band.
     pub auto_band: Analysis,
+    /// When the sun's load came on, s (None: never within the run).
     pub t0_s: Option<f64>,
 }
 
 /// Everything the figures and the report are drawn from.
 pub struct Results {
+    /// The gear set (yang2017).
     pub gs: GearSet,
+    /// What was rerun.
     pub study: Study,
+    /// The natural frequencies (Table 2).
     pub modes: ModalResult,
+    /// The sweep's rows (Fig. 6).
     pub sweep: SweepFile,
+    /// The three detailed runs (Figs. 7–9).
     pub details: Vec<DetailRun>,
+    /// The run-up and its Campbell diagram (Figure R1).
     pub run_up: RunUp,
+    /// The symmetry check (Figure R2).
     pub symmetry: symmetry::Symmetry,
+    /// The planet diagnostics (Figure R3).
     pub diagnostics: diagnostics::PlanetDiagnostics,
+    /// Wall time of the sweep, s.
     pub sweep_seconds: f64,
     /// The sweep's warnings: unresolved envelope lines and the verdicts' reasons.
     pub sweep_warnings: Vec<String>,
@@ -119,8 +139,15 @@ pub struct Results {
 /// Errors of `reproduce`.
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
+    /// A figure or the report could not be written.
     #[error("cannot write `{path}`: {message}")]
-    Io { path: String, message: String },
+    Io {
+        /// The file.
+        path: String,
+        /// Why not.
+        message: String,
+    },
+    /// A simulation or an analysis of the study failed (its message).
     #[error("{0}")]
     Run(String),
 }
@@ -128,11 +155,15 @@ pub enum ReportError {
 /// What `reproduce` wrote.
 #[derive(Debug, Clone)]
 pub struct Summary {
+    /// The files written.
     pub files: Vec<PathBuf>,
+    /// Claims reproduced.
     pub reproduced: usize,
+    /// Claims that differ.
     pub differs: usize,
     /// Claims on lines the analysis window cannot resolve.
     pub unresolved: usize,
+    /// Wall time of the sweep, s.
     pub sweep_seconds: f64,
 }
 

@@ -8,15 +8,21 @@ use plotters::style::FontStyle;
 
 /// One line of a chart.
 pub struct Series {
+    /// Its legend entry.
     pub label: String,
+    /// Its points (x, y).
     pub points: Vec<(f64, f64)>,
 }
 
 /// One chart (a panel of a figure).
 pub struct Panel {
+    /// The panel's title.
     pub title: String,
+    /// Its x axis's label.
     pub x_label: String,
+    /// Its y axis's label.
     pub y_label: String,
+    /// Its lines.
     pub series: Vec<Series>,
     /// Vertical markers: (x, label).
     pub markers: Vec<(f64, String)>,

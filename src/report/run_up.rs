@@ -28,7 +28,9 @@ pub const RESONANCE_CONTRAST: f64 = 3.0;
 /// The run-up of the study.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunUpStudy {
+    /// The set-speed profile.
     pub profile: SpeedProfile,
+    /// Its simulated length, s.
     pub duration_s: f64,
     /// Samples before this time (the start-up) are left out of the diagram, s.
     pub from_s: f64,
@@ -36,7 +38,9 @@ pub struct RunUpStudy {
 
 /// The run-up's diagram and the ridge the claim is judged on.
 pub struct RunUp {
+    /// What was run.
     pub study: RunUpStudy,
+    /// Its Campbell diagram.
     pub campbell: Campbell,
     /// The 7 f_m × mode crossing (None when outside the run-up's speeds).
     pub crossing: Option<Crossing>,

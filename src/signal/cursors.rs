@@ -9,6 +9,7 @@ use crate::gearset::Kinematics;
 /// A labelled characteristic frequency.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Cursor {
+    /// Its frequency, Hz (or carrier orders for an order spectrum).
     pub hz: f64,
     /// e.g. `f_c`, `3f_p`, `f_p+f_c`, `7f_m-2f_c`.
     pub label: String,
@@ -17,8 +18,11 @@ pub struct Cursor {
 /// A spectral peak, labelled with the nearest cursor within the tolerance.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Peak {
+    /// The peak's frequency, Hz.
     pub hz: f64,
+    /// Its amplitude, in the signal's unit.
     pub amplitude: f64,
+    /// The nearest cursor within the tolerance, if any.
     pub label: Option<String>,
 }
 

@@ -31,6 +31,7 @@ pub struct DiagnosticsOptions {
     pub filter_order: usize,
     /// Order envelope spectrum searched up to this order.
     pub envelope_max_order: f64,
+    /// The spectra's window.
     pub window: Window,
     /// Peaks reported per spectrum.
     pub peaks: usize,
@@ -71,8 +72,11 @@ impl DiagnosticsOptions {
 /// A peak of an order spectrum.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct OrderPeak {
+    /// The peak's carrier order.
     pub order: f64,
+    /// Its amplitude, in the signal's unit.
     pub amplitude: f64,
+    /// The nearest cursor within the tolerance, if any.
     pub label: Option<String>,
 }
 
@@ -89,35 +93,46 @@ impl From<Peak> for OrderPeak {
 /// One planet's separated average.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanetDiagnostics {
+    /// The planet, 1-based.
     pub planet: usize,
+    /// Passes of the planet under the sensor window that went into the average.
     pub passes: usize,
     /// The average (z_p × samples per mesh samples, one planet revolution relative to the
     /// carrier) and its decomposition (mesh order z_p).
     pub parts: TsaParts,
+    /// The condition indicators of the average, when asked for.
     pub indicators: Option<Indicators>,
 }
 
 /// Everything [`diagnose`] found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Diagnostics {
+    /// Samples per carrier revolution of the order-tracked signal.
     pub samples_per_rev: usize,
     /// Whole carrier revolutions in the order-tracked signal.
     pub revolutions: usize,
     /// Amplitude vs order (resolution 1/revolutions).
     pub order_spectrum: Option<Spectrum>,
+    /// The order spectrum's strongest peaks, labelled.
     pub order_spectrum_peaks: Vec<OrderPeak>,
     /// Envelope band used, orders.
     pub order_band: Option<[f64; 2]>,
+    /// The order envelope spectrum's strongest peaks, labelled.
     pub order_envelope_peaks: Vec<OrderPeak>,
     /// Order envelope spectrum up to [`DiagnosticsOptions::envelope_max_order`].
     pub order_envelope: Option<Spectrum>,
+    /// The synchronous average over the whole revolutions and its decomposition.
     pub tsa: Option<TsaParts>,
+    /// The condition indicators of the TSA, when asked for.
     pub tsa_indicators: Option<Indicators>,
     /// NA4 of each record of the run history (see [`DiagnosticsOptions::na4_records`])
     /// and the revolutions in each; empty for one record.
     pub na4_run: Vec<f64>,
+    /// Revolutions in each record of `na4_run`.
     pub revolutions_per_record: usize,
+    /// Samples per mesh period (of the separation's mesh grid).
     pub samples_per_mesh: usize,
+    /// Each planet's separated average, when planet separation was asked for.
     pub planets: Vec<PlanetDiagnostics>,
 }
 

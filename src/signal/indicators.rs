@@ -27,16 +27,27 @@ use super::tsa::TsaParts;
 /// The indicators of one TSA record.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Indicators {
+    /// RMS of the record.
     pub rms: f64,
+    /// max |x|.
     pub peak: f64,
+    /// Peak over RMS.
     pub crest_factor: f64,
+    /// Kurtosis of the record (3 for Gaussian).
     pub kurtosis: f64,
+    /// FM0: peak-to-peak over the sum of the mesh harmonics' amplitudes.
     pub fm0: f64,
+    /// FM4: kurtosis of the difference signal.
     pub fm4: f64,
+    /// M6A: normalised sixth moment of the difference signal.
     pub m6a: f64,
+    /// M8A: normalised eighth moment of the difference signal.
     pub m8a: f64,
+    /// NA4: kurtosis of the residual over the run history's mean variance.
     pub na4: f64,
+    /// ER: RMS of the difference signal over RMS of the regular signal.
     pub er: f64,
+    /// SLF: the first-order mesh sidebands' amplitudes over the record's standard deviation.
     pub slf: f64,
 }
 

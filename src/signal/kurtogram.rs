@@ -17,7 +17,9 @@ use super::spectrum::FftCache;
 pub struct KurtogramPick {
     /// Level in Antoni's tree (0, 1, 1.6, 2, 2.6, …).
     pub level: f64,
+    /// Centre of the picked band, Hz.
     pub centre_hz: f64,
+    /// Its bandwidth, Hz.
     pub bandwidth_hz: f64,
     /// Spectral kurtosis of the band's complex envelope (0 for Gaussian noise).
     pub kurtosis: f64,

@@ -27,12 +27,18 @@ fn amplitude_at(s: &Spectrum, hz: f64) -> f64 {
 #[serde(tag = "status", rename_all = "lowercase")]
 pub enum LineValue {
     /// The ±1-bin amplitude of a resolved line.
-    Resolved { amplitude: f64 },
+    Resolved {
+        /// The line's amplitude, in the signal's unit.
+        amplitude: f64,
+    },
     /// Closer to `neighbour` than [`RESOLVED_BINS`] bins (the nearest cursor's label;
     /// two or more joined by " and ", lowest frequency first, when equally near).
     Unresolved {
+        /// The nearest cursor's label (or labels).
         neighbour: String,
+        /// The distance to it, Hz.
         spacing_hz: f64,
+        /// The analysis's resolution, fs / window length, Hz.
         resolution_hz: f64,
         /// The resolution that would resolve it, Hz (spacing / 2).
         needed_resolution_hz: f64,

@@ -33,48 +33,91 @@ use crate::gearset::Kinematics;
 /// Errors of the analysis; each names the offending value.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SignalError {
+    /// Fewer samples than the analysis needs.
     #[error("signal too short for {what}: {got} samples, need at least {need}")]
     TooShort {
+        /// Samples given.
         got: usize,
+        /// Samples needed.
         need: usize,
+        /// The analysis that needs them.
         what: &'static str,
     },
+    /// A sample is NaN or infinite.
     #[error("sample {index} is not finite ({value})")]
-    NonFinite { index: usize, value: f64 },
+    NonFinite {
+        /// Its index.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A band that is not inside (0, Nyquist) with low < high.
     #[error("band {lo_hz}:{hi_hz} Hz is not inside (0, {nyquist_hz}) Hz with low < high")]
     Band {
+        /// Its low edge, Hz.
         lo_hz: f64,
+        /// Its high edge, Hz.
         hi_hz: f64,
+        /// The Nyquist frequency, Hz.
         nyquist_hz: f64,
     },
+    /// A Butterworth order outside 1..=10 (the order given).
     #[error("filter order {0} is outside 1..=10")]
     Order(usize),
+    /// A sample rate that is not finite and above 0 (the rate given, Hz).
     #[error("sample rate {0} Hz must be finite and > 0")]
     SampleRate(f64),
+    /// A carrier speed at or below 0 where order tracking needs it above 0.
     #[error(
         "carrier speed {rpm} rpm at sample {index}: order tracking needs a speed above 0 throughout"
     )]
-    Speed { index: usize, rpm: f64 },
+    Speed {
+        /// The sample.
+        index: usize,
+        /// The speed there, rpm.
+        rpm: f64,
+    },
+    /// Too few tach pulses for a carrier angle.
     #[error("the tach has {got} pulses; need at least {need}")]
-    TachPulses { got: usize, need: usize },
+    TachPulses {
+        /// Pulses found.
+        got: usize,
+        /// Pulses needed.
+        need: usize,
+    },
+    /// Samples per revolution that are not finite and ≥ 4 (the value given).
     #[error("samples per revolution {0} must be finite and ≥ 4")]
     SamplesPerRev(f64),
+    /// Too few whole carrier revolutions in the window.
     #[error("{got} whole carrier revolutions in the window; need at least {need}")]
-    Revolutions { got: usize, need: usize },
+    Revolutions {
+        /// Whole revolutions found.
+        got: usize,
+        /// Revolutions needed.
+        need: usize,
+    },
+    /// NA4 records that would hold fewer than 3 revolutions each.
     #[error(
         "{records} NA4 records of the {revolutions} whole carrier revolutions would hold fewer than 3 revolutions each; allowed 1..={max} records"
     )]
     Records {
+        /// Records asked for.
         records: usize,
+        /// Whole revolutions available.
         revolutions: usize,
+        /// The most records they allow.
         max: usize,
     },
+    /// A planet whose separated average has record positions no pass covered.
     #[error(
         "planet {planet}: {uncovered} of its {len} record positions never came under its window: give more revolutions or a wider --separation-width"
     )]
     Separation {
+        /// The planet, 1-based.
         planet: usize,
+        /// Record positions never covered.
         uncovered: usize,
+        /// The record's length, samples.
         len: usize,
     },
 }
@@ -106,9 +149,11 @@ impl BandChoice {
 /// Options of [`Analyzer::analyze`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AnalysisOptions {
+    /// The spectra's window.
     pub window: Window,
     /// Zero-pad the FFT to at least this many points (0: none).
     pub min_fft_len: usize,
+    /// The envelope's band: fixed, or picked by the kurtogram.
     pub band: BandChoice,
     /// Butterworth prototype order.
     pub filter_order: usize,
@@ -138,19 +183,25 @@ impl Default for AnalysisOptions {
 /// Everything the analysis found.
 #[derive(Debug, Clone, Serialize)]
 pub struct Analysis {
+    /// Sample rate, Hz.
     pub fs_hz: f64,
+    /// Samples analysed.
     pub n_samples: usize,
+    /// RMS, peak, peak-to-peak, crest factor and kurtosis.
     pub stats: Stats,
     /// [lo, hi] Hz actually used for demodulation.
     pub band_hz: [f64; 2],
     /// The kurtogram's pick, when the band was chosen automatically.
     pub kurtogram: Option<KurtogramPick>,
+    /// The amplitude spectrum.
     #[serde(skip)]
     pub spectrum: Spectrum,
     /// Envelope spectrum up to `envelope_max_hz`.
     #[serde(skip)]
     pub envelope: Spectrum,
+    /// The spectrum's strongest peaks, labelled.
     pub spectrum_peaks: Vec<Peak>,
+    /// The envelope spectrum's strongest peaks, labelled.
     pub envelope_peaks: Vec<Peak>,
     /// The cursors used for labels (empty without kinematics).
     #[serde(skip)]

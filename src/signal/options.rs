@@ -7,12 +7,16 @@ use super::BandChoice;
 /// What is wrong with an option's text (the caller names the option and the text).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum OptionError {
+    /// The text is not of the form named.
     #[error("expected {0}")]
     Form(&'static str),
+    /// The value is outside the range named.
     #[error("allowed {0}")]
     Range(&'static str),
+    /// The text is not a number (the text).
     #[error("`{0}` is not a number")]
     NotANumber(String),
+    /// The number is not finite (the text).
     #[error("`{0}` is not finite")]
     NotFinite(String),
 }

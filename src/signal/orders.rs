@@ -2,8 +2,8 @@
 //! carrier angle, with a low-pass filter that follows the speed, and its order spectrum.
 //!
 //! The resampler is Smith's band-limited interpolation (J. O. Smith, "Digital Audio
-//! Resampling", CCRMA, https://ccrma.stanford.edu/~jos/resample/): each output sample is
-//! Σ x[i] r h(r (i − t)) at the fractional input position t where the carrier reaches the
+//! Resampling", CCRMA, <https://ccrma.stanford.edu/~jos/resample/>): each output sample is
+//! Σ x\[i\] r h(r (i − t)) at the fractional input position t where the carrier reaches the
 //! output's angle, h a Kaiser-windowed sinc read from a table (linear interpolation between
 //! 256 entries per zero crossing, 8 zero crossings each side, β = 5) and r the cutoff
 //! relative to the input's Nyquist frequency. r follows the speed: r = min(1, spr f_c(t) /
@@ -11,7 +11,10 @@
 //! the anti-alias filter before resampling. Its transition band runs from 0.8 to 1.2 ×
 //! spr/2: what lies above 1.2 × spr/2 is attenuated by ≈ 54 dB (Kaiser's formula for this
 //! length and width), and what the transition lets through folds onto orders above
-//! 0.8 × spr/2 only, so every order up to 0.8 × spr/2 is clean and passed to 0.2 %. Each
+//! 0.8 × spr/2 only, so every order up to 0.8 × spr/2 is clean, and passed within 0.25 %
+//! (the kernel's pass-band ripple, largest near the transition: +0.25 % at order 294 of
+//! 768 samples a revolution, measured by the test `pass_band_gain_up_to_the_clean_order`,
+//! `cargo test --lib pass_band -- --nocapture`). Each
 //! output is divided by its kernel's sum (unit gain at DC). Written here because the
 //! resampling crates (rubato, libsamplerate's ports) convert between two fixed rates;
 //! order tracking needs the output at angle-given instants with a cutoff that moves with
@@ -23,7 +26,7 @@ use super::angle::CarrierAngle;
 const ZERO_CROSSINGS: usize = 8;
 const TABLE_PER_ZC: usize = 256;
 const KAISER_BETA: f64 = 5.0;
-/// The highest order kept clean (no aliases, passed to 0.2 %) is this fraction of spr/2.
+/// The highest order kept clean (no aliases, passed within 0.25 %) is this fraction of spr/2.
 pub const PASS_FRACTION: f64 = 0.8;
 
 /// A signal sampled at constant carrier-angle steps.
@@ -31,7 +34,9 @@ pub const PASS_FRACTION: f64 = 0.8;
 pub struct AngleSignal {
     /// Sample j lies at carrier angle (`first_index` + j) / `samples_per_rev` revolutions.
     pub samples: Vec<f64>,
+    /// Samples per carrier revolution.
     pub samples_per_rev: f64,
+    /// The angle index of the first sample (see `samples`).
     pub first_index: i64,
 }
 
@@ -261,6 +266,46 @@ mod tests {
             .unwrap();
         let rms = (a.samples.iter().map(|v| v * v).sum::<f64>() / a.samples.len() as f64).sqrt();
         assert!(rms < 0.707 * 10f64.powf(-50.0 / 20.0), "{rms}");
+    }
+
+    /// The pass band's gain, measured: a unit sine at every order from 1 to the clean
+    /// limit (0.8 × spr/2 = 307 at yang2017's 768 samples a revolution), 180 rpm, 40 kHz,
+    /// resampled and fitted by least squares over whole revolutions. The largest gain
+    /// error is printed (`cargo test --lib pass_band -- --nocapture`) and bounded
+    /// at 0.3 %: the Kaiser kernel's (β = 5) ripple near the transition band reads
+    /// +0.25 % (order 294, issue 43), the figure the guide states.
+    #[test]
+    fn pass_band_gain_up_to_the_clean_order() {
+        let (fs, rpm, spr) = (40_000.0, 180.0, 768.0);
+        let angle = CarrierAngle::constant(rpm, 60_000, fs).unwrap();
+        let resampler = OrderResampler::default();
+        let clean = (PASS_FRACTION * spr / 2.0).floor() as usize;
+        let (mut worst, mut at) = (0.0_f64, 0);
+        for k in 1..=clean {
+            let w = std::f64::consts::TAU * k as f64;
+            let x: Vec<f64> = angle.revs.iter().map(|r| (w * r).sin()).collect();
+            let a = resampler.resample(&x, &angle, spr).unwrap();
+            let (whole, revs) = a.whole_revolutions();
+            assert!(revs >= 3, "{revs} revolutions");
+            let start = (-a.first_index).rem_euclid(spr as i64) as usize;
+            // Whole revolutions: sin and cos at order k are orthogonal, each of norm n/2.
+            let n = whole.len() as f64;
+            let (mut s, mut c) = (0.0, 0.0);
+            for (j, v) in whole.iter().enumerate() {
+                let th = w * a.revs(start + j);
+                s += v * th.sin();
+                c += v * th.cos();
+            }
+            let gain = (s * s + c * c).sqrt() * 2.0 / n;
+            if (gain - 1.0).abs() > worst.abs() {
+                (worst, at) = (gain - 1.0, k);
+            }
+        }
+        println!(
+            "pass band: largest gain error {:+.3} % at order {at}",
+            100.0 * worst
+        );
+        assert!(worst.abs() < 3e-3, "{worst} at order {at}");
     }
 
     #[test]

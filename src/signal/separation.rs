@@ -55,8 +55,11 @@ impl SeparationWindow {
 pub struct SeparationOptions {
     /// ψ_p, rad (the gear set's planet angles).
     pub planet_angles_rad: Vec<f64>,
+    /// Teeth of a planet (the planet's mesh order z_p).
     pub planet_teeth: u32,
+    /// Angle of the housing sensor, rad (the frame of the planet angles).
     pub sensor_angle_rad: f64,
+    /// The shape of each planet's window around the sensor.
     pub window: SeparationWindow,
     /// Full window width W, rad (default 2π/N).
     pub width_rad: f64,

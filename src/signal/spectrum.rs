@@ -181,7 +181,7 @@ impl FftCache {
             .expect("buffer lengths come from the plan");
     }
 
-    /// Analytic signal x + i H[x] by FFT (negative frequencies zeroed, positive doubled).
+    /// Analytic signal x + i H\[x\] by FFT (negative frequencies zeroed, positive doubled).
     pub fn analytic(&mut self, x: &[f64]) -> Vec<Complex64> {
         let mut out = Vec::new();
         self.analytic_into(x, &mut out);

@@ -17,6 +17,7 @@ pub struct StftOptions {
     pub segment: usize,
     /// Overlap of consecutive segments, fraction in [0, 0.95].
     pub overlap: f64,
+    /// Each segment's window.
     pub window: Window,
 }
 
@@ -37,6 +38,7 @@ pub struct Spectrogram {
     pub times_s: Vec<f64>,
     /// Bin spacing, Hz.
     pub resolution_hz: f64,
+    /// Bins of each frame.
     pub bins: usize,
     /// Amplitude of frame i, bin k at `amplitude[i * bins + k]`, signal units.
     pub amplitude: Vec<f32>,

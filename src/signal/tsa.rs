@@ -54,9 +54,13 @@ impl TsaOrders {
 /// A TSA record and its decomposition.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TsaParts {
+    /// The synchronous average, one revolution.
     pub tsa: Vec<f64>,
+    /// The residual: the TSA less its shaft and mesh orders.
     pub residual: Vec<f64>,
+    /// The difference signal: the residual less the mesh sidebands too.
     pub difference: Vec<f64>,
+    /// The regular signal: the TSA less its mean and the difference signal (the periodic meshing components).
     pub regular: Vec<f64>,
     /// Amplitude of order k of the TSA (k = 0..=len/2), signal units.
     pub order_amplitude: Vec<f64>,

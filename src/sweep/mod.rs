@@ -31,30 +31,49 @@ pub const PAPER_SPEEDS_RPM: [f64; 7] = [77.0, 117.0, 157.0, 197.0, 237.0, 277.0,
 pub struct GridPoint {
     /// Position in the full grid (breakage-major), 0-based.
     pub index: usize,
+    /// The point's size (breakage p for the paper's sweep).
     pub breakage: f64,
+    /// The point's set speed, rpm.
     pub speed_rpm: f64,
 }
 
 /// Breakage sizes × set speeds, breakage-major.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
+    /// The sizes (breakage p for the paper's sweep), the grid's first axis.
     pub breakages: Vec<f64>,
+    /// The set speeds, rpm.
     pub speeds_rpm: Vec<f64>,
 }
 
 /// A bad grid or shard.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GridError {
+    /// A list option is empty.
     #[error("--{option} is empty: give a comma-separated list")]
-    Empty { option: &'static str },
+    Empty {
+        /// The option's name.
+        option: &'static str,
+    },
+    /// A list value out of its range.
     #[error("invalid value {value} in --{option}: allowed {allowed}")]
     Range {
+        /// The option's name.
         option: &'static str,
+        /// The value.
         value: f64,
+        /// The allowed range.
         allowed: &'static str,
     },
+    /// A list names a value twice.
     #[error("--{option} lists {value} twice")]
-    Duplicate { option: &'static str, value: f64 },
+    Duplicate {
+        /// The option's name.
+        option: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// A shard that is not `K/N` with 0 ≤ K < N (the text given).
     #[error("invalid shard `{0}`: expected K/N with N >= 1 and 0 <= K < N")]
     Shard(String),
 }
@@ -131,7 +150,9 @@ fn check_list(
 /// Every N-th point starting at K: `K/N`, 0 <= K < N.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
+    /// K, 0-based: the first point's index.
     pub k: usize,
+    /// N: every N-th point.
     pub n: usize,
 }
 
@@ -164,11 +185,15 @@ impl Shard {
 /// Run settings shared by every point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepSettings {
+    /// Simulated length of each run, s.
     pub duration_s: f64,
     /// Start of the analysed window, s (the paper: 1, i.e. the last 4 s of 5).
     pub analyze_from_s: f64,
+    /// The envelope band: fixed or picked by the kurtogram.
     pub band: BandChoice,
+    /// Integration time step, s.
     pub dt_s: f64,
+    /// Sensor sample rate, Hz.
     pub sample_rate_hz: f64,
     /// The fault of every point, a spec whose `{}` takes the point's size (the grid's
     /// first axis): `break@planet1#1,size={}` is the paper's sweep.
@@ -250,16 +275,22 @@ impl SweepSettings {
 /// The indicators of one grid point.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SweepRow {
+    /// Position in the full grid, 0-based.
     pub index: usize,
     /// The grid's size value (the name of the paper's sweep, kept for scripts; equal to
     /// `size`).
     pub breakage: f64,
+    /// The set speed, rpm.
     pub speed_rpm: f64,
     /// Mean carrier speed over the analysed window, rpm.
     pub carrier_rpm_mean: f64,
+    /// RMS of the analysed signal, m/s².
     pub rms: f64,
+    /// Its peak |x|, m/s².
     pub peak: f64,
+    /// Peak over RMS.
     pub crest_factor: f64,
+    /// Its kurtosis (3 for Gaussian).
     pub kurtosis: f64,
     /// Envelope-spectrum amplitude at f_p (model mesh rate, mean carrier speed).
     pub env_fp: f64,
@@ -290,24 +321,31 @@ pub struct SweepRow {
 /// A row and what it could not report (unresolved lines, the verdict's reasons).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PointResult {
+    /// The point's row.
     pub row: SweepRow,
+    /// What it could not report, in words.
     pub warnings: Vec<String>,
 }
 
 /// A point that failed, and why.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Failure {
+    /// The point.
     pub point: GridPoint,
+    /// Why it failed.
     pub error: String,
 }
 
 /// One simulated run's analysed signal (from `from_s` on), the mean carrier speed there
 /// and the run's validity.
 pub struct SimulatedSignal {
+    /// The analysed signal, m/s².
     pub signal: Vec<f64>,
     /// The carrier speed at each analysed sample, rpm.
     pub carrier_rpm: Vec<f64>,
+    /// Mean carrier speed over it, rpm.
     pub carrier_rpm_mean: f64,
+    /// The run's validity verdict.
     pub validity: Validity,
 }
 
@@ -496,8 +534,11 @@ fn tsa_indicators(
 /// (unresolved lines, verdict reasons) to show the user.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepOutcome {
+    /// The rows, in grid order.
     pub rows: Vec<SweepRow>,
+    /// The points that failed.
     pub failures: Vec<Failure>,
+    /// The warnings to show (unresolved lines, verdict reasons).
     pub warnings: Vec<String>,
 }
 

@@ -25,10 +25,10 @@ pub const FORMAT_VERSION: u32 = 3;
 /// The column of the verdict (text); every other column is a number.
 const VERDICT_COLUMN: usize = 11;
 
-/// The CSV columns: [`SweepRow::values`] with `verdict` inserted at [`VERDICT_COLUMN`],
+/// The CSV columns: [`SweepRow::values`] with `verdict` inserted at `VERDICT_COLUMN`,
 /// then the fault spec. A sweep with indicators has the 11 columns `tsa_rms` … `tsa_slf`
 /// ([`Indicators::NAMES`]) before `fault`, and with separated planets 11 more per planet,
-/// `planet1_rms` … `planetN_slf` ([`columns`]).
+/// `planet1_rms` … `planetN_slf` (`columns`).
 pub const COLUMNS: [&str; 15] = [
     "index",
     "breakage",
@@ -74,6 +74,7 @@ fn header_layout(header: &str) -> Option<(bool, usize)> {
 /// A sweep's results with what identifies the sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepFile {
+    /// The file format's version (`# gearscope-sweep vN`).
     pub version: u32,
     /// `key=value` pairs of everything that changes results (preset, durations, band…).
     pub settings: String,
@@ -81,31 +82,58 @@ pub struct SweepFile {
     pub grid: String,
     /// `K/N`, or `merged`.
     pub shard: String,
+    /// The rows.
     pub rows: Vec<SweepRow>,
+    /// The points that failed (`# failed:` lines).
     pub failures: Vec<Failure>,
 }
 
 /// Errors reading, writing or merging sweep files.
 #[derive(Debug, thiserror::Error)]
 pub enum TableError {
+    /// A file could not be read or written.
     #[error("cannot access `{path}`: {message}")]
-    Io { path: String, message: String },
-    #[error("`{path}` line {line}: {message}")]
-    Format {
+    Io {
+        /// The file.
         path: String,
-        line: usize,
+        /// Why not.
         message: String,
     },
+    /// A line that is not what a sweep file holds.
+    #[error("`{path}` line {line}: {message}")]
+    Format {
+        /// The file.
+        path: String,
+        /// The line's number, 1-based.
+        line: usize,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// Two parts of different sweeps.
     #[error("cannot merge `{a}` and `{b}`: {what} differ (`{va}` vs `{vb}`)")]
     Mismatch {
+        /// The first file.
         a: String,
+        /// The second file.
         b: String,
+        /// What differs (the settings, the grid, the version …).
         what: &'static str,
+        /// Its value in the first.
         va: String,
+        /// Its value in the second.
         vb: String,
     },
+    /// A grid point in two parts.
     #[error("cannot merge: grid point {index} appears in `{a}` and in `{b}`")]
-    Duplicate { index: usize, a: String, b: String },
+    Duplicate {
+        /// The point's index.
+        index: usize,
+        /// The first file.
+        a: String,
+        /// The second file.
+        b: String,
+    },
+    /// No file to merge.
     #[error("nothing to merge: give at least one file")]
     NoFiles,
 }

@@ -53,7 +53,7 @@ pub(super) struct Factored<const M: usize> {
 /// j's entry k, the rows i ≤ j (final) kept by a select with a fixed mask, and the 4-lane
 /// blocks wholly above the pivot skipped. The multipliers of the rows i ≤ j in the
 /// pivot's block are not zeroed (that made the compiler emit a `vmovq` which valgrind
-/// cannot decode, README): they are whatever h_ji/d is, NaN on an open mesh's diagonal
+/// cannot decode): they are whatever h_ji/d is, NaN on an open mesh's diagonal
 /// (∞ · 0), and the select discards them.
 /// Each entry gets the operations of the row-by-row elimination in the same order: the
 /// same bits. Fixed-length lane loops that the compiler unrolls and vectorises (the

@@ -199,7 +199,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             // times +0 (its sign kept, the same bits), and every row of Wᵀy summed,
             // Wᵀy0 − G g = Wᵀy0 (a ±0 taken from each entry, which changes none but an
             // exact zero's sign; c only decides the sides). Rattling runs fly in half
-            // their steps and more (README, "Speed").
+            // their steps and more (docs/performance.md).
             for j in 0..M {
                 g[j] = (wy0[j] + wu_offset[j] * self.inv_c_k) * 0.0;
             }

@@ -2,7 +2,7 @@
 //! capacitance solution (no dot product), or their elastic parts (one more).
 //!
 //! The step solves [M + dt/2 C + dt²/4 K] a⁺ = F − C ṽ − K q̃, i.e. M a⁺ + C v⁺ + K q⁺ = F
-//! with Newmark's corrector q⁺ = q̃ + dt²/4 a⁺, v⁺ = ṽ + dt/2 a⁺ (model-notes §15), so the
+//! with Newmark's corrector q⁺ = q̃ + dt²/4 a⁺, v⁺ = ṽ + dt/2 a⁺ (readings §15), so the
 //! force mesh j transmits in it is F_j = −k_j (w_j·T(q⁺ + β v⁺) + offset_j): the spring's
 //! and the mesh damping's (Rayleigh's βK puts a damper β k_j beside each mesh spring),
 //! T the rotation into the carrier frame at the step's predicted angle, offset_j = −b_j

@@ -81,7 +81,7 @@ impl<const M: usize> MeshVecs<M> {
     /// 0, as the one-mesh-at-a-time loop before it did (the same bits), but the meshes are
     /// computed side by side: contiguous multiplies and adds across the lanes instead of M
     /// separate seven-term chains (callgrind: the compressions of a step 129 → see the
-    /// README's speed table).
+    /// docs/performance.md).
     #[inline(always)]
     pub(super) fn dots<const D: usize>(&self, x: &[f64; D]) -> [f64; M] {
         // The seven gathers written out (`mesh_layout`'s order, which the unit test below

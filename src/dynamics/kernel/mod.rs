@@ -3,7 +3,7 @@
 //! step loop runs on fixed-size arrays: unrolled, bounds-check free, no allocation.
 //!
 //! Each step solves [M + dt/2 C + dt²/4 K] a⁺ = F⁺ − C ṽ − K q̃ with K and
-//! C = αM + βK evaluated once at the predictor q̃ (model-notes §15). In the carrier frame
+//! C = αM + βK evaluated once at the predictor q̃ (readings §15). In the carrier frame
 //! the matrix is a constant part A0 (mass, bearings, supports) plus M rank-one mesh terms
 //! c_k k_j w_j w_jᵀ, so the step uses the precomputed A0⁻¹, Z = A0⁻¹W and G = WᵀZ and a
 //! small Sherman–Morrison–Woodbury system (C⁻¹ + G) g = Wᵀ A0⁻¹ b0 + (Wᵀu + offset)/c_k,

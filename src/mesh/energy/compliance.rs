@@ -1,4 +1,4 @@
-//! Single-tooth compliances by the potential-energy method (fault-notes §2–3): bending,
+//! Single-tooth compliances by the potential-energy method (fault-models §2–3): bending,
 //! shear and axial compression of the tooth as a cantilever of rectangular sections, and
 //! the effective sections of a root crack (§6.1). The body term is in `foundation.rs`.
 //!
@@ -14,7 +14,7 @@ use gauss_quad::legendre::GaussLegendre;
 use super::profile::{ExternalProfile, InternalProfile, ProfilePoint};
 use crate::gearset::ToothParams;
 
-/// Gauss–Legendre nodes per panel (fault-notes §2.3: 24 already agree to 1e-6).
+/// Gauss–Legendre nodes per panel (fault-models §2.3: 24 already agree to 1e-6).
 const NODES: usize = 48;
 
 fn rule() -> &'static GaussLegendre {
@@ -25,8 +25,11 @@ fn rule() -> &'static GaussLegendre {
 /// The elastic constants a tooth's compliance needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Material {
+    /// Young's modulus E, Pa.
     pub youngs_modulus_pa: f64,
+    /// Shear modulus G, Pa.
     pub shear_modulus_pa: f64,
+    /// Face width L, m.
     pub face_width_m: f64,
 }
 
@@ -51,7 +54,9 @@ impl Material {
 /// half thickness is at most `remaining_half_thickness_m` (h_q = x_m − q sin ν_c).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CrackSection {
+    /// Height of the crack's mouth on the tooth's centreline axis, m.
     pub mouth_y_m: f64,
+    /// The cracked side's half thickness left above the mouth, h_q, m.
     pub remaining_half_thickness_m: f64,
 }
 
@@ -154,6 +159,7 @@ fn bisect(f: impl Fn(f64) -> f64, a: f64, b: f64) -> Option<f64> {
 /// Bending + shear + axial compliance of an external tooth, healthy or cracked.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExternalBeam {
+    /// The tooth's profile.
     pub profile: ExternalProfile,
     mat: Material,
     crack: Option<CrackSection>,
@@ -184,7 +190,7 @@ impl ExternalBeam {
                 profile.tau_tip,
             ));
         }
-        // The fillet in three panels of 48 nodes (fault-notes §2.3), plus the crack's kinks.
+        // The fillet in three panels of 48 nodes (fault-models §2.3), plus the crack's kinks.
         fb.extend([g0 + (g1 - g0) / 3.0, g0 + 2.0 * (g1 - g0) / 3.0]);
         let fillet = Moments::over(|g| profile.fillet(g), g0, g1, &fb, crack, mat.face_width_m);
         Self {
@@ -233,11 +239,13 @@ impl ExternalBeam {
 /// to the root.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InternalBeam {
+    /// The ring tooth's profile.
     pub profile: InternalProfile,
     mat: Material,
 }
 
 impl InternalBeam {
+    /// The beam of `profile` in material `mat`.
     pub fn new(profile: InternalProfile, mat: Material) -> Self {
         Self { profile, mat }
     }
@@ -271,7 +279,7 @@ mod tests {
 
     #[test]
     fn external_tooth_matches_the_notes_table() {
-        // fault-notes §7.2, z = 35, at the form, pitch and tip circles. The table has 5-6
+        // fault-models §7.2, z = 35, at the form, pitch and tip circles. The table has 5-6
         // significant digits; 2e-4 allows for their rounding.
         let t = notes_tooth();
         let a0 = 20f64.to_radians();

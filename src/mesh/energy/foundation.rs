@@ -1,9 +1,9 @@
 //! The fillet-foundation (gear body) compliance of an external tooth: Sainsot, Velex &
-//! Duverger, J. Mech. Des. 126 (2004), fault-notes §2.4.
+//! Duverger, J. Mech. Des. 126 (2004), fault-models §2.4.
 
 use crate::gearset::ToothParams;
 
-/// Sainsot's coefficient X* = A/θ² + B h² + C h/θ + D/θ + E h + F (fault-notes §2.4).
+/// Sainsot's coefficient X* = A/θ² + B h² + C h/θ + D/θ + E h + F (fault-models §2.4).
 fn sainsot(c: [f64; 6], h: f64, theta: f64) -> f64 {
     c[0] / (theta * theta) + c[1] * h * h + c[2] * h / theta + c[3] / theta + c[4] * h + c[5]
 }
@@ -15,7 +15,7 @@ const Q_STAR: [f64; 6] = [
     -6.2042e-5, 9.0889e-3, -4.0964e-4, 7.8297e-3, -0.1472, 0.6904,
 ];
 
-/// The bands inside which ROSS accepts Sainsot's coefficients (fault-notes §2.4); outside
+/// The bands inside which ROSS accepts Sainsot's coefficients (fault-models §2.4); outside
 /// them the fit is extrapolated (a warning, not an error).
 const BANDS: [(&str, f64, f64); 4] = [
     ("L*", 6.82, 6.94),
@@ -26,7 +26,7 @@ const BANDS: [(&str, f64, f64); 4] = [
 
 /// The fillet-foundation (gear body) compliance of an external tooth, Sainsot et al.
 /// 2004 with u_f measured to where the line of action crosses the centreline and θ_f at
-/// the fillet's true root point (convention P of fault-notes §0).
+/// the fillet's true root point (convention P of fault-models §0).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Foundation {
     /// L*, M*, P*, Q*.

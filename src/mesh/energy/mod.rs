@@ -1,11 +1,11 @@
 //! Mesh stiffness from tooth geometry by the potential-energy method (issue 10,
-//! `../shared/fault-notes.md` §1–4, convention P): the single-pair stiffness of the
+//! `docs/guide/src/fault-models.md` §1–4, convention P): the single-pair stiffness of the
 //! sun–planet (external) and planet–ring (internal) meshes over their paths of contact,
 //! tabulated for the stepper.
 //!
 //! 1/k_pair = 1/k_h + Σ_teeth (1/k_b + 1/k_s + 1/k_a + 1/k_f) (§4.1), each tooth at its own
 //! contact point; the ring's foundation compliance is the preset's constant (0: rigid rim,
-//! §3.3). Contact position X (pitches) follows the paper model's direction (model-notes
+//! §3.3). Contact position X (pitches) follows the paper model's direction (readings
 //! A6): in the sun mesh X = 0 is at the planet's root, in the ring mesh at its tip.
 
 mod compliance;
@@ -27,7 +27,9 @@ pub const TABLE_INTERVALS: usize = 512;
 /// One external gear's tooth: beam, foundation and profile.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExternalTooth {
+    /// The tooth as a cantilever beam (bending, shear, axial).
     pub beam: ExternalBeam,
+    /// The gear body under it (Sainsot's fillet-foundation term).
     pub foundation: Foundation,
 }
 
@@ -66,12 +68,19 @@ impl Default for PairMods<'_> {
 /// The energy-method model of one stage.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EnergyStage {
+    /// The tooth geometry and material of the preset's `[tooth]`.
     pub tooth: ToothParams,
+    /// Linearised Hertz compliance of a pair, m/N.
     pub hertz_m_per_n: f64,
+    /// A sun tooth.
     pub sun: ExternalTooth,
+    /// A planet tooth.
     pub planet: ExternalTooth,
+    /// A ring tooth (its rim rigid, fault-models §3.3).
     pub ring: InternalBeam,
+    /// The sun–planet mesh's active path of contact.
     pub sun_path: ActivePath,
+    /// The ring–planet mesh's active path of contact.
     pub ring_path: ActivePath,
     mat: Material,
 }
@@ -188,7 +197,7 @@ impl EnergyStage {
             let out = t.foundation.out_of_band();
             if !out.is_empty() {
                 w.push(format!(
-                    "{name} fillet-foundation coefficients extrapolate Sainsot's fit: {} (fault-notes §2.4)",
+                    "{name} fillet-foundation coefficients extrapolate Sainsot's fit: {} (fault-models §2.4)",
                     out.join(", ")
                 ));
             }

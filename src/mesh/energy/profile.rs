@@ -1,6 +1,6 @@
 //! Tooth profiles in the tooth frame (y along the centreline from the gear centre, x the
 //! half thickness): the involute and trochoidal fillet of a rack-generated external tooth
-//! (fault-notes §1.2–1.3) and the involute of an internal (ring) tooth (§3.1).
+//! (fault-models §1.2–1.3) and the involute of an internal (ring) tooth (§3.1).
 
 use crate::gearset::{ToothParams, involute};
 
@@ -15,8 +15,11 @@ pub struct ProfilePoint {
 /// An external tooth: involute above the form circle, trochoid below it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExternalProfile {
+    /// Base circle radius r_b, m.
     pub base_radius_m: f64,
+    /// Pitch circle radius, m.
     pub pitch_radius_m: f64,
+    /// Root circle radius, m.
     pub root_radius_m: f64,
     /// α2 = π/(2z) + inv α0: half tooth angle on the base circle.
     pub alpha2: f64,
@@ -24,6 +27,7 @@ pub struct ExternalProfile {
     pub tau_form: f64,
     /// τ at the tip.
     pub tau_tip: f64,
+    /// Pressure angle α0, rad.
     pub alpha0: f64,
     /// Trochoid constants: depth a_1 of the cutter tip-circle centre below the rack pitch
     /// line, its distance b_1 from the tooth centreline, and the tip radius ρ.
@@ -94,6 +98,7 @@ impl ExternalProfile {
 /// small shaper-cut fillet is neglected (§3.1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InternalProfile {
+    /// Base circle radius r_b, m.
     pub base_radius_m: f64,
     /// α2r = π/(2 z_r) − inv α0.
     pub alpha2r: f64,

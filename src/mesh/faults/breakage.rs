@@ -1,4 +1,4 @@
-//! A broken tooth: the paper's lost contact arc (Eq. 13 and its mirror, model-notes A6),
+//! A broken tooth: the paper's lost contact arc (Eq. 13 and its mirror, readings A6),
 //! on any gear.
 
 use super::{Effect, Gear, Keys, MeshContext, Rule, ToothFault, ToothRef};
@@ -40,7 +40,7 @@ impl ToothFault for Break {
     /// planet in the sun mesh, Eq. 13; the ring in the ring mesh), X < pε where it is at
     /// X = ε (the planet in the ring mesh, A6; the sun in the sun mesh). The same p holds
     /// in both of a planet's meshes (the paper's definition; a tip broken to one radius
-    /// would give a slightly different p in each, fault-notes §6.3).
+    /// would give a slightly different p in each, fault-models §6.3).
     fn effect(&self, ctx: &MeshContext, at: ToothRef) -> Option<Effect> {
         let acts =
             matches!(at.gear, Gear::Planet(_)) || super::central_mesh(at.gear) == Some(ctx.kind);

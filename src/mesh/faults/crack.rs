@@ -1,4 +1,4 @@
-//! A root crack (fault-notes §6.1): effective sections above the crack mouth, energy
+//! A root crack (fault-models §6.1): effective sections above the crack mouth, energy
 //! model only.
 
 use super::{Effect, Gear, Keys, MeshContext, Rule, ToothFault, ToothRef};
@@ -8,6 +8,7 @@ use crate::gearset::StiffnessModel;
 /// the centreline, `depth` = q/q_ref (1: its tip on the centreline).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Crack {
+    /// q/q_ref: 0 healthy, 1 the crack's tip on the tooth's centreline.
     pub depth: f64,
     /// ν_c, degrees (45 by default). With the depth given as a fraction of q_ref =
     /// x_m / sin ν_c the remaining section h_q = x_m (1 − depth) does not depend on the
@@ -44,12 +45,12 @@ impl ToothFault for Crack {
             );
         }
         (at.gear == Gear::Ring).then(|| {
-            "cracks on ring teeth are not modelled (fault-notes §6.1 gives the rule for external teeth): allowed sun, planet1..planetN".into()
+            "cracks on ring teeth are not modelled (fault-models §6.1 gives the rule for external teeth): allowed sun, planet1..planetN".into()
         })
     }
 
     /// The symmetric effective-section model weakens a planet tooth in both of its meshes
-    /// (fault-notes §5) and a sun tooth in its one mesh, over the whole engagement.
+    /// (fault-models §5) and a sun tooth in its one mesh, over the whole engagement.
     fn effect(&self, ctx: &MeshContext, at: ToothRef) -> Option<Effect> {
         let acts =
             matches!(at.gear, Gear::Planet(_)) || super::central_mesh(at.gear) == Some(ctx.kind);

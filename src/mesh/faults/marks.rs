@@ -8,8 +8,11 @@ use crate::gearset::geometry::{GearShapes, central_tooth_angle_rad, planet_tooth
 /// A fault's drawing: the gear, the polyline (m, gear frame) and a label.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FaultMark {
+    /// The gear the faulted tooth is on.
     pub gear: Gear,
+    /// The drawing's polyline, m, in the gear's own frame.
     pub points_m: Vec<[f64; 2]>,
+    /// Its label (tooth and fault).
     pub label: String,
 }
 

@@ -8,7 +8,7 @@
 //! pair that holds its tooth ([`Effect`]); the mesh model turns that into the stiffness
 //! the stepper is handed.
 //!
-//! Contact positions: X in [0, ε] pitches along the path (model-notes A6: in the sun
+//! Contact positions: X in [0, ε] pitches along the path (readings A6: in the sun
 //! mesh X = 0 is at the planet's root and the sun's tip; in the ring mesh at the planet's
 //! tip and the ring's root). `start`/`length` of a spall and the lost arc of a break are
 //! measured on the faulted tooth's own flank, from its root.
@@ -32,7 +32,9 @@ use crate::gearset::{GearSet, StiffnessModel};
 /// Which gear a tooth belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Gear {
+    /// The sun.
     Sun,
+    /// The ring.
     Ring,
     /// Planet index, 0-based (written `planet1`.. in specs).
     Planet(usize),
@@ -82,7 +84,9 @@ pub(crate) fn central_mesh(gear: Gear) -> Option<MeshKind> {
 /// One tooth: gear and tooth number (1-based).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct ToothRef {
+    /// The gear.
     pub gear: Gear,
+    /// The tooth's number on it, 1-based.
     pub tooth: u32,
 }
 
@@ -90,8 +94,11 @@ pub struct ToothRef {
 /// `from < X < to` of contact positions (pitches); healthy elsewhere.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Effect {
+    /// Start of the interval, pitches of contact position X.
     pub from: f64,
+    /// Its end, pitches.
     pub to: f64,
+    /// What happens inside it.
     pub rule: Rule,
 }
 
@@ -100,7 +107,7 @@ pub struct Effect {
 pub enum Rule {
     /// The pair carries nothing (lost contact arc).
     Lost,
-    /// Only this share of the face width carries load (a spall, fault-notes §6.2).
+    /// Only this share of the face width carries load (a spall, fault-models §6.2).
     FaceWidth(f64),
     /// The tooth has a root crack of this depth (fraction of q_ref, §6.1).
     Crack(f64),
@@ -109,6 +116,7 @@ pub enum Rule {
 /// Where a fault's tooth sits in one mesh.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshContext {
+    /// The sun–planet or the ring–planet mesh.
     pub kind: MeshKind,
     /// Contact ratio ε of the mesh.
     pub contact_ratio: f64,
@@ -146,15 +154,20 @@ pub trait ToothFault {
 /// A fault of any kind on one tooth.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Fault {
+    /// The faulted tooth.
     pub at: ToothRef,
+    /// The fault and its parameters.
     pub kind: FaultKind,
 }
 
 /// The fault kinds.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FaultKind {
+    /// A broken tooth (the lost fraction of its contact arc).
     Break(Break),
+    /// A root crack.
     Crack(Crack),
+    /// A flank spall.
     Spall(Spall),
 }
 
@@ -172,7 +185,9 @@ impl FaultKind {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("invalid fault `{spec}`: {reason}")]
 pub struct FaultError {
+    /// The spec as given (`KIND@GEAR#TOOTH,key=value…`).
     pub spec: String,
+    /// What is wrong with it, and what is allowed.
     pub reason: String,
 }
 

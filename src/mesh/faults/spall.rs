@@ -1,4 +1,4 @@
-//! A flank spall (fault-notes §6.2): the pair loses the spall's share of the face width
+//! A flank spall (fault-models §6.2): the pair loses the spall's share of the face width
 //! while the contact crosses it.
 
 use super::{Effect, Gear, Keys, MeshContext, Rule, ToothFault, ToothRef};
@@ -9,7 +9,9 @@ use crate::mesh::MeshKind;
 /// ring tooth has one loaded flank).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Flank {
+    /// The flank that meets the sun.
     Sun,
+    /// The flank that meets the ring.
     Ring,
 }
 
@@ -17,12 +19,16 @@ pub enum Flank {
 /// (fractions from the root) and `width` of the face width.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Spall {
+    /// Where it starts on the active profile, a fraction from the root.
     pub start: f64,
+    /// Its length along the active profile, a fraction of it.
     pub length: f64,
+    /// Its width, a fraction of the face width.
     pub width: f64,
     /// Depth, mm: drawn, but it does not change the stiffness as long as it exceeds the
-    /// elastic approach (µm), fault-notes §6.2.
+    /// elastic approach (µm), fault-models §6.2.
     pub depth_mm: f64,
+    /// Which of a planet tooth's flanks it is on.
     pub flank: Flank,
 }
 

@@ -39,7 +39,7 @@ impl<const M: usize> MeshMemos<M> {
 impl MeshModel {
     /// [`Self::all_stiffness`] for a kernel of M = 2N meshes, with each mesh's planet spin
     /// given (`mesh_spin_rad[j]` for mesh j, so the sun's and the ring's mesh of a planet
-    /// hold the same spin): every mesh's healthy sum in lanes ([`super::MeshLanes`]), then
+    /// hold the same spin): every mesh's healthy sum in lanes (`MeshLanes`), then
     /// each faulted mesh's own where a faulted tooth is in contact; the same bits as
     /// [`Self::all_stiffness`] (tests in `lanes`). Spins so large that the lanes'
     /// rounding is not exact take [`Self::all_stiffness`].

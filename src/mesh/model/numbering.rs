@@ -179,7 +179,7 @@ mod tests {
     #[test]
     fn central_teeth_pass_every_planet_in_turn() {
         // yang2017: the sun tooth at planet n at t = 0 is 1 + 9(n − 1), the ring's
-        // 1 + 32(n − 1) (model-notes §7).
+        // 1 + 32(n − 1) (readings §7).
         let gs = GearSet::load("yang2017").unwrap();
         let m = MeshModel::healthy(&gs);
         for p in 0..3 {

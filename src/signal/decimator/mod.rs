@@ -19,7 +19,7 @@
 //! R = 25 (1 µs, 40 kHz): 37 + 287 taps, 9.5 multiply-adds a step, instead of one stage of
 //! 1429 taps (28.6), and 13 KB of taps and history per channel instead of 57 (the
 //! instructions a step hardly change, callgrind: each stage's pushes and calls cost what
-//! the multiply-adds saved; the steps/s rise by 4–7 %, criterion, see the README).
+//! the multiply-adds saved; the steps/s rise by 4–7 %, criterion, docs/performance.md).
 //! The delay is (N1 − 1)/2 + R1 (N2 − 1)/2 input steps. Several channels (the ring
 //! sensor and the transfer path) go through one decimator in lockstep, sharing its
 //! bookkeeping and its sums' loops, each with the bits it has alone.
