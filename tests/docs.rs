@@ -275,7 +275,6 @@ fn the_documents_commands_run_as_written() {
                 .args(["-euo", "pipefail", "-c", &script])
                 .current_dir(dir.path())
                 .env("PATH", &path)
-                .env("GEARSCOPE_REPO", root())
                 .output()
                 .expect("bash runs");
             assert!(
