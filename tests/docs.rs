@@ -117,6 +117,8 @@ fn the_slug_is_the_one_mdbook_writes() {
 fn every_relative_link_names_a_file_and_heading_of_the_repository() {
     let mut broken = Vec::new();
     let mut checked = 0;
+    // Each linked Markdown file's headings, read once.
+    let mut headings = std::collections::BTreeMap::<PathBuf, BTreeSet<String>>::new();
     for doc in documents() {
         let text = std::fs::read_to_string(&doc).unwrap();
         let dir = doc.parent().unwrap();
@@ -144,9 +146,13 @@ fn every_relative_link_names_a_file_and_heading_of_the_repository() {
                     broken.push(format!("{place} (no file {})", path.display()));
                     continue;
                 }
-                if let Some(a) = anchor {
-                    let is_md = path.extension().is_some_and(|x| x == "md");
-                    if is_md && !anchors(&std::fs::read_to_string(&path).unwrap()).contains(a) {
+                if let Some(a) = anchor
+                    && path.extension().is_some_and(|x| x == "md")
+                {
+                    let known = headings
+                        .entry(path.clone())
+                        .or_insert_with(|| anchors(&std::fs::read_to_string(&path).unwrap()));
+                    if !known.contains(a) {
                         broken.push(format!("{place} (no heading #{a})"));
                     }
                 }

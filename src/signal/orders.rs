@@ -287,12 +287,13 @@ mod tests {
             let a = resampler.resample(&x, &angle, spr).unwrap();
             let (whole, revs) = a.whole_revolutions();
             assert!(revs >= 3, "{revs} revolutions");
-            let start = (-a.first_index).rem_euclid(spr as i64) as usize;
-            // Whole revolutions: sin and cos at order k are orthogonal, each of norm n/2.
+            // `whole` starts at a whole revolution, so its sample j lies at j / spr
+            // revolutions past a multiple of 2π at order k. Over whole revolutions sin and
+            // cos at order k are orthogonal, each of norm n/2.
             let n = whole.len() as f64;
             let (mut s, mut c) = (0.0, 0.0);
             for (j, v) in whole.iter().enumerate() {
-                let th = w * a.revs(start + j);
+                let th = w * j as f64 / spr;
                 s += v * th.sin();
                 c += v * th.cos();
             }
