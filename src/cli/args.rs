@@ -230,6 +230,13 @@ pub struct FaultArgs {
     /// [[faults]]; one fault per tooth.
     #[arg(long = "fault", value_name = "SPEC")]
     pub faults: Vec<String>,
+    /// A manufacturing or assembly error, repeatable (added to the preset's [[errors]]):
+    /// runout@GEAR,amplitude_um=A[,phase_deg=P] (GEAR sun, ring, carrier or planetN);
+    /// pin@planetN,tangential_um=T,radial_um=R; pitch@GEAR,rms_um=S,seed=K or
+    /// pitch@GEAR,errors_um=[e1,...] (one per tooth); profile@GEAR,amplitude_um=A[,harmonics=[1,0.5,...]].
+    /// Sizes at ISO quality 6: run-out 11-14 um, profile 5 um.
+    #[arg(long = "error", value_name = "SPEC")]
+    pub errors: Vec<String>,
 }
 
 impl FaultArgs {
@@ -251,6 +258,13 @@ impl FaultArgs {
         let breakage = (self.breakage > 0.0)
             .then(|| Fault::planet_break(self.planet - 1, self.tooth, self.breakage));
         faults::gather(gs, breakage, &self.faults).map_err(|e| usage(format!("--fault: {e}")))
+    }
+
+    /// `gs` with every --error added to its errors (checked against it).
+    pub fn with_errors(&self, mut gs: GearSet) -> anyhow::Result<GearSet> {
+        gearscope::gearset::errors::add_specs(&mut gs, &self.errors)
+            .map_err(|e| usage(format!("--error: {e}")))?;
+        Ok(gs)
     }
 }
 
@@ -281,6 +295,70 @@ pub struct RunArgs {
     /// Sensor sample rate, Hz; 1/rate must be a whole number of time steps.
     #[arg(long, default_value_t = 40_000.0, value_parser = positive, allow_negative_numbers = true)]
     pub sample_rate: f64,
+    #[command(flatten)]
+    pub daq: DaqArgs,
+}
+
+/// The measurement chain after the sensor (overrides the preset's `[daq]`).
+#[derive(Debug, clap::Args)]
+pub struct DaqArgs {
+    /// Additive white Gaussian noise on each sensor sample, m/s^2 RMS (0 = none).
+    #[arg(long, value_parser = non_negative, allow_negative_numbers = true)]
+    pub noise_rms: Option<f64>,
+    /// Seed of the noise (the same seed gives the same bits).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Accelerometer resonance f_n, Hz (a single-degree-of-freedom sensor on the signal
+    /// before sampling; with --accel-damping).
+    #[arg(long, value_parser = positive, allow_negative_numbers = true, requires = "accel_damping")]
+    pub accel_resonance: Option<f64>,
+    /// Accelerometer damping ratio, (0, 1].
+    #[arg(long, value_parser = positive, allow_negative_numbers = true, requires = "accel_resonance")]
+    pub accel_damping: Option<f64>,
+    /// ADC resolution, 2..=32 bits (with --adc-range); clipped values are counted.
+    #[arg(long, requires = "adc_range")]
+    pub adc_bits: Option<u32>,
+    /// ADC full scale, +-m/s^2.
+    #[arg(long, value_parser = positive, allow_negative_numbers = true, requires = "adc_bits")]
+    pub adc_range: Option<f64>,
+}
+
+impl DaqArgs {
+    /// `gs` with the chain's options applied over its `[daq]`, checked.
+    pub fn apply(&self, mut gs: GearSet) -> anyhow::Result<GearSet> {
+        let d = &mut gs.daq;
+        if let Some(x) = self.noise_rms {
+            d.noise_m_per_s2_rms = x;
+        }
+        if let Some(x) = self.seed {
+            d.seed = x;
+        }
+        if let (Some(resonance_hz), Some(damping_ratio)) =
+            (self.accel_resonance, self.accel_damping)
+        {
+            d.accelerometer = Some(gearscope::gearset::Accelerometer {
+                resonance_hz,
+                damping_ratio,
+            });
+        }
+        if let (Some(bits), Some(range_m_per_s2)) = (self.adc_bits, self.adc_range) {
+            d.adc = Some(gearscope::gearset::Adc {
+                bits,
+                range_m_per_s2,
+            });
+        }
+        d.check().map_err(|(key, why)| {
+            usage(format!("invalid measurement chain: {key} {why} (preset `{}` [daq] and the --noise-rms/--accel-*/--adc-* options)", gs.name))
+        })?;
+        Ok(gs)
+    }
+}
+
+impl RunArgs {
+    /// `gs` with the run's --error specs and measurement-chain options applied.
+    pub fn gear_set(&self, gs: GearSet) -> anyhow::Result<GearSet> {
+        self.daq.apply(self.faults.with_errors(gs)?)
+    }
 }
 
 impl RunArgs {

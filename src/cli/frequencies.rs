@@ -1,8 +1,8 @@
 //! `gearscope frequencies`: Tables 3 and 4.
 
-use gearscope::gearset::Kinematics;
+use gearscope::gearset::{Kinematics, errors};
 
-use super::args::{PresetArgs, speed};
+use super::args::{PresetArgs, speed, usage};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -15,13 +15,32 @@ pub struct Args {
     /// model_mesh_hz).
     #[arg(long)]
     json: bool,
+    /// A manufacturing error whose lines to list (repeatable, as simulate's --error; added
+    /// to the preset's [[errors]]): f_m ± f_rel for a run-out (f_rel the gear's rotation
+    /// relative to the carrier), their ± f_c shifts, f_m ± f_c, ± 2 f_c for pins. JSON:
+    /// "error_lines": [{error, label, hz}], at the model's mesh rate.
+    #[arg(long = "error", value_name = "SPEC")]
+    errors: Vec<String>,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let gs = args.preset.load()?;
+    let mut gs = args.preset.load()?;
+    errors::add_specs(&mut gs, &args.errors).map_err(|e| usage(format!("--error: {e}")))?;
     let k = Kinematics::new(&gs, args.speed);
+    // The lines where the model puts them: its own mesh rate (readings §7).
+    let model = k.at_model_mesh_rate(&gs);
+    let lines: Vec<errors::ErrorLine> = gs
+        .errors
+        .iter()
+        .filter(|e| !e.is_noop())
+        .flat_map(|e| errors::lines(e, &gs, &model))
+        .collect();
     if args.json {
-        out!("{}", serde_json::to_string_pretty(&k)?);
+        let mut v = serde_json::to_value(k)?;
+        if !lines.is_empty() {
+            v["error_lines"] = serde_json::to_value(&lines)?;
+        }
+        out!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         out!(
             "{} at carrier speed {} rpm (ring fixed, carrier input):",
@@ -48,6 +67,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "  model mesh rate z_p r_br/r_bp f_c {:>7.4} Hz",
             k.model_mesh_hz
         );
+        let mut last = String::new();
+        for l in &lines {
+            if l.error != last {
+                out!("  lines of {} (model mesh rate):", l.error);
+                last.clone_from(&l.error);
+            }
+            out!("    {:<24} {:>10.4} Hz", l.label, l.hz);
+        }
     }
     Ok(())
 }

@@ -86,6 +86,15 @@ fn parameters(gs: &GearSet, a: &Args, config: &RunConfig, id: &str, from: f64) -
         gs.flank_sign,
         env!("CARGO_PKG_VERSION"),
     );
+    if !gs.errors.is_empty() {
+        md.push_str(&format!(
+            "| manufacturing errors | {} |\n",
+            gearscope::gearset::errors::describe(&gs.errors)
+        ));
+    }
+    if gs.daq.is_on() {
+        md.push_str(&format!("| measurement chain | {} |\n", daq_text(&gs.daq)));
+    }
     md.push_str("\n## Errata of the preset (printed value → used)\n\n| field | printed | used | reason |\n|---|---|---|---|\n");
     for e in &gs.errata {
         md.push_str(&format!(
@@ -94,6 +103,27 @@ fn parameters(gs: &GearSet, a: &Args, config: &RunConfig, id: &str, from: f64) -
         ));
     }
     md
+}
+
+/// The measurement chain in words, for the parameters table.
+fn daq_text(d: &gearscope::gearset::Daq) -> String {
+    let mut parts = Vec::new();
+    if let Some(a) = d.accelerometer {
+        parts.push(format!(
+            "accelerometer {} Hz, ζ {}",
+            a.resonance_hz, a.damping_ratio
+        ));
+    }
+    if d.noise_m_per_s2_rms > 0.0 {
+        parts.push(format!(
+            "noise {} m/s² RMS (seed {})",
+            d.noise_m_per_s2_rms, d.seed
+        ));
+    }
+    if let Some(a) = d.adc {
+        parts.push(format!("ADC {} bits ±{} m/s²", a.bits, a.range_m_per_s2));
+    }
+    parts.join("; ")
 }
 
 /// What drives a recording: the dynamic run (with its own mesh model), or the mesh model
@@ -162,15 +192,23 @@ fn rigid(gs: &GearSet, mesh: &MeshModel, rpm: f64, t: f64) -> (Sample, Pose) {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let gs = a.preset.load()?;
+    let gs = a.run.gear_set(a.preset.load()?)?;
     let (config, samples) = a.run.config(&gs)?;
     let band = band_choice(&a.band)?;
     let from = analyze_from(a.analyze_from, a.run.duration)?;
     a.verdict.check()?;
     // Everything that determines the recording's content (the output path does not).
+    // The manufacturing errors and the measurement chain joined the gear set after these
+    // ids were defined: one without either keeps the id it had.
+    let gs_text = format!("{gs:?}");
+    let added = format!(
+        ", errors: [], daq: {:?}",
+        gearscope::gearset::Daq::default()
+    );
+    let gs_text = gs_text.replace(&added, "");
     let id = a.recording_id.clone().unwrap_or_else(|| {
         gearscope::record::recording_id(&format!(
-            "{gs:?}|{config:?}|{from}|{band:?}|{}|{}|{}",
+            "{gs_text}|{config:?}|{from}|{band:?}|{}|{}|{}",
             a.animation_rate,
             a.stiffness_only,
             env!("CARGO_PKG_VERSION")

@@ -29,7 +29,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let gs = args.preset.load()?;
+    let gs = args.run.gear_set(args.preset.load()?)?;
     let (config, samples) = args.run.config(&gs)?;
     let format = Format::from_path(&args.out).ok_or_else(|| {
         usage(format!(
@@ -98,6 +98,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "wrote {samples} samples to {} (load on at t0 = {t0})",
         args.out.display()
     );
+    if let Some(n) = sim.clipped_values() {
+        let adc = gs.daq.adc.expect("an ADC counts clipping");
+        eprintln!(
+            "measurement chain: the {}-bit ADC (±{} m/s²) clipped {n} of the sensor values{}",
+            adc.bits,
+            adc.range_m_per_s2,
+            if n > 0 { " (raise --adc-range)" } else { "" }
+        );
+    }
     let delay = sim.sensor_delay_s();
     if delay > 0.0 {
         eprintln!(

@@ -24,13 +24,15 @@ pub struct Args {
     /// Sample rate, Hz.
     #[arg(long, default_value_t = 40_000.0, value_parser = positive, allow_negative_numbers = true)]
     sample_rate: f64,
-    /// Output CSV: time_s, k_sp1_n_per_m..k_spN_n_per_m, k_rp1_n_per_m..k_rpN_n_per_m.
+    /// Output CSV: time_s, k_sp1_n_per_m..k_spN_n_per_m, k_rp1_n_per_m..k_rpN_n_per_m;
+    /// with --error (or the preset's [[errors]]) also e_sp1_um..e_rpN_um, each mesh's
+    /// excitation (compression added by the errors), um.
     #[arg(long)]
     out: PathBuf,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let gs = args.preset.load()?;
+    let gs = args.faults.with_errors(args.preset.load()?)?;
     let model = MeshModel::new(&gs, &args.faults.faults(&gs)?).map_err(usage)?;
     for w in &model.warnings {
         eprintln!("warning: {w}");
@@ -47,7 +49,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .with_context(|| format!("cannot write `{}`", args.out.display()))?;
     let mut w = std::io::BufWriter::new(file);
     let n = gs.planet_count();
-    writeln!(w, "time_s,{}", mesh_column_names(n).join(","))?;
+    let excitation = model.excitation();
+    let mut header = mesh_column_names(n);
+    if excitation.is_some() {
+        let names: Vec<String> = header
+            .iter()
+            .map(|c| {
+                format!(
+                    "e_{}_um",
+                    c.trim_start_matches("k_").trim_end_matches("_n_per_m")
+                )
+            })
+            .collect();
+        header.extend(names);
+    }
+    writeln!(w, "time_s,{}", header.join(","))?;
     for i in 0..samples as u64 {
         let t = i as f64 / args.sample_rate;
         let spin = gs.rigid_planet_spin_rad(args.speed, t);
@@ -55,6 +71,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         for kind in [MeshKind::Sun, MeshKind::Ring] {
             for p in 0..n {
                 write!(w, ",{:.6e}", model.mesh(kind, p, spin).stiffness_n_per_m)?;
+            }
+        }
+        if let Some(ex) = excitation {
+            for kind in [MeshKind::Sun, MeshKind::Ring] {
+                for p in 0..n {
+                    write!(w, ",{:.6}", ex.at(kind, p, spin) * 1e6)?;
+                }
             }
         }
         writeln!(w)?;

@@ -5,6 +5,7 @@
 use super::model;
 use super::stepper::MAX_MESHES;
 use crate::gearset::{GearSet, MeshForce, Sampling, Sensor};
+use crate::signal::daq::Sdof;
 use crate::signal::decimator::Decimator;
 
 /// The transfer-path sensor's constants.
@@ -82,6 +83,12 @@ pub struct Sensors {
     gains: [f64; MAX_PLANETS],
     gain_steps: [f64; MAX_PLANETS],
     step_in_sample: f64,
+    /// The accelerometer's resonance on each channel (ring, transfer path), at the step
+    /// rate, before the sampling (`[daq]`; None: the model's acceleration exactly).
+    accelerometer: Option<[Sdof; 2]>,
+    /// The last step's (ring, transfer-path) values after the accelerometer (what point
+    /// sampling reads when there is one).
+    last: (f64, f64),
 }
 
 /// The anti-alias filters: the ring sensor's alone, or the ring sensor's and the
@@ -98,7 +105,7 @@ const MAX_PLANETS: usize = MAX_MESHES / 2;
 
 impl Sensors {
     /// The sensors of `gs` for `steps_per_sample` integration steps per sample.
-    pub fn new(gs: &GearSet, steps_per_sample: u64) -> Self {
+    pub fn new(gs: &GearSet, steps_per_sample: u64, dt_s: f64) -> Self {
         let tp = gs
             .sensor
             .model
@@ -118,12 +125,17 @@ impl Sensors {
             gains: [0.0; MAX_PLANETS],
             gain_steps: [0.0; MAX_PLANETS],
             step_in_sample: 0.0,
+            accelerometer: gs
+                .daq
+                .accelerometer
+                .map(|a| [Sdof::new(a.resonance_hz, a.damping_ratio, 1.0 / dt_s); 2]),
+            last: (f64::NAN, f64::NAN),
         }
     }
 
     /// Whether every step's value is needed (anti-alias filtering).
     pub fn every_step(&self) -> bool {
-        self.filters.is_some()
+        self.filters.is_some() || self.accelerometer.is_some()
     }
 
     /// Whether the transfer path needs the kernel's mesh forces.
@@ -198,7 +210,15 @@ impl Sensors {
     #[inline(always)]
     pub fn push<const D: usize, const M: usize>(&mut self, s: &StepState<D, M>) {
         self.step_in_sample += 1.0;
-        let (ring, tp) = self.raw(s, false);
+        let (mut ring, mut tp) = self.raw(s, false);
+        if let Some([a_ring, a_tp]) = &mut self.accelerometer {
+            ring = a_ring.step(ring);
+            // A sensor the run does not compute stays NaN (and leaves its filter be).
+            if !tp.is_nan() {
+                tp = a_tp.step(tp);
+            }
+            self.last = (ring, tp);
+        }
         match &mut self.filters {
             None => {}
             Some(Filters::Ring(d)) => d.push([ring]),
@@ -210,6 +230,7 @@ impl Sensors {
     /// the raw values of `s` (the sample's own step).
     pub fn sample<const D: usize, const M: usize>(&self, s: &StepState<D, M>) -> (f64, f64) {
         match &self.filters {
+            None if self.accelerometer.is_some() => self.last,
             None => self.raw(s, true),
             Some(Filters::Ring(d)) => (d.output()[0], f64::NAN),
             Some(Filters::Both(d)) => {

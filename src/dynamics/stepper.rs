@@ -9,6 +9,7 @@ use super::sensor::Sensors;
 use super::validity::{Validity, ValidityMonitor};
 use crate::gearset::{GearSet, SensorModel};
 use crate::mesh::{MeshKind, MeshModel, MeshState};
+use crate::signal::daq::SampleChain;
 
 /// The largest number of meshes a [`Sample`] carries (2 × 12 planets).
 pub const MAX_MESHES: usize = 24;
@@ -100,6 +101,10 @@ pub struct Simulation {
     /// The set-speed profile, if not constant (the monitor judges speeds relative to it).
     profile: Option<SpeedProfile>,
     final_rpm: f64,
+    /// The measurement chain's per-sample stages (noise, ADC), where `[daq]` has any.
+    chain: Option<SampleChain>,
+    /// Whether the chain has an ADC.
+    adc_on: bool,
 }
 
 impl Simulation {
@@ -128,7 +133,9 @@ impl Simulation {
             mesh_model,
             dt: config.dt_s,
             steps_per_sample: config.steps_per_sample().unwrap_or(1),
-            sensors: Sensors::new(gs, config.steps_per_sample().unwrap_or(1)),
+            sensors: Sensors::new(gs, config.steps_per_sample().unwrap_or(1), config.dt_s),
+            chain: gs.daq.is_on().then(|| SampleChain::new(&gs.daq)),
+            adc_on: gs.daq.adc.is_some(),
             planets: model.planets,
             monitor: ValidityMonitor::new(
                 config.set_speed_rpm,
@@ -204,6 +211,14 @@ impl Simulation {
         self.kernel.sample_sensors(&self.sensors)
     }
 
+    /// Sensor values the measurement chain's ADC clipped so far (None: no ADC).
+    pub fn clipped_values(&self) -> Option<u64> {
+        self.chain
+            .as_ref()
+            .filter(|_| self.adc_on)
+            .map(SampleChain::clipped)
+    }
+
     /// The anti-alias filter's delay, s: the sampled sensor signals lag the state (and the
     /// CSV's other columns) by this much (0 under `point` sampling).
     pub fn sensor_delay_s(&self) -> f64 {
@@ -234,7 +249,11 @@ impl Simulation {
                 self.sensors.needs_forces(),
             )?;
         }
-        let (ring, transfer_path) = self.sampled();
+        let sampled = self.sampled();
+        let (ring, transfer_path) = match &mut self.chain {
+            Some(c) => c.apply(sampled),
+            None => sampled,
+        };
         self.kernel.count_contact();
         let (q, v, a) = (
             self.kernel.displacement(),

@@ -5,10 +5,13 @@
 //! field here and a commented line in the preset, never a constant in the code.
 
 mod contact;
+mod daq;
+pub mod errors;
 pub mod geometry;
 mod kinematics;
 mod preset;
 mod sensor;
+pub(crate) mod spec_keys;
 mod tooth;
 
 use std::path::Path;
@@ -16,6 +19,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 pub use contact::{Contact, ContactModel, MAX_BACKLASH_UM};
+pub use daq::{Accelerometer, Adc, Daq};
 pub use kinematics::{FaultyCentral, Kinematics};
 pub use preset::BUILTIN;
 pub use sensor::{MeshForce, Sampling, Sensor, SensorModel};
@@ -207,6 +211,11 @@ pub struct GearSet {
     /// The preset's `[[faults]]` as fault specs (`KIND@GEAR#TOOTH,key=value…`), parsed
     /// and checked by the mesh module when a run is configured.
     pub fault_specs: Vec<String>,
+    /// Manufacturing and assembly errors (`[[errors]]`, then any `--error`), parsed and
+    /// checked against this gear set.
+    pub errors: Vec<errors::ManufacturingError>,
+    /// The measurement chain after the sensor (`[daq]`; off by default).
+    pub daq: Daq,
 }
 
 impl GearSet {

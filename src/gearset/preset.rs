@@ -6,6 +6,8 @@
 
 use serde::Deserialize;
 
+use super::daq::DaqFile;
+use super::errors::ManufacturingError;
 use super::sensor::SensorFile;
 use super::tooth::{StiffnessModel, ToothFile, check_stage};
 use super::{
@@ -56,7 +58,11 @@ pub(crate) struct PresetFile {
     #[serde(default)]
     faults: Vec<toml::Table>,
     #[serde(default)]
+    errors: Vec<toml::Table>,
+    #[serde(default)]
     sensor: SensorFile,
+    #[serde(default)]
+    daq: DaqFile,
 }
 
 #[derive(Debug, Deserialize)]
@@ -520,7 +526,21 @@ impl PresetFile {
                 .enumerate()
                 .map(|(i, t)| fault_spec(t).map_err(|why| c.fail(&format!("faults[{i}]"), why)))
                 .collect::<Result<_, _>>()?,
+            errors: Vec::new(),
+            daq: self
+                .daq
+                .build()
+                .map_err(|(field, why)| c.fail(&format!("daq.{field}"), why))?,
         };
+        let mut gs = gs;
+        for (i, t) in self.errors.iter().enumerate() {
+            let field = format!("errors[{i}]");
+            let spec = table_spec(t, &["kind", "gear"], &["kind", "gear"])
+                .map_err(|why| c.fail(&field, why))?;
+            let e =
+                ManufacturingError::parse(&spec, &gs).map_err(|e| c.fail(&field, e.to_string()))?;
+            gs.errors.push(e);
+        }
         Ok(gs)
     }
 }
@@ -529,24 +549,41 @@ impl PresetFile {
 /// parameter (`kind = "crack"`, `gear = "planet1"`, `tooth = 1`, `depth = 0.5` is
 /// `crack@planet1#1,depth=0.5`). The mesh module checks the spec.
 fn fault_spec(t: &toml::Table) -> Result<String, String> {
+    table_spec(t, &["kind", "gear", "tooth"], &["kind", "gear", "tooth"])
+}
+
+/// A table as a spec `KIND@GEAR[#TOOTH],key=value,...`: the `head` keys (all required)
+/// joined by `@` and `#`, every key not in `skip` a parameter (a list of numbers as
+/// `[a,b,...]`, the `[[errors]]` tables' `errors_um` and `harmonics`).
+fn table_spec(t: &toml::Table, head: &[&str], skip: &[&str]) -> Result<String, String> {
     let text = |k: &str| match t.get(k) {
         Some(toml::Value::String(s)) => Ok(s.clone()),
         Some(toml::Value::Integer(i)) => Ok(i.to_string()),
         Some(v) => Err(format!("`{k}` = {v} must be a string or an integer")),
         None => Err(format!(
-            "`{k}` is required (kind, gear, tooth and the kind's parameters)"
+            "`{k}` is required ({} and the kind's parameters)",
+            head.join(", ")
         )),
     };
-    let mut spec = format!("{}@{}#{}", text("kind")?, text("gear")?, text("tooth")?);
-    for (k, v) in t
-        .iter()
-        .filter(|(k, _)| !["kind", "gear", "tooth"].contains(&k.as_str()))
-    {
+    let number = |k: &str, v: &toml::Value| match v {
+        toml::Value::String(s) => Ok(s.clone()),
+        toml::Value::Integer(i) => Ok(i.to_string()),
+        toml::Value::Float(f) => Ok(f.to_string()),
+        other => Err(format!("`{k}` = {other} must be a number or a string")),
+    };
+    let mut spec = text(head[0])?;
+    for (sep, k) in ["@", "#"].iter().zip(&head[1..]) {
+        spec.push_str(sep);
+        spec.push_str(&text(k)?);
+    }
+    for (k, v) in t.iter().filter(|(k, _)| !skip.contains(&k.as_str())) {
         let v = match v {
-            toml::Value::String(s) => s.clone(),
-            toml::Value::Integer(i) => i.to_string(),
-            toml::Value::Float(f) => f.to_string(),
-            other => return Err(format!("`{k}` = {other} must be a number or a string")),
+            toml::Value::Array(items) => {
+                let items: Result<Vec<String>, String> =
+                    items.iter().map(|x| number(k, x)).collect();
+                format!("[{}]", items?.join(","))
+            }
+            v => number(k, v)?,
         };
         spec.push_str(&format!(",{k}={v}"));
     }

@@ -7,6 +7,7 @@
 //! the planet's spin relative to the carrier, γ = −φ_n / (2π/z_p) plus a phase offset.
 
 pub mod energy;
+pub mod excitation;
 mod fault_curves;
 pub mod faults;
 mod lanes;
@@ -14,6 +15,7 @@ mod model;
 mod pair;
 mod phasing;
 
+pub use excitation::{Excitation, ExcitationMemos};
 pub use faults::{Fault, FaultError, FaultKind, Gear, ToothRef};
 pub use model::{MeshMemos, MeshModel, ToothMemo};
 pub use pair::{PairCurve, PairStiffness, PairTable};

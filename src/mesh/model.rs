@@ -2,6 +2,7 @@
 //! per-tooth curves precomputed so that the step only looks them up.
 
 use super::energy::{EnergyStage, PairMods};
+use super::excitation::{self, Excitation};
 use super::fault_curves::{FaultCurve, Inside, MeshFaults};
 use super::faults::{self, Effect, Fault, FaultError, Gear, MeshContext, Rule};
 use super::lanes::MeshLanes;
@@ -15,7 +16,7 @@ mod numbering;
 
 pub use lane_memos::MeshMemos;
 pub use numbering::ToothMemo;
-use numbering::floor;
+pub(super) use numbering::floor;
 
 /// Index of a mesh in the 2N order: sun–planet 1..N, then ring–planet 1..N.
 #[inline]
@@ -74,6 +75,8 @@ pub struct MeshModel {
     /// Every mesh's healthy stiffness in lanes (the paper model's parabolas or the
     /// energy model's tables).
     lanes: Option<MeshLanes>,
+    /// The gear set's manufacturing errors as each mesh's excitation (None: no error).
+    excitation: Option<Box<Excitation>>,
 }
 
 impl MeshModel {
@@ -145,7 +148,17 @@ impl MeshModel {
             faulted: vec![MeshFaults::default(); 2 * n],
             faulted_mask: 0,
             lanes: None,
+            excitation: None,
         };
+        // A pin's tangential error turns its planet's meshes' phase (before the lanes take
+        // the offsets).
+        for (p, (sun, ring)) in excitation::pin_phase_shifts_pitch(gs)
+            .into_iter()
+            .enumerate()
+        {
+            model.phasing.sun_offset_pitch[p] += sun;
+            model.phasing.ring_offset_pitch[p] += ring;
+        }
         for f in &faults {
             for kind in [MeshKind::Sun, MeshKind::Ring] {
                 let planet_side = matches!(f.at.gear, Gear::Planet(_));
@@ -184,7 +197,13 @@ impl MeshModel {
         let ph = &model.phasing;
         let offsets = (&ph.sun_offset_pitch[..], &ph.ring_offset_pitch[..]);
         model.lanes = MeshLanes::new(model.planet_teeth, &meshes, offsets);
+        model.excitation = Excitation::new(gs, &model).map(Box::new);
         Ok(model)
+    }
+
+    /// The manufacturing errors' excitation of the meshes, where the gear set has errors.
+    pub fn excitation(&self) -> Option<&Excitation> {
+        self.excitation.as_deref()
     }
 
     /// The meshes' phasing: offsets and tooth numbering.

@@ -5,6 +5,7 @@
 
 pub mod angle;
 mod cursors;
+pub mod daq;
 pub mod decimator;
 pub mod diagnose;
 mod filter;

@@ -58,8 +58,9 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
     }
 
     fn count_contact(&mut self) {
-        // The compression c_j = −w_j·(T q) < 0: w_j·(T q) > 0.
-        let wq = self.projections_at(&self.q, self.q[model::CARRIER + 2].sin_cos());
+        // The compression c_j = −w_j·(T q) + e_j < 0: w_j·(T q) − e_j > 0.
+        let wq = self
+            .less_excitation(self.projections_at(&self.q, self.q[model::CARRIER + 2].sin_cos()));
         for j in 0..M {
             self.loss_counts[j] += u64::from(wq[j] > 0.0 && self.geometric_k[j] > 0.0);
         }

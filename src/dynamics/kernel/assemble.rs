@@ -9,7 +9,7 @@ use super::dispatch::has_avx2;
 use super::layout::{MeshVec, MeshVecs, StateVec, mesh_layout, planet_bearings};
 use super::rotation::CarrierRotation;
 use super::{Core, DECOUPLED, StepParams, coupled};
-use crate::mesh::MeshMemos;
+use crate::mesh::{ExcitationMemos, MeshMemos};
 
 impl<const D: usize, const M: usize> Core<D, M> {
     /// Builds the kernel for `model` (which must have D DOFs and M meshes).
@@ -97,7 +97,9 @@ impl<const D: usize, const M: usize> Core<D, M> {
             mesh_k: [0.0; M],
             mesh_force: [0.0; M],
             geometric_k: [0.0; M],
+            excitation_m: [0.0; M],
             tooth_memo: MeshMemos::EMPTY,
+            excitation_memo: ExcitationMemos::EMPTY,
             contact: p.contact.model,
             backlash: std::array::from_fn(|j| {
                 if j < M / 2 {

@@ -127,7 +127,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
         at: &Projected<'_, M>,
         (qt, rot): (&[f64; D], (f64, f64)),
     ) -> Result<[f64; M], SimError> {
-        let wq = self.projections_at(qt, rot);
+        let wq = self.less_excitation(self.projections_at(qt, rot));
         let mut g = [0.0; M];
         if self.contact == ContactModel::Backlash {
             self.solve_with_contact::<BACKLASH>(at, &wq, &mut g)?;

@@ -43,7 +43,7 @@ use super::config::SimError;
 use super::model::{self, CENTRAL_TRANSLATIONS, Model};
 use super::sensor::Sensors;
 use crate::gearset::ContactModel;
-use crate::mesh::{MeshMemos, MeshModel};
+use crate::mesh::{ExcitationMemos, MeshMemos, MeshModel};
 use contact::Projected;
 use law::{ANY_LAW, BACKLASH, LINEAR, SEPARATION};
 use layout::{Bearing, MeshVecs, StateVec, bearing_dof, rotate};
@@ -147,8 +147,14 @@ pub struct Core<const D: usize, const M: usize> {
     mesh_force: [f64; M],
     /// k_j from the stiffness function alone, before the contact law.
     geometric_k: [f64; M],
+    /// e_j, the manufacturing errors' excitation of each mesh at the step's predictor, m
+    /// (compression added: c_j = −w_j·q + e_j); +0 where the gear set has none, which
+    /// leaves every difference it enters bit for bit as it was (x − 0 = x).
+    excitation_m: [f64; M],
     /// The meshes' tooth numbering between steps (see [`MeshMemos`]).
     tooth_memo: MeshMemos<M>,
+    /// The excitation tables' indices between steps (see [`ExcitationMemos`]).
+    excitation_memo: ExcitationMemos<M>,
     contact: ContactModel,
     /// Backlash b_j per mesh, m.
     backlash: [f64; M],
@@ -184,6 +190,16 @@ impl<const D: usize, const M: usize> Core<D, M> {
         // Mesh j's planet is j mod N (the sun's meshes, then the ring's).
         let spins: [f64; M] = std::array::from_fn(|j| x[model::planet(j % (M / 2)) + 2]);
         mesh.all_stiffness_lanes(&spins, &mut self.geometric_k, &mut self.tooth_memo);
+        if let Some(ex) = mesh.excitation() {
+            ex.lanes(&spins, &mut self.excitation_memo, &mut self.excitation_m);
+        }
+    }
+
+    /// `x` − e_j lane by lane: a projection w_j·x turned into minus the compression with
+    /// the excitation (w_j·x − e_j).
+    #[inline(always)]
+    fn less_excitation(&self, x: [f64; M]) -> [f64; M] {
+        std::array::from_fn(|j| x[j] - self.excitation_m[j])
     }
 
     /// One step under the contact law `LAW` (`self.contact`'s code, see `by_law!`, or
@@ -231,7 +247,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
         // The contact laws' W(T q̃) while q̃ is in registers (see `solve_with_contact`;
         // the sensed loop's out-of-line iteration forms its own).
         let wq = if LAW == SEPARATION || LAW == BACKLASH {
-            self.projections_at(&qt, (sn, cs))
+            self.less_excitation(self.projections_at(&qt, (sn, cs)))
         } else {
             [0.0; M]
         };
@@ -276,7 +292,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
         (rhs[cx], rhs[cy]) = (rhs_x, rhs_y);
         let y0 = self.solve_free(&rhs);
         let wy0 = self.wt.dots(&y0);
-        let wu = self.wt.dots(&u);
+        let wu = self.less_excitation(self.wt.dots(&u));
         let g = if linear {
             let mut g = [0.0; M];
             self.solve_meshes(&self.factor_mesh(&self.geometric_k), &wy0, &wu, dt, &mut g)?;

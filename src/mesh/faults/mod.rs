@@ -19,11 +19,11 @@ mod marks;
 mod spall;
 mod spec;
 
+pub(crate) use crate::gearset::spec_keys::Keys;
 pub use breakage::Break;
 pub use crack::Crack;
 pub use marks::FaultMark;
 pub use spall::{Flank, Spall};
-pub(crate) use spec::Keys;
 pub use spec::SPEC_HELP;
 
 use super::MeshKind;

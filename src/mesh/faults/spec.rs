@@ -1,60 +1,10 @@
 //! The fault spec grammar: `KIND@GEAR#TOOTH[,key=value...]`.
 
 use super::{Break, Crack, Fault, FaultError, FaultKind, Gear, Spall, ToothRef};
+use crate::gearset::spec_keys::{Keys, split_top_level};
 
 /// The spec grammar, for messages.
 pub const SPEC_HELP: &str = "KIND@GEAR#TOOTH[,key=value...]: KIND break (size), crack (depth[, angle_deg]) or spall (start, length, width[, depth_mm][, flank]); GEAR sun, ring or planet1..planetN";
-
-/// `key=value` pairs of a spec, each used once.
-pub(crate) struct Keys<'a> {
-    pairs: Vec<(&'a str, &'a str, bool)>,
-}
-
-impl<'a> Keys<'a> {
-    /// A number in `[lo, hi]`, `default` when absent (None: required).
-    pub(crate) fn number(
-        &mut self,
-        key: &str,
-        default: Option<f64>,
-        lo: f64,
-        hi: f64,
-    ) -> Result<f64, String> {
-        let Some(p) = self.pairs.iter_mut().find(|p| p.0 == key) else {
-            return default.ok_or_else(|| format!("`{key}` is required (in [{lo}, {hi}])"));
-        };
-        p.2 = true;
-        match p.1.parse::<f64>() {
-            Ok(v) if v.is_finite() && (lo..=hi).contains(&v) => Ok(v),
-            _ => Err(format!("{key} = {} is outside [{lo}, {hi}]", p.1)),
-        }
-    }
-
-    /// A word among `allowed`, `default` when absent.
-    pub(crate) fn word(
-        &mut self,
-        key: &str,
-        default: &'a str,
-        allowed: &[&str],
-    ) -> Result<&'a str, String> {
-        let Some(p) = self.pairs.iter_mut().find(|p| p.0 == key) else {
-            return Ok(default);
-        };
-        p.2 = true;
-        if allowed.contains(&p.1) {
-            Ok(p.1)
-        } else {
-            Err(format!(
-                "{key} = {} is not one of {}",
-                p.1,
-                allowed.join(", ")
-            ))
-        }
-    }
-
-    fn unused(&self) -> Option<&str> {
-        self.pairs.iter().find(|p| !p.2).map(|p| p.0)
-    }
-}
 
 impl Fault {
     /// Parses a spec (syntax only; [`Fault::check`] fits it to a gear set).
@@ -66,7 +16,7 @@ impl Fault {
         let (kind, rest) = spec
             .split_once('@')
             .ok_or_else(|| err(format!("expected {SPEC_HELP}")))?;
-        let mut parts = rest.split(',');
+        let mut parts = split_top_level(rest).into_iter();
         let head = parts.next().unwrap_or_default();
         let (gear, tooth) = head
             .split_once('#')
@@ -80,18 +30,7 @@ impl Fault {
             .trim()
             .parse()
             .map_err(|_| err(format!("tooth `{tooth}` is not a whole number >= 1")))?;
-        let mut pairs = Vec::new();
-        for p in parts {
-            let (k, v) = p
-                .split_once('=')
-                .ok_or_else(|| err(format!("`{p}` is not key=value")))?;
-            let k = k.trim();
-            if pairs.iter().any(|q: &(&str, &str, bool)| q.0 == k) {
-                return Err(err(format!("key `{k}` given twice")));
-            }
-            pairs.push((k, v.trim(), false));
-        }
-        let mut keys = Keys { pairs };
+        let mut keys = Keys::from_parts(parts).map_err(err)?;
         let kind = match kind.trim() {
             "break" => FaultKind::Break(Break::from_keys(&mut keys).map_err(err)?),
             "crack" => FaultKind::Crack(Crack::from_keys(&mut keys).map_err(err)?),

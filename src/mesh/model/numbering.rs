@@ -10,7 +10,7 @@ use super::MeshModel;
 /// instruction, so `f64::floor` is a libm call (7 % of a faulted run's time when measured
 /// with perf). Exact, like `floor`; larger or NaN values go to `floor`.
 #[inline]
-pub(super) fn floor(x: f64) -> f64 {
+pub(in crate::mesh) fn floor(x: f64) -> f64 {
     if x.abs() < 4_503_599_627_370_496.0 {
         // SAFETY: |x| < 2^52 was checked, so the truncation fits an i64 (a plain `as`
         // adds the saturation and NaN checks, ≈ 6 instructions a call, callgrind).

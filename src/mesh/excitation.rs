@@ -1,0 +1,408 @@
+//! The manufacturing errors of a gear set ([`crate::gearset::errors`]) as each mesh's
+//! displacement excitation e_j(γ_j), m, positive where it presses the teeth together:
+//! the term of the mesh deflection δ = b'q − e (realism; ARCHITECTURE.md, "Excitations
+//! and split steps"). Every error is a function of the mesh's contact position γ (in
+//! pitches), so e_j is tabulated once per run over one revolution of each gear and the
+//! step only looks it up ([`Excitation::lanes`]).
+//!
+//! Mesh j (planet n, sun or ring mesh) sees:
+//! - a **run-out** E of its central gear: the eccentricity, turning at the gear's rotation
+//!   relative to the carrier (sun 2π(γ − o)/z_s, ring −2π(γ − o)/z_r, o the mesh's phase
+//!   offset), projected on the line of action, e = E sin(β_j − ϑ) with β_j the line's
+//!   angle (ψ_n ∓ σα, as the dynamic model's mesh vectors) and ϑ the eccentricity's;
+//!   of its planet, turning at the planet's spin φ = −2π(γ − o)/z_p in the planet's frame,
+//!   projected on the planet's entries of the mesh vector;
+//! - a **pin error** (r, t) of its planet, and the carrier's run-out as the same vector on
+//!   every pin: e = ±σ sin α r + cos α t (sun mesh +, ring mesh −), a constant;
+//! - **pitch errors** of either gear: the mean of its pairs' teeth's errors, weighted by
+//!   each pair's stiffness (the healthy or faulted pair curve of the mesh model);
+//! - a **profile error** of either gear: A Σ_h c_h sin(2π h γ).
+//!
+//! The mesh vectors' entries are restated here from the gear set (the mesh module comes
+//! before the dynamic model); `tests/errors.rs` checks them against
+//! `dynamics::Model::mesh_vectors`.
+
+use std::f64::consts::TAU;
+
+use super::MeshKind;
+use super::model::{MeshModel, contact_gamma, floor};
+use crate::gearset::GearSet;
+use crate::gearset::errors::{ErrorGear, ManufacturingError};
+
+/// Samples of a table per pitch of contact position: linear interpolation between them
+/// is within 2 × 10⁻⁵ of a run-out's sine over its shortest period (27 pitches, the
+/// paper's sun: (2π/(27·64))²/8 relative), and a pitch error's step at a pair's entry is
+/// spread over 1/64 of a pitch.
+pub const SAMPLES_PER_PITCH: usize = 64;
+
+/// One function of γ, periodic with `period` pitches, sampled [`SAMPLES_PER_PITCH`] times
+/// a pitch (the last sample repeats the first).
+#[derive(Debug, Clone, PartialEq)]
+struct PeriodicTable {
+    /// Samples in the period, as f64 (P × S).
+    samples: f64,
+    values: Vec<f64>,
+}
+
+impl PeriodicTable {
+    fn new(period_pitch: u32, f: impl Fn(f64) -> f64) -> Self {
+        let n = period_pitch as usize * SAMPLES_PER_PITCH;
+        let mut values: Vec<f64> = (0..n)
+            .map(|s| f(s as f64 / SAMPLES_PER_PITCH as f64))
+            .collect();
+        values.push(values[0]);
+        Self {
+            samples: n as f64,
+            values,
+        }
+    }
+
+    /// The sample index of sample number `b` (an integer-valued f64, any sign), in
+    /// 0..P·S: `b` mod P·S (0 for a NaN or a huge `b`, never a panic).
+    fn index(&self, b: f64) -> usize {
+        let n = self.samples;
+        let mut r = b - floor(b / n) * n;
+        if r >= n {
+            r -= n;
+        } else if r < 0.0 {
+            r += n;
+        }
+        // A NaN casts to 0; r < n, so i + 1 ≤ n is within the table.
+        (r as usize).min(self.values.len() - 2)
+    }
+
+    /// Samples `i` and i + 1.
+    fn pair(&self, i: usize) -> (f64, f64) {
+        (self.values[i], self.values[i + 1])
+    }
+}
+
+/// What the step's excitation lookup keeps between steps for a kernel of M meshes: each
+/// mesh's sample number b = ⌊γ S⌋ and the line through its two samples there, the sum
+/// of its central and planet tables' values (e = base + f · slope, f = γ S − b). The step
+/// only checks that every γ S is still within [b, b + 1), lanes at once, and the lines
+/// are renewed where one is not (every 1/64 pitch, tens of steps: a floor, a modulo and
+/// two table lookups a mesh in every step cost ≈ 320 instructions a step, callgrind).
+/// Plain data the caller owns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExcitationMemos<const M: usize> {
+    sample: [f64; M],
+    base: [f64; M],
+    slope: [f64; M],
+}
+
+impl<const M: usize> ExcitationMemos<M> {
+    /// Remembers nothing yet (NaN is within no interval).
+    pub const EMPTY: Self = Self {
+        sample: [f64::NAN; M],
+        base: [0.0; M],
+        slope: [0.0; M],
+    };
+}
+
+/// The excitation of one mesh: its central gear's part (period z_c, with the constants
+/// and the profile errors) and its planet's (period z_p).
+#[derive(Debug, Clone, PartialEq)]
+struct MeshExcitation {
+    central: PeriodicTable,
+    planet: PeriodicTable,
+}
+
+/// Every mesh's excitation, in the 2N order (sun–planet 1..N, then ring–planet 1..N).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Excitation {
+    planet_teeth: f64,
+    meshes: Vec<MeshExcitation>,
+    /// The meshes' phase offsets, pitches (contiguous, for the lanes).
+    offsets_pitch: Vec<f64>,
+}
+
+/// Each planet's pin displacement (radial, tangential), m: its pin errors and the
+/// carrier's run-out projected on its radial and tangential directions.
+pub fn pin_displacements_m(gs: &GearSet) -> Vec<(f64, f64)> {
+    let mut out = vec![(0.0, 0.0); gs.planet_count()];
+    for e in &gs.errors {
+        match e {
+            ManufacturingError::Pin(p) => {
+                out[p.planet].0 += p.radial_m;
+                out[p.planet].1 += p.tangential_m;
+            }
+            ManufacturingError::RunOut(r) if r.gear == ErrorGear::Carrier => {
+                for (d, &psi) in out.iter_mut().zip(&gs.planet_angles_rad) {
+                    d.0 += r.amplitude_m * (r.phase_rad - psi).cos();
+                    d.1 += r.amplitude_m * (r.phase_rad - psi).sin();
+                }
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+/// The phase shift of each planet's (sun, ring) mesh, pitches, from its pin's
+/// tangential displacement t: Δψ = t/r_c, −z_s Δψ/2π and +z_r Δψ/2π (the phasing's
+/// signs, `phasing.rs`).
+pub fn pin_phase_shifts_pitch(gs: &GearSet) -> Vec<(f64, f64)> {
+    pin_displacements_m(gs)
+        .iter()
+        .map(|&(_, t)| {
+            let turns = t / gs.carrier_radius_m / TAU;
+            (
+                -f64::from(gs.teeth.sun) * turns,
+                f64::from(gs.teeth.ring) * turns,
+            )
+        })
+        .collect()
+}
+
+/// The mesh vector's entries of mesh (`kind`, planet at `psi`): the central gear's
+/// translation (x, y, carrier frame) and the planet's (ζ, η) — `dynamics::model`'s.
+fn directions(gs: &GearSet, kind: MeshKind, psi: f64) -> ([f64; 2], [f64; 2]) {
+    let (sigma, alpha) = (gs.flank_sign, gs.pressure_angle_rad);
+    let (sa, ca) = alpha.sin_cos();
+    match kind {
+        MeshKind::Sun => {
+            let b = psi - sigma * alpha;
+            ([-b.sin(), b.cos()], [-sigma * sa, -ca])
+        }
+        MeshKind::Ring => {
+            let b = psi + sigma * alpha;
+            ([-b.sin(), b.cos()], [sigma * sa, -ca])
+        }
+    }
+}
+
+/// The compression added by moving a body by `d` along its entries `w` of a mesh vector:
+/// −w·d (the compression is −w·q).
+fn pressed(w: [f64; 2], d: [f64; 2]) -> f64 {
+    -(w[0] * d[0] + w[1] * d[1])
+}
+
+/// Which tooth a pitch error of `gear` reads in mesh (`kind`, `planet`): the pair's
+/// central tooth, its planet tooth, or none.
+fn pitch_side(gear: ErrorGear, kind: MeshKind, planet: usize) -> Option<bool> {
+    match gear {
+        ErrorGear::Sun if kind == MeshKind::Sun => Some(true),
+        ErrorGear::Ring if kind == MeshKind::Ring => Some(true),
+        ErrorGear::Planet(p) if p == planet => Some(false),
+        _ => None,
+    }
+}
+
+impl Excitation {
+    /// The excitation of `gs`'s errors on `model` (its phasing and pair curves), or None
+    /// where every error is zero.
+    pub fn new(gs: &GearSet, model: &MeshModel) -> Option<Self> {
+        if gs.errors.iter().all(ManufacturingError::is_noop) {
+            return None;
+        }
+        let n = gs.planet_count();
+        let pins = pin_displacements_m(gs);
+        let zp = gs.teeth.planet;
+        let mut meshes = Vec::with_capacity(2 * n);
+        let mut offsets_pitch = Vec::with_capacity(2 * n);
+        for kind in [MeshKind::Sun, MeshKind::Ring] {
+            let (zc, rel_sign) = match kind {
+                MeshKind::Sun => (gs.teeth.sun, 1.0),
+                MeshKind::Ring => (gs.teeth.ring, -1.0),
+            };
+            for (p, &psi) in gs.planet_angles_rad.iter().enumerate() {
+                let offset = match kind {
+                    MeshKind::Sun => model.phasing().sun_offset_pitch[p],
+                    MeshKind::Ring => model.phasing().ring_offset_pitch[p],
+                };
+                let (wc, wp) = directions(gs, kind, psi);
+                let spin = |gamma: f64| -TAU * (gamma - offset) / f64::from(zp);
+                let constant = pressed(wp, [pins[p].0, pins[p].1]);
+                let central_gear = match kind {
+                    MeshKind::Sun => ErrorGear::Sun,
+                    MeshKind::Ring => ErrorGear::Ring,
+                };
+                let part = |on_central: bool, gamma: f64| -> f64 {
+                    let mut e = 0.0;
+                    let mut contacts = None;
+                    for err in &gs.errors {
+                        match err {
+                            ManufacturingError::RunOut(r)
+                                if on_central && r.gear == central_gear =>
+                            {
+                                let rel = rel_sign * TAU * (gamma - offset) / f64::from(zc);
+                                let th = rel + r.phase_rad;
+                                e += r.amplitude_m * pressed(wc, [th.cos(), th.sin()]);
+                            }
+                            ManufacturingError::RunOut(r)
+                                if !on_central && r.gear == ErrorGear::Planet(p) =>
+                            {
+                                let th = spin(gamma) + r.phase_rad;
+                                e += r.amplitude_m * pressed(wp, [th.cos(), th.sin()]);
+                            }
+                            ManufacturingError::Pitch(pe) => {
+                                if pitch_side(pe.gear, kind, p) != Some(on_central) {
+                                    continue;
+                                }
+                                let pairs = contacts
+                                    .get_or_insert_with(|| model.contacts(kind, p, spin(gamma)));
+                                let (mut ke, mut k) = (0.0, 0.0);
+                                for c in pairs.iter() {
+                                    let tooth = if on_central {
+                                        c.central_tooth
+                                    } else {
+                                        c.planet_tooth
+                                    };
+                                    let err_m = pe.errors_m[(tooth.max(1) - 1) as usize];
+                                    ke += c.stiffness_n_per_m * err_m;
+                                    k += c.stiffness_n_per_m;
+                                }
+                                if k > 0.0 {
+                                    e += ke / k;
+                                }
+                            }
+                            ManufacturingError::Profile(pr) => {
+                                let here = match pr.gear {
+                                    ErrorGear::Planet(q) => !on_central && q == p,
+                                    g => on_central && g == central_gear,
+                                };
+                                if here {
+                                    e += pr.amplitude_m
+                                        * pr.harmonics
+                                            .iter()
+                                            .enumerate()
+                                            .map(|(h, c)| c * (TAU * (h + 1) as f64 * gamma).sin())
+                                            .sum::<f64>();
+                                }
+                            }
+                            _ => {}
+                        }
+                    }
+                    e
+                };
+                offsets_pitch.push(offset);
+                meshes.push(MeshExcitation {
+                    central: PeriodicTable::new(zc, |g| constant + part(true, g)),
+                    planet: PeriodicTable::new(zp, |g| part(false, g)),
+                });
+            }
+        }
+        Some(Self {
+            planet_teeth: f64::from(zp),
+            offsets_pitch,
+            meshes,
+        })
+    }
+
+    /// e_j of every mesh, m, at the planet spins `mesh_spin_rad` (mesh j's planet's spin
+    /// in lane j, as the stiffness lanes take them), with each mesh's line between samples
+    /// kept in `memos` ([`Self::at`]'s values, the same bits).
+    #[inline(always)]
+    pub fn lanes<const M: usize>(
+        &self,
+        mesh_spin_rad: &[f64; M],
+        memos: &mut ExcitationMemos<M>,
+        out: &mut [f64; M],
+    ) {
+        let offsets = &self.offsets_pitch[..M];
+        let scale = SAMPLES_PER_PITCH as f64;
+        let t: [f64; M] = std::array::from_fn(|j| {
+            contact_gamma(self.planet_teeth, offsets[j], mesh_spin_rad[j]) * scale
+        });
+        let mut f: [f64; M] = std::array::from_fn(|j| t[j] - memos.sample[j]);
+        // False for a NaN: an empty memo, or a diverged spin (renumbered, to some sample).
+        let inside = (0..M).fold(true, |ok, j| ok & (f[j] >= 0.0) & (f[j] < 1.0));
+        if !inside {
+            self.renumber(&t, memos);
+            f = std::array::from_fn(|j| t[j] - memos.sample[j]);
+        }
+        for j in 0..M {
+            out[j] = memos.base[j] + f[j] * memos.slope[j];
+        }
+    }
+
+    /// The line of mesh j at sample number `b`: (base, slope), its tables' values there
+    /// and the change to the next sample.
+    fn line(&self, j: usize, b: f64) -> (f64, f64) {
+        let m = &self.meshes[j];
+        let (c0, c1) = m.central.pair(m.central.index(b));
+        let (p0, p1) = m.planet.pair(m.planet.index(b));
+        (c0 + p0, (c1 - c0) + (p1 - p0))
+    }
+
+    /// The lines of the meshes whose `t` = γ S left their sample, into `memos`: once per
+    /// sample, so out of line.
+    #[cold]
+    #[inline(never)]
+    fn renumber<const M: usize>(&self, t: &[f64; M], memos: &mut ExcitationMemos<M>) {
+        for j in 0..M {
+            let f = t[j] - memos.sample[j];
+            if !(0.0..1.0).contains(&f) {
+                let b = floor(t[j]);
+                memos.sample[j] = b;
+                (memos.base[j], memos.slope[j]) = self.line(j, b);
+            }
+        }
+    }
+
+    /// e of mesh (`kind`, `planet`) at planet spin `planet_spin_rad`, m.
+    pub fn at(&self, kind: MeshKind, planet: usize, planet_spin_rad: f64) -> f64 {
+        let j = usize::from(kind == MeshKind::Ring) * (self.meshes.len() / 2) + planet;
+        let gamma = contact_gamma(self.planet_teeth, self.offsets_pitch[j], planet_spin_rad);
+        let t = gamma * SAMPLES_PER_PITCH as f64;
+        let b = floor(t);
+        let (base, slope) = self.line(j, b);
+        base + (t - b) * slope
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_lanes_with_their_memos_give_the_tables_values() {
+        let gs = {
+            let mut gs = GearSet::load("yang2017").unwrap();
+            let specs = ["runout@planet2,amplitude_um=3", "pitch@sun,rms_um=2,seed=9"];
+            crate::gearset::errors::add_specs(&mut gs, &specs.map(String::from)).unwrap();
+            gs
+        };
+        let model = MeshModel::healthy(&gs);
+        let ex = model.excitation().unwrap();
+        let mut memos = ExcitationMemos::<6>::EMPTY;
+        let mut out = [0.0; 6];
+        for step in 0..20_000 {
+            // Backwards and forwards over many samples and several revolutions.
+            let spin = -(step as f64 * 1e-3).sin() * 40.0 - step as f64 * 1e-4;
+            ex.lanes(&[spin; 6], &mut memos, &mut out);
+            for j in 0..6 {
+                let (kind, p) = if j < 3 {
+                    (MeshKind::Sun, j)
+                } else {
+                    (MeshKind::Ring, j - 3)
+                };
+                assert_eq!(
+                    out[j].to_bits(),
+                    ex.at(kind, p, spin).to_bits(),
+                    "{step} {j}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_table_interpolates_and_wraps() {
+        let t = PeriodicTable::new(3, |g| (TAU * g / 3.0).sin());
+        let at = |g: f64| {
+            let s = g * SAMPLES_PER_PITCH as f64;
+            let b = floor(s);
+            let (a, c) = t.pair(t.index(b));
+            a + (s - b) * (c - a)
+        };
+        for g in [0.0, 0.3, 1.7, 2.999, 3.0, -0.4, 1234.56] {
+            let exact = (TAU * g / 3.0).sin();
+            // Linear interpolation of a sine of 192 samples a period: (2π/192)²/8.
+            assert!((at(g) - exact).abs() < 1.4e-4, "{g}: {} vs {exact}", at(g));
+        }
+        // A NaN or huge γ gives some sample, no panic.
+        assert_eq!(t.index(f64::NAN), 0);
+        assert!(t.index(1e300) < 192);
+    }
+}
