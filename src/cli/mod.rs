@@ -13,6 +13,7 @@ mod diagnostics;
 mod frequencies;
 mod gallery;
 mod interrupt;
+mod load_sharing;
 mod modes;
 mod parse;
 mod presets;
@@ -53,6 +54,9 @@ enum Command {
     Frequencies(frequencies::Args),
     /// Natural frequencies at mean mesh stiffness (Table 2) and the rigid-mode inertia.
     Modes(modes::Args),
+    /// Each planet's share of the load L_n = N F_n / sum F and K_gamma = max L_n,
+    /// quasi-static (mean mesh stiffness) and, with --duration, over a run.
+    LoadSharing(load_sharing::Args),
     /// Mesh stiffness of every mesh at constant speed, rigid kinematics (Figs. 3–5), to CSV.
     Stiffness(stiffness::Args),
     /// Run the dynamic simulation and write the ring sensor signal (CSV or WAV).
@@ -92,6 +96,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::App(a) => app::run(*a),
         Command::Frequencies(a) => frequencies::run(a),
         Command::Modes(a) => modes::run(a),
+        Command::LoadSharing(a) => load_sharing::run(a),
         Command::Stiffness(a) => stiffness::run(a),
         Command::Simulate(a) => simulate::run(a),
         #[cfg(feature = "record")]

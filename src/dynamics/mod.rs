@@ -3,6 +3,7 @@
 mod config;
 pub mod floquet;
 mod kernel;
+pub mod load_sharing;
 pub mod modal;
 pub mod model;
 mod pose;

@@ -105,6 +105,8 @@ pub struct Simulation {
     chain: Option<SampleChain>,
     /// Whether the chain has an ADC.
     adc_on: bool,
+    /// Whether every sample leaves the mesh forces ([`Self::keep_mesh_forces`]).
+    forces: bool,
 }
 
 impl Simulation {
@@ -136,6 +138,7 @@ impl Simulation {
             sensors: Sensors::new(gs, config.steps_per_sample().unwrap_or(1), config.dt_s),
             chain: gs.daq.is_on().then(|| SampleChain::new(&gs.daq)),
             adc_on: gs.daq.adc.is_some(),
+            forces: false,
             planets: model.planets,
             monitor: ValidityMonitor::new(
                 config.set_speed_rpm,
@@ -211,6 +214,19 @@ impl Simulation {
         self.kernel.sample_sensors(&self.sensors)
     }
 
+    /// Makes every sample leave the mesh forces of its state ([`Self::mesh_forces_n`]),
+    /// under point sampling (the anti-aliased sensors' loop computes them only for the
+    /// transfer path).
+    pub fn keep_mesh_forces(&mut self) {
+        self.forces = true;
+    }
+
+    /// Each mesh's force at the last sample, N (sun–planet 1..N, then ring–planet
+    /// 1..N), where [`Self::keep_mesh_forces`] or the transfer path asked for them.
+    pub fn mesh_forces_n(&self) -> &[f64] {
+        self.kernel.mesh_force()
+    }
+
     /// Sensor values the measurement chain's ADC clipped so far (None: no ADC).
     pub fn clipped_values(&self) -> Option<u64> {
         self.chain
@@ -246,7 +262,7 @@ impl Simulation {
             self.kernel.advance(
                 &self.mesh_model,
                 self.steps_per_sample,
-                self.sensors.needs_forces(),
+                self.sensors.needs_forces() || self.forces,
             )?;
         }
         let sampled = self.sampled();

@@ -22,6 +22,10 @@
 //! before the dynamic model); `tests/errors.rs` checks them against
 //! `dynamics::Model::mesh_vectors`.
 
+// The lanes walk several fixed-size arrays in lockstep; index loops say that more plainly
+// than nested zips and compile to the same code.
+#![allow(clippy::needless_range_loop)]
+
 use std::f64::consts::TAU;
 
 use super::MeshKind;

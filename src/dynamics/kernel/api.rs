@@ -5,7 +5,7 @@ use super::super::config::SimError;
 use super::super::model;
 use super::super::sensor::Sensors;
 use super::rotation::CarrierRotation;
-use super::{Core, Kernel};
+use super::{ANY_LAW, Core, Kernel};
 use crate::mesh::MeshModel;
 
 impl<const D: usize, const M: usize> Kernel for Core<D, M> {
@@ -17,13 +17,23 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
     ) -> Result<(), SimError> {
         let forced = u64::from(forces_at_end && steps > 0);
         let plain = steps - forced;
-        by_law!(self.contact, LAW => {
+        if mesh.excitation().is_some() {
+            // The manufacturing errors' loop reads the law at run time: one loop more per
+            // instruction set, not one per law.
             #[cfg(target_arch = "x86_64")]
             if self.avx2 {
                 // SAFETY: `avx2` is set only where the CPU reports AVX2 (see `Core::new`).
-                return unsafe { self.run_avx2::<LAW>(mesh, plain, forced) };
+                return unsafe { self.run_avx2::<ANY_LAW, true>(mesh, plain, forced) };
             }
-            self.run::<LAW>(mesh, plain, forced)
+            return self.run::<ANY_LAW, true>(mesh, plain, forced);
+        }
+        by_law!(self.contact, LAW => {
+            #[cfg(target_arch = "x86_64")]
+            if self.avx2 {
+                // SAFETY: as above.
+                return unsafe { self.run_avx2::<LAW, false>(mesh, plain, forced) };
+            }
+            self.run::<LAW, false>(mesh, plain, forced)
         })
     }
 
@@ -33,12 +43,23 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
         steps: u64,
         sensors: &mut Sensors,
     ) -> Result<(), SimError> {
+        let excited = mesh.excitation().is_some();
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
             // SAFETY: as in `advance`.
-            return unsafe { self.run_sensed_avx2(mesh, steps, sensors) };
+            return unsafe {
+                if excited {
+                    self.run_sensed_avx2::<true>(mesh, steps, sensors)
+                } else {
+                    self.run_sensed_avx2::<false>(mesh, steps, sensors)
+                }
+            };
         }
-        self.run_sensed(mesh, steps, sensors)
+        if excited {
+            self.run_sensed::<true>(mesh, steps, sensors)
+        } else {
+            self.run_sensed::<false>(mesh, steps, sensors)
+        }
     }
 
     fn displacement(&self) -> &[f64] {
@@ -57,10 +78,15 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
         &self.mesh_k
     }
 
+    fn mesh_force(&self) -> &[f64] {
+        &self.mesh_force
+    }
+
     fn count_contact(&mut self) {
         // The compression c_j = −w_j·(T q) + e_j < 0: w_j·(T q) − e_j > 0.
-        let wq = self
-            .less_excitation(self.projections_at(&self.q, self.q[model::CARRIER + 2].sin_cos()));
+        let wq = self.less_excitation::<true>(
+            self.projections_at(&self.q, self.q[model::CARRIER + 2].sin_cos()),
+        );
         for j in 0..M {
             self.loss_counts[j] += u64::from(wq[j] > 0.0 && self.geometric_k[j] > 0.0);
         }
@@ -91,7 +117,11 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
         self.v.copy_from_slice(v);
         self.a.copy_from_slice(a);
         let q = self.q.0;
-        self.update_mesh(mesh, &q);
+        if mesh.excitation().is_some() {
+            self.update_mesh::<true>(mesh, &q);
+        } else {
+            self.update_mesh::<false>(mesh, &q);
+        }
         self.mesh_k = self.geometric_k;
     }
 }

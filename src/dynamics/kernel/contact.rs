@@ -83,7 +83,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// displacement `qt` and the (sin, cos) `rot` of its rotation into the carrier frame
     /// (forming it in the sensed loop instead was not measured on its own).
     #[inline(always)]
-    pub(super) fn solve_with_contact_out_of_line(
+    pub(super) fn solve_with_contact_out_of_line<const EXCITED: bool>(
         &mut self,
         at: &Projected<'_, M>,
         predictor: (&[f64; D], (f64, f64)),
@@ -91,18 +91,18 @@ impl<const D: usize, const M: usize> Core<D, M> {
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
             // SAFETY: `avx2` is set only where the CPU reports AVX2 (see `Core::new`).
-            return unsafe { self.contact_avx2(at, predictor) };
+            return unsafe { self.contact_avx2::<EXCITED>(at, predictor) };
         }
-        self.contact_baseline(at, predictor)
+        self.contact_baseline::<EXCITED>(at, predictor)
     }
 
     #[inline(never)]
-    fn contact_baseline(
+    fn contact_baseline<const EXCITED: bool>(
         &mut self,
         at: &Projected<'_, M>,
         predictor: (&[f64; D], (f64, f64)),
     ) -> Result<[f64; M], SimError> {
-        self.contact_by_law(at, predictor)
+        self.contact_by_law::<EXCITED>(at, predictor)
     }
 
     /// # Safety
@@ -110,24 +110,24 @@ impl<const D: usize, const M: usize> Core<D, M> {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     #[inline(never)]
-    unsafe fn contact_avx2(
+    unsafe fn contact_avx2<const EXCITED: bool>(
         &mut self,
         at: &Projected<'_, M>,
         predictor: (&[f64; D], (f64, f64)),
     ) -> Result<[f64; M], SimError> {
-        self.contact_by_law(at, predictor)
+        self.contact_by_law::<EXCITED>(at, predictor)
     }
 
     /// The out-of-line iteration's body: its own W(T q̃) and g (returned by value: `g`
     /// handed in by reference had to live in the sensed loop's memory, whose step with
     /// the transfer path's forces then took ≈ 250 instructions more, callgrind).
     #[inline(always)]
-    fn contact_by_law(
+    fn contact_by_law<const EXCITED: bool>(
         &mut self,
         at: &Projected<'_, M>,
         (qt, rot): (&[f64; D], (f64, f64)),
     ) -> Result<[f64; M], SimError> {
-        let wq = self.less_excitation(self.projections_at(qt, rot));
+        let wq = self.less_excitation::<EXCITED>(self.projections_at(qt, rot));
         let mut g = [0.0; M];
         if self.contact == ContactModel::Backlash {
             self.solve_with_contact::<BACKLASH>(at, &wq, &mut g)?;

@@ -12,17 +12,17 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// instruction sets compile; one function for both kinds of step: two, the plain
     /// steps took ≈ 10 instructions more, callgrind).
     #[inline(always)]
-    pub(super) fn run<const LAW: u8>(
+    pub(super) fn run<const LAW: u8, const EXCITED: bool>(
         &mut self,
         mesh: &MeshModel,
         plain: u64,
         forced: u64,
     ) -> Result<(), SimError> {
         for _ in 0..plain {
-            self.step_once::<false, LAW>(mesh)?;
+            self.step_once::<false, LAW, EXCITED>(mesh)?;
         }
         for _ in 0..forced {
-            self.step_once::<true, LAW>(mesh)?;
+            self.step_once::<true, LAW, EXCITED>(mesh)?;
         }
         Ok(())
     }
@@ -30,7 +30,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// `steps` steps, each state handed to `sensors` (the contact law read at run time:
     /// [`ANY_LAW`]).
     #[inline(always)]
-    pub(super) fn run_sensed(
+    pub(super) fn run_sensed<const EXCITED: bool>(
         &mut self,
         mesh: &MeshModel,
         steps: u64,
@@ -40,13 +40,13 @@ impl<const D: usize, const M: usize> Core<D, M> {
             let mut f = [0.0; M];
             let elastic = sensors.elastic_forces();
             for _ in 0..steps {
-                self.step_once::<true, ANY_LAW>(mesh)?;
+                self.step_once::<true, ANY_LAW, EXCITED>(mesh)?;
                 let f = self.sensor_forces(elastic, &mut f);
                 sensors.push(&self.step_state(f));
             }
         } else {
             for _ in 0..steps {
-                self.step_once::<false, ANY_LAW>(mesh)?;
+                self.step_once::<false, ANY_LAW, EXCITED>(mesh)?;
                 sensors.push(&self.step_state(&self.mesh_force));
             }
         }
@@ -59,25 +59,25 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// the results are bit-identical to the baseline build's (tested below).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    pub(super) fn run_avx2<const LAW: u8>(
+    pub(super) fn run_avx2<const LAW: u8, const EXCITED: bool>(
         &mut self,
         mesh: &MeshModel,
         plain: u64,
         forced: u64,
     ) -> Result<(), SimError> {
-        self.run::<LAW>(mesh, plain, forced)
+        self.run::<LAW, EXCITED>(mesh, plain, forced)
     }
 
     /// [`Self::run_sensed`] compiled for AVX2 (see [`Self::run_avx2`]).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    pub(super) fn run_sensed_avx2(
+    pub(super) fn run_sensed_avx2<const EXCITED: bool>(
         &mut self,
         mesh: &MeshModel,
         steps: u64,
         sensors: &mut Sensors,
     ) -> Result<(), SimError> {
-        self.run_sensed(mesh, steps, sensors)
+        self.run_sensed::<EXCITED>(mesh, steps, sensors)
     }
 }
 
@@ -103,7 +103,8 @@ mod tests {
 
     /// The AVX2 build of the step loop and the baseline one give the same bits: 20 000
     /// steps (0.02 s: start-up, the load switching on, the broken tooth's impulses) of
-    /// yang2017 with p = 1, under each contact law. Skipped where the CPU has no AVX2 (the
+    /// yang2017 with p = 1, under each contact law, without and with manufacturing
+    /// errors. Skipped where the CPU has no AVX2 (the
     /// baseline is then the only path).
     #[test]
     fn the_avx2_step_loop_is_bit_identical_to_the_baseline() {
@@ -111,8 +112,19 @@ mod tests {
             eprintln!("no AVX2 on this CPU: one path only");
             return;
         }
-        for contact in CONTACT_LAWS {
-            let rig = Rig::new(contact);
+        // The plain loops, and the excited one (manufacturing errors: the law read at
+        // run time).
+        let errors = [
+            "pin@planet2,tangential_um=0.2",
+            "runout@sun,amplitude_um=0.1",
+        ];
+        for (contact, excited) in CONTACT_LAWS.iter().flat_map(|&c| [(c, false), (c, true)]) {
+            let rig = if excited {
+                Rig::with_errors(contact, &errors)
+            } else {
+                Rig::new(contact)
+            };
+            assert_eq!(rig.mesh.excitation().is_some(), excited);
             let run = |avx2: bool| {
                 let mut core = rig.core();
                 core.avx2 = avx2;
@@ -146,8 +158,9 @@ mod tests {
             let (mut compiled, mut read) = (rig.core(), rig.core());
             let mut open = 0;
             for step in 0..150_000 {
-                by_law!(contact, LAW => compiled.step_once::<false, LAW>(&rig.mesh)).unwrap();
-                read.step_once::<false, ANY_LAW>(&rig.mesh).unwrap();
+                by_law!(contact, LAW => compiled.step_once::<false, LAW, false>(&rig.mesh))
+                    .unwrap();
+                read.step_once::<false, ANY_LAW, false>(&rig.mesh).unwrap();
                 assert_eq!(
                     (
                         compiled.a.map(f64::to_bits),

@@ -24,7 +24,14 @@ pub(super) struct Rig {
 
 impl Rig {
     pub(super) fn new(contact: ContactModel) -> Self {
+        Self::with_errors(contact, &[])
+    }
+
+    /// The run with the manufacturing errors `specs` (the excited step loop).
+    pub(super) fn with_errors(contact: ContactModel, specs: &[&str]) -> Self {
         let mut gs = GearSet::load("yang2017").unwrap();
+        let specs: Vec<String> = specs.iter().map(|s| s.to_string()).collect();
+        crate::gearset::errors::add_specs(&mut gs, &specs).unwrap();
         gs.mesh.contact.model = contact;
         gs.mesh.contact.sun_backlash_m = 50e-6;
         gs.mesh.contact.ring_backlash_m = 50e-6;

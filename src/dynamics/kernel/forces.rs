@@ -106,7 +106,7 @@ mod tests {
                 if (CHECKED_STEPS..WARM_UP_STEPS).contains(&step) {
                     continue;
                 }
-                by_law!(contact, LAW => core.step_once::<true, LAW>(mesh)).unwrap();
+                by_law!(contact, LAW => core.step_once::<true, LAW, false>(mesh)).unwrap();
                 let wq = core.projections_at(&core.q, core.rotation.sin_cos());
                 let wv = core.projections_at(&core.v, core.rotation.sin_cos());
                 let mut elastic = [0.0; 6];

@@ -73,6 +73,9 @@ pub trait Kernel: std::fmt::Debug + Send {
     fn acceleration(&self) -> &[f64];
     /// Mesh stiffness used in the last step, N/m (0 where the contact law opened a mesh).
     fn mesh_stiffness(&self) -> &[f64];
+    /// Each mesh's force at the end of the last advance that asked for it
+    /// (`forces_at_end`, or a sensed advance whose sensors read forces), N.
+    fn mesh_force(&self) -> &[f64];
     /// Evaluates the compression at the current state and counts, per mesh, whether
     /// teeth that the stiffness function puts in contact are apart (the simulation calls
     /// it once per sensor sample, so the step itself pays nothing for the verdict).
@@ -185,29 +188,38 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// The stiffness function's k_j at `x` into `geometric_k` (the step copies it to
     /// `mesh_k` under the linear law at its end, the contact laws' solve sets `mesh_k`).
     /// Inlined, so that the step loop's AVX2 build evaluates the meshes' lanes 4 wide.
+    /// With `EXCITED` (the gear set has manufacturing errors) also each mesh's excitation
+    /// into `excitation_m`.
     #[inline(always)]
-    fn update_mesh(&mut self, mesh: &MeshModel, x: &[f64; D]) {
+    fn update_mesh<const EXCITED: bool>(&mut self, mesh: &MeshModel, x: &[f64; D]) {
         // Mesh j's planet is j mod N (the sun's meshes, then the ring's).
         let spins: [f64; M] = std::array::from_fn(|j| x[model::planet(j % (M / 2)) + 2]);
         mesh.all_stiffness_lanes(&spins, &mut self.geometric_k, &mut self.tooth_memo);
-        if let Some(ex) = mesh.excitation() {
+        if EXCITED && let Some(ex) = mesh.excitation() {
             ex.lanes(&spins, &mut self.excitation_memo, &mut self.excitation_m);
         }
     }
 
-    /// `x` − e_j lane by lane: a projection w_j·x turned into minus the compression with
-    /// the excitation (w_j·x − e_j).
+    /// `x` − e_j lane by lane with `EXCITED` (else `x`): a projection w_j·x turned into
+    /// minus the compression with the excitation (w_j·x − e_j). A gear set without errors
+    /// steps without it (the loop compiled without: the subtraction of zeros and the test
+    /// for an excitation cost ≈ 25 instructions a step, callgrind).
     #[inline(always)]
-    fn less_excitation(&self, x: [f64; M]) -> [f64; M] {
-        std::array::from_fn(|j| x[j] - self.excitation_m[j])
+    fn less_excitation<const EXCITED: bool>(&self, x: [f64; M]) -> [f64; M] {
+        if EXCITED {
+            std::array::from_fn(|j| x[j] - self.excitation_m[j])
+        } else {
+            x
+        }
     }
 
     /// One step under the contact law `LAW` (`self.contact`'s code, see `by_law!`, or
     /// [`ANY_LAW`]); with
     /// `FORCES` it also leaves the mesh forces of its new state in `mesh_force` (see
     /// [`forces`]), which the other steps do not pay for.
+    /// With `EXCITED`, the meshes' loads take the manufacturing errors' excitation.
     #[inline(always)]
-    fn step_once<const FORCES: bool, const LAW: u8>(
+    fn step_once<const FORCES: bool, const LAW: u8, const EXCITED: bool>(
         &mut self,
         mesh: &MeshModel,
     ) -> Result<(), SimError> {
@@ -238,7 +250,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             qt[i] = self.q[i] + dt * self.v[i] + h4 * self.a[i];
             vt[i] = self.v[i] + h2 * self.a[i];
         }
-        self.update_mesh(mesh, &qt);
+        self.update_mesh::<EXCITED>(mesh, &qt);
         let p = &self.p;
         // Carrier frame at the predicted carrier angle: qr = T q̃, vr = T ṽ,
         // u = T(q̃ + β ṽ).
@@ -247,7 +259,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
         // The contact laws' W(T q̃) while q̃ is in registers (see `solve_with_contact`;
         // the sensed loop's out-of-line iteration forms its own).
         let wq = if LAW == SEPARATION || LAW == BACKLASH {
-            self.less_excitation(self.projections_at(&qt, (sn, cs)))
+            self.less_excitation::<EXCITED>(self.projections_at(&qt, (sn, cs)))
         } else {
             [0.0; M]
         };
@@ -292,7 +304,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
         (rhs[cx], rhs[cy]) = (rhs_x, rhs_y);
         let y0 = self.solve_free(&rhs);
         let wy0 = self.wt.dots(&y0);
-        let wu = self.less_excitation(self.wt.dots(&u));
+        let wu = self.less_excitation::<EXCITED>(self.wt.dots(&u));
         let g = if linear {
             let mut g = [0.0; M];
             self.solve_meshes(&self.factor_mesh(&self.geometric_k), &wy0, &wu, dt, &mut g)?;
@@ -304,7 +316,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
                 dt,
             };
             if LAW == ANY_LAW {
-                self.solve_with_contact_out_of_line(&at, (&qt, (sn, cs)))?
+                self.solve_with_contact_out_of_line::<EXCITED>(&at, (&qt, (sn, cs)))?
             } else {
                 let mut g = [0.0; M];
                 self.solve_with_contact::<LAW>(&at, &wq, &mut g)?;

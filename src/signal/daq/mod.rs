@@ -41,7 +41,7 @@ impl SampleChain {
                 return x;
             }
             let x = match &mut self.noise {
-                Some(n) => x + n.next(),
+                Some(n) => x + n.draw(),
                 None => x,
             };
             match &self.adc {

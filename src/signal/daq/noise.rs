@@ -22,7 +22,7 @@ impl Noise {
     }
 
     /// The next value.
-    pub fn next(&mut self) -> f64 {
+    pub fn draw(&mut self) -> f64 {
         let z: f64 = StandardNormal.sample(&mut self.rng);
         self.rms * z
     }
@@ -36,7 +36,7 @@ mod tests {
     fn one_second_at_40_khz_has_the_rms_and_the_seed_decides_the_bits() {
         let draw = |seed| {
             let mut n = Noise::new(1.5, seed);
-            (0..40_000).map(|_| n.next()).collect::<Vec<f64>>()
+            (0..40_000).map(|_| n.draw()).collect::<Vec<f64>>()
         };
         let x = draw(7);
         let rms = (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt();
