@@ -53,6 +53,10 @@ pub struct RunSweep {
     /// --tooth). The preset's [[faults]] are added to every point.
     #[arg(long = "fault", value_name = "TEMPLATE")]
     fault: Option<String>,
+    /// A manufacturing error on every point, repeatable (as simulate's --error), added to
+    /// the preset's [[errors]] (the same errors at every grid point).
+    #[arg(long = "error", value_name = "SPEC")]
+    errors: Vec<String>,
     /// Set speeds in rpm, comma-separated (default: the paper's 7).
     #[arg(long, default_value = "77,117,157,197,237,277,317")]
     speed: String,
@@ -128,7 +132,9 @@ fn write(path: &Path, file: &SweepFile) -> anyhow::Result<()> {
 }
 
 fn run_grid(a: RunSweep) -> anyhow::Result<()> {
-    let gs = a.preset.load()?;
+    let mut gs = a.preset.load()?;
+    gearscope::gearset::errors::add_specs(&mut gs, &a.errors)
+        .map_err(|e| usage(format!("--error: {e}")))?;
     let speeds = match &a.speed_profile {
         Some(p) => vec![p.final_rpm()],
         None => float_list(&a.speed, "speed")?,
