@@ -5,7 +5,7 @@ use super::super::config::SimError;
 use super::super::model;
 use super::super::sensor::Sensors;
 use super::rotation::CarrierRotation;
-use super::{ANY_LAW, Core, Kernel};
+use super::{Core, Kernel};
 use crate::mesh::MeshModel;
 
 impl<const D: usize, const M: usize> Kernel for Core<D, M> {
@@ -17,15 +17,18 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
     ) -> Result<(), SimError> {
         let forced = u64::from(forces_at_end && steps > 0);
         let plain = steps - forced;
+        // The manufacturing errors' loop is compiled apart (without errors, the loop of
+        // before) and per law too (read at run time, the linear step took ≈ 75
+        // instructions more, callgrind).
         if mesh.excitation().is_some() {
-            // The manufacturing errors' loop reads the law at run time: one loop more per
-            // instruction set, not one per law.
-            #[cfg(target_arch = "x86_64")]
-            if self.avx2 {
-                // SAFETY: `avx2` is set only where the CPU reports AVX2 (see `Core::new`).
-                return unsafe { self.run_avx2::<ANY_LAW, true>(mesh, plain, forced) };
-            }
-            return self.run::<ANY_LAW, true>(mesh, plain, forced);
+            return by_law!(self.contact, LAW => {
+                #[cfg(target_arch = "x86_64")]
+                if self.avx2 {
+                    // SAFETY: `avx2` is set only where the CPU reports AVX2 (see `Core::new`).
+                    return unsafe { self.run_avx2::<LAW, true>(mesh, plain, forced) };
+                }
+                self.run::<LAW, true>(mesh, plain, forced)
+            });
         }
         by_law!(self.contact, LAW => {
             #[cfg(target_arch = "x86_64")]
