@@ -282,3 +282,44 @@ fn frequencies_and_stiffness_show_the_errors_and_a_preset_carries_them() {
         assert!((e - want).abs() < 1e-6, "mesh {j}: {e} vs {want}");
     }
 }
+
+#[test]
+fn a_sweep_carries_the_errors_to_every_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let sweep = |extra: &[&str], file: &str| {
+        let f = out(file);
+        let mut args = vec![
+            "sweep",
+            "--size",
+            "0",
+            "--speed",
+            "237",
+            "--duration",
+            "0.3",
+            "--analyze-from",
+            "0.1",
+            "--jobs",
+            "1",
+            "--out",
+            &f,
+        ];
+        args.extend(extra);
+        let o = common::gearscope(&args);
+        (
+            o.status.code(),
+            common::stderr(&o),
+            std::fs::read_to_string(&f).unwrap_or_default(),
+        )
+    };
+    let (code, e, perfect) = sweep(&[], "a.csv");
+    assert_eq!(code, Some(0), "{e}");
+    let (code, e, pinned) = sweep(&["--error", "pin@planet1,tangential_um=0.05"], "b.csv");
+    assert_eq!(code, Some(0), "{e}");
+    // The same grid, other numbers: the error reached the run.
+    assert_eq!(perfect.lines().count(), pinned.lines().count());
+    assert_ne!(perfect, pinned);
+    let (code, e, _) = sweep(&["--error", "pin@sun,tangential_um=1"], "c.csv");
+    assert_eq!(code, Some(2), "{e}");
+    assert!(e.contains("sits on a planet"), "{e}");
+}
