@@ -26,6 +26,15 @@ pub(crate) fn split_top_level(text: &str) -> Vec<&str> {
     parts
 }
 
+/// A spec `KIND@HEAD,key=value,...` as (KIND, HEAD, the `key=value` parts), or None
+/// without an `@`.
+pub(crate) fn split_spec(spec: &str) -> Option<(&str, &str, Vec<&str>)> {
+    let (kind, rest) = spec.split_once('@')?;
+    let mut parts = split_top_level(rest);
+    let head = parts.remove(0);
+    Some((kind.trim(), head, parts))
+}
+
 impl<'a> Keys<'a> {
     /// The pairs of `parts` (each `key=value`), or what is wrong with one.
     pub(crate) fn from_parts(parts: impl IntoIterator<Item = &'a str>) -> Result<Self, String> {

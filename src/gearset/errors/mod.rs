@@ -17,7 +17,7 @@ mod runout;
 use serde::Serialize;
 
 use super::GearSet;
-use super::spec_keys::{Keys, split_top_level};
+use super::spec_keys::{Keys, split_spec};
 pub use lines::{ErrorLine, lines};
 pub use pin::PinError;
 pub use pitch::{PitchErrors, PitchSource};
@@ -130,11 +130,9 @@ impl ManufacturingError {
             spec: spec.to_string(),
             reason,
         };
-        let (kind, rest) = spec
-            .split_once('@')
-            .ok_or_else(|| err(format!("expected {ERROR_SPEC_HELP}")))?;
-        let mut parts = split_top_level(rest).into_iter();
-        let head = parts.next().unwrap_or_default().trim();
+        let (kind, head, parts) =
+            split_spec(spec).ok_or_else(|| err(format!("expected {ERROR_SPEC_HELP}")))?;
+        let head = head.trim();
         let gear = ErrorGear::parse(head).ok_or_else(|| {
             err(format!(
                 "unknown gear `{head}`: allowed sun, ring, carrier, planet1..planet{}",
@@ -143,7 +141,7 @@ impl ManufacturingError {
         })?;
         gear.check(gs).map_err(err)?;
         let mut keys = Keys::from_parts(parts).map_err(err)?;
-        let e = match kind.trim() {
+        let e = match kind {
             "runout" => Self::RunOut(RunOut::from_keys(&mut keys, gear).map_err(err)?),
             "pin" => Self::Pin(PinError::from_keys(&mut keys, gear).map_err(err)?),
             "pitch" => Self::Pitch(PitchErrors::from_keys(&mut keys, gear, gs).map_err(err)?),
@@ -155,7 +153,7 @@ impl ManufacturingError {
             }
         };
         if let Some(k) = keys.unused() {
-            return Err(err(format!("unknown key `{k}` for {}", kind.trim())));
+            return Err(err(format!("unknown key `{k}` for {kind}")));
         }
         Ok(e)
     }

@@ -1,7 +1,7 @@
 //! The fault spec grammar: `KIND@GEAR#TOOTH[,key=value...]`.
 
 use super::{Break, Crack, Fault, FaultError, FaultKind, Gear, Spall, ToothRef};
-use crate::gearset::spec_keys::{Keys, split_top_level};
+use crate::gearset::spec_keys::{Keys, split_spec};
 
 /// The spec grammar, for messages.
 pub const SPEC_HELP: &str = "KIND@GEAR#TOOTH[,key=value...]: KIND break (size), crack (depth[, angle_deg]) or spall (start, length, width[, depth_mm][, flank]); GEAR sun, ring or planet1..planetN";
@@ -13,11 +13,8 @@ impl Fault {
             spec: spec.to_string(),
             reason,
         };
-        let (kind, rest) = spec
-            .split_once('@')
-            .ok_or_else(|| err(format!("expected {SPEC_HELP}")))?;
-        let mut parts = split_top_level(rest).into_iter();
-        let head = parts.next().unwrap_or_default();
+        let (kind, head, parts) =
+            split_spec(spec).ok_or_else(|| err(format!("expected {SPEC_HELP}")))?;
         let (gear, tooth) = head
             .split_once('#')
             .ok_or_else(|| err(format!("expected GEAR#TOOTH after `@`, got `{head}`")))?;
