@@ -122,7 +122,9 @@ fn monodromy(gs: &GearSet, speed_rpm: f64, dt_s: f64) -> Result<Monodromy, Stabi
         reference_speed_rad_s: omega,
         ..run_params
     };
-    let base = MeshModel::healthy(gs);
+    // The perturbation's equation is homogeneous: the manufacturing errors' forcing is
+    // left out (their phase shifts stay in the stiffness).
+    let base = MeshModel::healthy(gs).without_excitation();
     let rigid = DVector::from_vec(model.rigid_mode(gs));
     // The perturbation alone is stepped (no rigid rotation to subtract, so no rounding
     // of large angles): the mesh phase advances with the nominal rigid spin instead, one
@@ -332,6 +334,21 @@ mod tests {
         let second = s.multipliers[1][0].hypot(s.multipliers[1][1]);
         // Newmark's amplitude is exact for constant K; 1e-5 covers ωΔt = 0.005 effects.
         assert!((second - want).abs() < 1e-5, "{second} vs {want}");
+    }
+
+    #[test]
+    fn manufacturing_errors_force_the_run_not_its_stability() {
+        // A run-out shifts no mesh phase: the period map is the perfect gear set's, bit for
+        // bit (the forcing, stepped with the perturbation, had made it affine).
+        let gs = GearSet::load("yang2017").unwrap();
+        let mut with = gs.clone();
+        let spec = ["runout@sun,amplitude_um=5".to_string()];
+        crate::gearset::errors::add_specs(&mut with, &spec).unwrap();
+        let (a, b) = (
+            stability(&gs, 237.0, 2e-6).unwrap(),
+            stability(&with, 237.0, 2e-6).unwrap(),
+        );
+        assert_eq!(a.max_multiplier.to_bits(), b.max_multiplier.to_bits());
     }
 
     #[test]

@@ -201,6 +201,14 @@ impl MeshModel {
         Ok(model)
     }
 
+    /// The model without the manufacturing errors' excitation (their phase shifts of the
+    /// meshes kept): what a homogeneous, linear analysis such as the Floquet one steps,
+    /// where a forcing term would make the period map affine.
+    pub fn without_excitation(mut self) -> Self {
+        self.excitation = None;
+        self
+    }
+
     /// The manufacturing errors' excitation of the meshes, where the gear set has errors.
     pub fn excitation(&self) -> Option<&Excitation> {
         self.excitation.as_deref()
