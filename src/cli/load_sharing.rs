@@ -2,10 +2,11 @@
 //! over a run.
 
 use gearscope::dynamics::load_sharing::{LoadShare, quasi_static};
-use gearscope::dynamics::{RunConfig, Simulation};
+use gearscope::dynamics::{RunConfig, Simulation, Verdict};
 use gearscope::gearset::Sampling;
 
 use super::args::{PresetArgs, positive, speed, usage};
+use super::verdict::InvalidRun;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -23,13 +24,16 @@ pub struct Args {
     duration: Option<f64>,
     /// Print JSON: {"load_share": [...], "k_gamma": K, "forces_n": [...],
     /// "unloaded_planets": [...]} and with
-    /// --duration "run": {"load_share_mean", "load_share_peak", "k_gamma_mean", "k_gamma_peak"}.
+    /// --duration "run": {"verdict", "load_share_mean", "load_share_peak", "k_gamma_mean",
+    /// "k_gamma_peak", "from_s", "to_s"} (an invalid run exits 3).
     #[arg(long)]
     json: bool,
 }
 
 #[derive(serde::Serialize)]
 struct RunShares {
+    /// The run's validity verdict over the window (an invalid run is an error, exit 3).
+    verdict: String,
     load_share_mean: Vec<f64>,
     load_share_peak: Vec<f64>,
     k_gamma_mean: f64,
@@ -126,6 +130,8 @@ fn simulated(
     let n = gs.planet_count();
     let mut sim = Simulation::new(&gs, &config);
     sim.keep_mesh_forces();
+    // Judged over the window the shares come from.
+    sim.judge_from(duration_s / 2.0);
     let (mut sum, mut peak, mut counted) = (vec![0.0; n], vec![f64::NEG_INFINITY; n], 0u64);
     let mut from_s = f64::NAN;
     for i in 0..samples {
@@ -141,9 +147,19 @@ fn simulated(
             counted += 1;
         }
     }
+    let validity = sim.validity();
+    eprintln!("{}", validity.summary());
+    if validity.verdict == Verdict::Invalid {
+        return Err(InvalidRun(format!(
+            "the run is invalid (see the reasons above): its load shares are not reported ({} s from {} rpm)",
+            duration_s, speed_rpm
+        ))
+        .into());
+    }
     let mean: Vec<f64> = sum.iter().map(|s| s / counted as f64).collect();
     let (m, pk) = (LoadShare::of(&mean), LoadShare::of(&peak));
     Ok(RunShares {
+        verdict: validity.verdict.name().to_string(),
         load_share_mean: m.load_share,
         load_share_peak: pk.load_share,
         k_gamma_mean: m.k_gamma,
