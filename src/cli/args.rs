@@ -261,11 +261,17 @@ impl FaultArgs {
     }
 
     /// `gs` with every --error added to its errors (checked against it).
-    pub fn with_errors(&self, mut gs: GearSet) -> anyhow::Result<GearSet> {
-        gearscope::gearset::errors::add_specs(&mut gs, &self.errors)
-            .map_err(|e| usage(format!("--error: {e}")))?;
-        Ok(gs)
+    pub fn with_errors(&self, gs: GearSet) -> anyhow::Result<GearSet> {
+        with_errors(gs, &self.errors)
     }
+}
+
+/// `gs` with the `--error` specs added to its errors, checked against it (a bad one is a
+/// usage error naming it): every command that takes `--error`.
+pub fn with_errors(mut gs: GearSet, specs: &[String]) -> anyhow::Result<GearSet> {
+    gearscope::gearset::errors::add_specs(&mut gs, specs)
+        .map_err(|e| usage(format!("--error: {e}")))?;
+    Ok(gs)
 }
 
 /// The faults of the preset's `[[faults]]`, parsed and checked.
@@ -359,9 +365,7 @@ impl RunArgs {
     pub fn gear_set(&self, gs: GearSet) -> anyhow::Result<GearSet> {
         self.daq.apply(self.faults.with_errors(gs)?)
     }
-}
 
-impl RunArgs {
     /// The validated run configuration and the number of samples to produce.
     pub fn config(&self, gs: &GearSet) -> anyhow::Result<(RunConfig, u64)> {
         let config = RunConfig {

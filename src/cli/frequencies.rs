@@ -2,7 +2,7 @@
 
 use gearscope::gearset::{Kinematics, errors};
 
-use super::args::{PresetArgs, speed, usage};
+use super::args::{PresetArgs, speed, with_errors};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -24,8 +24,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut gs = args.preset.load()?;
-    errors::add_specs(&mut gs, &args.errors).map_err(|e| usage(format!("--error: {e}")))?;
+    let gs = with_errors(args.preset.load()?, &args.errors)?;
     let k = Kinematics::new(&gs, args.speed);
     // The lines where the model puts them: its own mesh rate (readings §7).
     let model = k.at_model_mesh_rate(&gs);

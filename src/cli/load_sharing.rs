@@ -5,7 +5,7 @@ use gearscope::dynamics::load_sharing::{LoadShare, quasi_static};
 use gearscope::dynamics::{RunConfig, Simulation, Verdict};
 use gearscope::gearset::Sampling;
 
-use super::args::{PresetArgs, positive, speed, usage};
+use super::args::{PresetArgs, positive, speed, usage, with_errors};
 use super::verdict::InvalidRun;
 
 #[derive(Debug, clap::Args)]
@@ -43,9 +43,7 @@ struct RunShares {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let mut gs = args.preset.load()?;
-    gearscope::gearset::errors::add_specs(&mut gs, &args.errors)
-        .map_err(|e| usage(format!("--error: {e}")))?;
+    let gs = with_errors(args.preset.load()?, &args.errors)?;
     let (forces, share) = quasi_static(&gs, args.speed).map_err(usage)?;
     let run = match args.duration {
         None => None,

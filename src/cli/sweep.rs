@@ -7,7 +7,7 @@ use gearscope::sweep::{
     read_csv, run_sweep, write_csv, write_json,
 };
 
-use super::args::{PresetArgs, check_output_dir, positive, preset_faults, usage};
+use super::args::{PresetArgs, check_output_dir, positive, preset_faults, usage, with_errors};
 use super::parse::{band_choice, float_list};
 use super::verdict::analyze_from;
 
@@ -132,9 +132,7 @@ fn write(path: &Path, file: &SweepFile) -> anyhow::Result<()> {
 }
 
 fn run_grid(a: RunSweep) -> anyhow::Result<()> {
-    let mut gs = a.preset.load()?;
-    gearscope::gearset::errors::add_specs(&mut gs, &a.errors)
-        .map_err(|e| usage(format!("--error: {e}")))?;
+    let gs = with_errors(a.preset.load()?, &a.errors)?;
     let speeds = match &a.speed_profile {
         Some(p) => vec![p.final_rpm()],
         None => float_list(&a.speed, "speed")?,

@@ -112,8 +112,7 @@ mod tests {
             eprintln!("no AVX2 on this CPU: one path only");
             return;
         }
-        // The plain loops, and the excited one (manufacturing errors: the law read at
-        // run time).
+        // The plain loops, and the excited ones (manufacturing errors).
         let errors = [
             "pin@planet2,tangential_um=0.2",
             "runout@sun,amplitude_um=0.1",

@@ -156,7 +156,8 @@ pub struct Core<const D: usize, const M: usize> {
     excitation_m: [f64; M],
     /// The meshes' tooth numbering between steps (see [`MeshMemos`]).
     tooth_memo: MeshMemos<M>,
-    /// The excitation tables' indices between steps (see [`ExcitationMemos`]).
+    /// Each mesh's excitation line between table samples, kept between steps (see
+    /// [`ExcitationMemos`]).
     excitation_memo: ExcitationMemos<M>,
     contact: ContactModel,
     /// Backlash b_j per mesh, m.
