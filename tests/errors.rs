@@ -2,9 +2,9 @@
 //! meshes against the dynamic model's mesh vectors, linearity of the response, the
 //! N-fold symmetry rule broken by a pin error and a run-out, and the CLI's specs.
 
-use gearscope::dynamics::{Model, RunConfig, Sample, Simulation};
+use gearscope::dynamics::{Model, Sample};
 use gearscope::gearset::errors::{self, add_specs};
-use gearscope::gearset::{GearSet, Kinematics, Sampling};
+use gearscope::gearset::{GearSet, Kinematics};
 use gearscope::mesh::{MeshKind, MeshModel};
 use gearscope::signal::line_amplitude;
 
@@ -73,19 +73,6 @@ fn each_error_presses_the_meshes_as_the_models_mesh_vectors_say() {
     }
 }
 
-/// `secs` s of `gs` at 237 rpm, the samples after 1 s, anti-aliased.
-fn run(gs: &GearSet, secs: f64) -> Vec<Sample> {
-    let mut gs = gs.clone();
-    gs.sensor.sampling = Sampling::Antialiased;
-    let config = RunConfig::paper(237.0);
-    config.validate(&gs).unwrap();
-    let mut sim = Simulation::new(&gs, &config);
-    (0..(secs * 40_000.0) as usize)
-        .map(|_| sim.next_sample().unwrap())
-        .filter(|s| s.time_s > 1.0)
-        .collect()
-}
-
 /// The ring sensor's lines at `f_hz`.
 fn lines(s: &[Sample], f_hz: &[f64]) -> Vec<f64> {
     let x: Vec<f64> = s.iter().map(|x| x.signal_m_per_s2).collect();
@@ -104,15 +91,18 @@ fn rates(gs: &GearSet, s: &[Sample]) -> Kinematics {
 /// amplitude healthy, with the error and with it doubled.
 fn error_lines(spec: &str, doubled: &str) -> (Vec<String>, [Vec<f64>; 3]) {
     let healthy_gs = GearSet::load("yang2017").unwrap();
-    let healthy = run(&healthy_gs, 3.0);
+    let healthy = common::run_237(&healthy_gs, 3.0);
     let k = rates(&healthy_gs, &healthy);
     let gs = with_errors("yang2017", &[spec]);
     let listed = errors::lines(&gs.errors[0], &gs, &k);
     let f: Vec<f64> = listed.iter().map(|l| l.hz).collect();
     let amps = [
         lines(&healthy, &f),
-        lines(&run(&gs, 3.0), &f),
-        lines(&run(&with_errors("yang2017", &[doubled]), 3.0), &f),
+        lines(&common::run_237(&gs, 3.0), &f),
+        lines(
+            &common::run_237(&with_errors("yang2017", &[doubled]), 3.0),
+            &f,
+        ),
     ];
     for (i, l) in listed.iter().enumerate() {
         eprintln!(

@@ -80,7 +80,8 @@ pub fn profile(s: &str) -> Result<SpeedProfile, String> {
 /// The gear set and the model readings a user can override.
 #[derive(Debug, clap::Args)]
 pub struct PresetArgs {
-    /// Built-in preset (yang2017, yang2017-printed, rig2017) or path to a TOML file.
+    /// Built-in preset (yang2017, yang2017-printed, rig2017, energy-demo, rig-realistic) or
+    /// path to a TOML file.
     #[arg(long, default_value = "yang2017")]
     pub preset: String,
     /// Mass matrix: the paper's diagonal one, or consistent (Lin–Parker cross terms kept).
@@ -274,6 +275,24 @@ pub fn with_errors(mut gs: GearSet, specs: &[String]) -> anyhow::Result<GearSet>
     Ok(gs)
 }
 
+/// `gs` with tooth friction's coefficient `mu` (`--friction`, over the preset's
+/// `[mesh] friction_coeff`), checked.
+pub fn with_friction(mut gs: GearSet, mu: Option<f64>) -> anyhow::Result<GearSet> {
+    if let Some(mu) = mu {
+        gs.friction.coeff = mu;
+    }
+    gs.friction.check(gs.contact_ratio).map_err(|(key, why)| {
+        usage(format!(
+            "invalid tooth friction: {key} {why} (preset `{}` [mesh] and --friction)",
+            gs.name
+        ))
+    })?;
+    Ok(gs)
+}
+
+/// The --friction option's help (simulate, record, sweep, load-sharing, app).
+pub const FRICTION_HELP: &str = "Tooth friction coefficient mu in [0, 0.5] (Coulomb, on every pair in contact, reversing at the pitch point; 0.03-0.1 for lubricated steel), over the preset's [mesh] friction_coeff; 0 = none";
+
 /// The faults of the preset's `[[faults]]`, parsed and checked.
 pub fn preset_faults(gs: &GearSet) -> anyhow::Result<Vec<Fault>> {
     faults::gather(gs, None, &[]).map_err(usage)
@@ -303,6 +322,8 @@ pub struct RunArgs {
     pub sample_rate: f64,
     #[command(flatten)]
     pub daq: DaqArgs,
+    #[arg(long, value_name = "MU", help = FRICTION_HELP, allow_negative_numbers = true)]
+    pub friction: Option<f64>,
 }
 
 /// The measurement chain after the sensor (overrides the preset's `[daq]`).
@@ -361,9 +382,10 @@ impl DaqArgs {
 }
 
 impl RunArgs {
-    /// `gs` with the run's --error specs and measurement-chain options applied.
+    /// `gs` with the run's --error specs, --friction and measurement-chain options applied.
     pub fn gear_set(&self, gs: GearSet) -> anyhow::Result<GearSet> {
-        self.daq.apply(self.faults.with_errors(gs)?)
+        let gs = with_friction(self.faults.with_errors(gs)?, self.friction)?;
+        self.daq.apply(gs)
     }
 
     /// The validated run configuration and the number of samples to produce.

@@ -1,11 +1,11 @@
 //! `gearscope load-sharing`: each planet's share of the load and K_γ, quasi-static and
 //! over a run.
 
-use gearscope::dynamics::load_sharing::{LoadShare, quasi_static};
+use gearscope::dynamics::load_sharing::{LoadShareMeter, quasi_static};
 use gearscope::dynamics::{RunConfig, Simulation, Verdict};
 use gearscope::gearset::Sampling;
 
-use super::args::{PresetArgs, positive, speed, usage, with_errors};
+use super::args::{PresetArgs, positive, speed, usage, with_errors, with_friction};
 use super::verdict::InvalidRun;
 
 #[derive(Debug, clap::Args)]
@@ -18,6 +18,10 @@ pub struct Args {
     /// A manufacturing error, repeatable (as simulate's --error), added to the preset's.
     #[arg(long = "error", value_name = "SPEC")]
     errors: Vec<String>,
+    /// Tooth friction coefficient of the --duration run (as simulate's --friction); the
+    /// quasi-static shares are frictionless.
+    #[arg(long, value_name = "MU", allow_negative_numbers = true)]
+    friction: Option<f64>,
     /// Also simulate this long, s, and report the shares of the mean and the peak of each
     /// planet's sun-mesh force over the second half of the run (the start-up left out).
     #[arg(long, value_parser = positive, allow_negative_numbers = true)]
@@ -43,7 +47,10 @@ struct RunShares {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let gs = with_errors(args.preset.load()?, &args.errors)?;
+    let gs = with_friction(
+        with_errors(args.preset.load()?, &args.errors)?,
+        args.friction,
+    )?;
     let (forces, share) = quasi_static(&gs, args.speed).map_err(usage)?;
     let run = match args.duration {
         None => None,
@@ -130,7 +137,7 @@ fn simulated(
     sim.keep_mesh_forces();
     // Judged over the window the shares come from.
     sim.judge_from(duration_s / 2.0);
-    let (mut sum, mut peak, mut counted) = (vec![0.0; n], vec![f64::NEG_INFINITY; n], 0u64);
+    let mut meter = LoadShareMeter::new(n);
     let mut from_s = f64::NAN;
     for i in 0..samples {
         sim.next_sample()?;
@@ -138,11 +145,7 @@ fn simulated(
             if from_s.is_nan() {
                 from_s = sim.time_s();
             }
-            for (p, f) in sim.mesh_forces_n()[..n].iter().enumerate() {
-                sum[p] += f;
-                peak[p] = peak[p].max(*f);
-            }
-            counted += 1;
+            meter.add(sim.mesh_forces_n());
         }
     }
     let validity = sim.validity();
@@ -154,8 +157,9 @@ fn simulated(
         ))
         .into());
     }
-    let mean: Vec<f64> = sum.iter().map(|s| s / counted as f64).collect();
-    let (m, pk) = (LoadShare::of(&mean), LoadShare::of(&peak));
+    let (m, pk) = meter
+        .shares()
+        .expect("at least one sample in the second half");
     Ok(RunShares {
         verdict: validity.verdict.name().to_string(),
         load_share_mean: m.load_share,

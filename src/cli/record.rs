@@ -95,6 +95,12 @@ fn parameters(gs: &GearSet, a: &Args, config: &RunConfig, id: &str, from: f64) -
     if gs.daq.is_on() {
         md.push_str(&format!("| measurement chain | {} |\n", daq_text(&gs.daq)));
     }
+    if gs.friction.is_on() {
+        md.push_str(&format!(
+            "| tooth friction | μ {} (sign regularised over {} pitch) |\n",
+            gs.friction.coeff, gs.friction.smoothing_pitch
+        ));
+    }
     md.push_str("\n## Errata of the preset (printed value → used)\n\n| field | printed | used | reason |\n|---|---|---|---|\n");
     for e in &gs.errata {
         md.push_str(&format!(
@@ -198,9 +204,12 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let from = analyze_from(a.analyze_from, a.run.duration)?;
     a.verdict.check()?;
     // Everything that determines the recording's content (the output path does not).
-    // The manufacturing errors and the measurement chain joined the gear set after these
-    // ids were defined: one without either keeps the id it had.
-    let gs_text = format!("{gs:?}");
+    // The manufacturing errors, the measurement chain and friction joined the gear set
+    // after these ids were defined: a run without them keeps the id it had.
+    let gs_text = format!("{gs:?}").replace(
+        &format!(", friction: {:?}", gearscope::gearset::Friction::default()),
+        "",
+    );
     let added = format!(
         ", errors: [], daq: {:?}",
         gearscope::gearset::Daq::default()

@@ -8,6 +8,7 @@ use gearscope::io::{Format, SampleWriter};
 use super::args::{PresetArgs, RunArgs, check_output_dir, progress, usage};
 use super::interrupt::{self, Interrupted};
 use super::verdict::{VerdictArgs, analyze_from};
+use gearscope::dynamics::load_sharing::LoadShareMeter;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -49,11 +50,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     )?;
     let mut sim = Simulation::new(&gs, &config);
     sim.judge_from(from);
+    // The planets' load shares over the judged window, from the mesh forces at the samples.
+    sim.keep_mesh_forces();
+    let mut shares = LoadShareMeter::new(gs.planet_count());
     interrupt::install();
     let bar = progress(samples, "simulate")?;
     for i in 0..samples {
         match sim.next_sample() {
-            Ok(s) => writer.write(&s)?,
+            Ok(s) => {
+                writer.write(&s)?;
+                if s.time_s >= from {
+                    shares.add(sim.mesh_forces_n());
+                }
+            }
             Err(e) => {
                 bar.abandon();
                 writer.finish_incomplete(&e.to_string())?;
@@ -105,6 +114,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             adc.bits,
             adc.range_m_per_s2,
             if n > 0 { " (raise --adc-range)" } else { "" }
+        );
+    }
+    if let Some((mean, peak)) = shares.shares() {
+        eprintln!(
+            "load sharing from {from} s: L = {:.4?} of the mean sun-mesh forces (K_gamma {:.4}), K_gamma of the peaks {:.4}",
+            mean.load_share, mean.k_gamma, peak.k_gamma
         );
     }
     let delay = sim.sensor_delay_s();

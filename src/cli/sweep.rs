@@ -57,6 +57,8 @@ pub struct RunSweep {
     /// the preset's [[errors]] (the same errors at every grid point).
     #[arg(long = "error", value_name = "SPEC")]
     errors: Vec<String>,
+    #[arg(long, value_name = "MU", help = super::args::FRICTION_HELP, allow_negative_numbers = true)]
+    friction: Option<f64>,
     /// Set speeds in rpm, comma-separated (default: the paper's 7).
     #[arg(long, default_value = "77,117,157,197,237,277,317")]
     speed: String,
@@ -132,7 +134,7 @@ fn write(path: &Path, file: &SweepFile) -> anyhow::Result<()> {
 }
 
 fn run_grid(a: RunSweep) -> anyhow::Result<()> {
-    let gs = with_errors(a.preset.load()?, &a.errors)?;
+    let gs = super::args::with_friction(with_errors(a.preset.load()?, &a.errors)?, a.friction)?;
     let speeds = match &a.speed_profile {
         Some(p) => vec![p.final_rpm()],
         None => float_list(&a.speed, "speed")?,

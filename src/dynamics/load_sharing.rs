@@ -31,6 +31,48 @@ impl LoadShare {
     }
 }
 
+/// The shares of a run: each planet's mean and peak sun-mesh force over the samples it
+/// is handed ([`Self::add`]), as [`LoadShare`]s.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadShareMeter {
+    sum_n: Vec<f64>,
+    peak_n: Vec<f64>,
+    samples: u64,
+}
+
+impl LoadShareMeter {
+    /// A meter for `planets` planets, nothing counted.
+    pub fn new(planets: usize) -> Self {
+        Self {
+            sum_n: vec![0.0; planets],
+            peak_n: vec![f64::NEG_INFINITY; planets],
+            samples: 0,
+        }
+    }
+
+    /// Counts one sample's mesh forces (`Simulation::mesh_forces_n`: the sun meshes first).
+    pub fn add(&mut self, mesh_forces_n: &[f64]) {
+        for ((s, p), &f) in self
+            .sum_n
+            .iter_mut()
+            .zip(&mut self.peak_n)
+            .zip(mesh_forces_n)
+        {
+            *s += f;
+            *p = p.max(f);
+        }
+        self.samples += 1;
+    }
+
+    /// The shares of the mean and of the peak forces, or None before any sample.
+    pub fn shares(&self) -> Option<(LoadShare, LoadShare)> {
+        (self.samples > 0).then(|| {
+            let mean: Vec<f64> = self.sum_n.iter().map(|s| s / self.samples as f64).collect();
+            (LoadShare::of(&mean), LoadShare::of(&self.peak_n))
+        })
+    }
+}
+
 /// Why a quasi-static solution failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("no static equilibrium: {0}")]

@@ -84,6 +84,13 @@ pub struct Model {
     pub springs: Vec<Spring>,
     /// Mesh vectors v_e; their stiffness k_e(t) comes from [`crate::mesh::MeshModel`].
     pub mesh_vectors: Vec<SparseVec>,
+    /// Tooth friction's direction on each mesh's bodies, in the 2N order (carrier frame):
+    /// the unit force perpendicular to the line of action on the central member's x, y and
+    /// the planet's ζ, η, as the generalised force of f = μ λ N, positive λ where the
+    /// central gear slides in +n (its friction force is −f n): central −n, planet +n, with
+    /// n = (cos β, sin β), β the line's angle ψ ∓ σα (`mesh::FrictionTables` has the
+    /// derivation; the moments are its arms).
+    pub friction_directions: Vec<[f64; 4]>,
 }
 
 impl Model {
@@ -165,10 +172,15 @@ impl Model {
         let (sa, ca) = gs.pressure_angle_rad.sin_cos();
         let mut sun_meshes = Vec::with_capacity(n);
         let mut ring_meshes = Vec::with_capacity(n);
+        let mut sun_friction = Vec::with_capacity(n);
+        let mut ring_friction = Vec::with_capacity(n);
         for (p, &psi) in gs.planet_angles_rad.iter().enumerate() {
             let b = planet(p);
             let bs = psi - sigma * gs.pressure_angle_rad;
             let br = psi + sigma * gs.pressure_angle_rad;
+            // n in the planet's frame: (cos α, ∓σ sin α).
+            sun_friction.push([-bs.cos(), -bs.sin(), ca, -sigma * sa]);
+            ring_friction.push([-br.cos(), -br.sin(), ca, sigma * sa]);
             sun_meshes.push(SparseVec::new(&[
                 (SUN, -bs.sin()),
                 (SUN + 1, bs.cos()),
@@ -189,12 +201,14 @@ impl Model {
             ]));
         }
         sun_meshes.extend(ring_meshes);
+        sun_friction.extend(ring_friction);
         Self {
             dof,
             planets: n,
             mass,
             springs,
             mesh_vectors: sun_meshes,
+            friction_directions: sun_friction,
         }
     }
 

@@ -89,6 +89,9 @@ pub struct Sensors {
     /// The last step's (ring, transfer-path) values after the accelerometer (what point
     /// sampling reads when there is one).
     last: (f64, f64),
+    /// Whether the caller reads the mesh forces at the samples
+    /// (`Simulation::keep_mesh_forces`): the sensed steps then leave them too.
+    forces_kept: bool,
 }
 
 /// The anti-alias filters: the ring sensor's alone, or the ring sensor's and the
@@ -130,7 +133,14 @@ impl Sensors {
                 .accelerometer
                 .map(|a| [Sdof::new(a.resonance_hz, a.damping_ratio, 1.0 / dt_s); 2]),
             last: (f64::NAN, f64::NAN),
+            forces_kept: false,
         }
+    }
+
+    /// Makes the sensed steps leave their mesh forces, which the sensors themselves read
+    /// only for the transfer path ([`Self::needs_forces`]).
+    pub fn keep_forces(&mut self) {
+        self.forces_kept = true;
     }
 
     /// Whether every step's value is needed (anti-alias filtering).
@@ -138,9 +148,10 @@ impl Sensors {
         self.filters.is_some() || self.accelerometer.is_some()
     }
 
-    /// Whether the transfer path needs the kernel's mesh forces.
+    /// Whether the steps must leave the kernel's mesh forces: the transfer path reads
+    /// them, or the caller does ([`Self::keep_forces`]).
     pub fn needs_forces(&self) -> bool {
-        self.transfer_path.is_some()
+        self.transfer_path.is_some() || self.forces_kept
     }
 
     /// Whether the transfer path reads the mesh forces' elastic parts (which cost the

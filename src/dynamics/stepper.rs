@@ -219,6 +219,7 @@ impl Simulation {
     /// transfer path).
     pub fn keep_mesh_forces(&mut self) {
         self.forces = true;
+        self.sensors.keep_forces();
     }
 
     /// Each mesh's force at the last sample, N (sun–planet 1..N, then ring–planet

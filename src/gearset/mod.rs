@@ -7,6 +7,7 @@
 mod contact;
 mod daq;
 pub mod errors;
+mod friction;
 pub mod geometry;
 mod kinematics;
 mod preset;
@@ -20,6 +21,7 @@ use serde::{Deserialize, Serialize};
 
 pub use contact::{Contact, ContactModel, MAX_BACKLASH_UM};
 pub use daq::{Accelerometer, Adc, Daq};
+pub use friction::{DEFAULT_SMOOTHING_PITCH, Friction, MAX_FRICTION_COEFF};
 pub use kinematics::{FaultyCentral, Kinematics};
 pub use preset::BUILTIN;
 pub use sensor::{MeshForce, Sampling, Sensor, SensorModel};
@@ -216,6 +218,8 @@ pub struct GearSet {
     pub errors: Vec<errors::ManufacturingError>,
     /// The measurement chain after the sensor (`[daq]`; off by default).
     pub daq: Daq,
+    /// Tooth friction (`[mesh] friction_coeff`, `--friction`; off by default).
+    pub friction: Friction,
 }
 
 impl GearSet {

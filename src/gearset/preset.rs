@@ -11,7 +11,7 @@ use super::errors::ManufacturingError;
 use super::sensor::SensorFile;
 use super::tooth::{StiffnessModel, ToothFile, check_stage};
 use super::{
-    Bearings, Bodies, Contact, ContactModel, Damping, Erratum, GearSet, GearSetError,
+    Bearings, Bodies, Contact, ContactModel, Damping, Erratum, Friction, GearSet, GearSetError,
     MassMatrixVariant, MeshParams, Teeth, Torsion,
 };
 
@@ -29,6 +29,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
     (
         "energy-demo",
         include_str!("../../assets/presets/energy-demo.toml"),
+    ),
+    (
+        "rig-realistic",
+        include_str!("../../assets/presets/rig-realistic.toml"),
     ),
 ];
 
@@ -126,6 +130,16 @@ struct MeshFile {
     ring_backlash_um: f64,
     #[serde(default)]
     stiffness_model: StiffnessModel,
+    #[serde(default)]
+    friction_coeff: f64,
+    #[serde(default = "default_smoothing")]
+    friction_smoothing_pitch: f64,
+    #[serde(default)]
+    friction_pitch_point_pitch: Option<f64>,
+}
+
+fn default_smoothing() -> f64 {
+    super::DEFAULT_SMOOTHING_PITCH
 }
 
 #[derive(Debug, Deserialize)]
@@ -436,6 +450,14 @@ impl PresetFile {
         contact
             .check()
             .map_err(|(field, why)| c.fail(&format!("mesh.{field}"), why))?;
+        let friction = Friction {
+            coeff: m.friction_coeff,
+            smoothing_pitch: m.friction_smoothing_pitch,
+            pitch_point_pitch: m.friction_pitch_point_pitch,
+        };
+        friction
+            .check(contact_ratio)
+            .map_err(|(field, why)| c.fail(&format!("mesh.{field}"), why))?;
         let default_ratio = 1.0 + teeth.ring as f64 / teeth.sun as f64;
         let mass_kg = c.bodies("mass_kg", &self.mass_kg, true)?;
         let sensor = self
@@ -531,6 +553,7 @@ impl PresetFile {
                 .daq
                 .build()
                 .map_err(|(field, why)| c.fail(&format!("daq.{field}"), why))?,
+            friction,
         };
         let mut gs = gs;
         for (i, t) in self.errors.iter().enumerate() {

@@ -29,87 +29,21 @@
 use std::f64::consts::TAU;
 
 use super::MeshKind;
-use super::model::{MeshModel, contact_gamma, floor};
+use super::model::{MeshModel, contact_gamma};
+use super::periodic::{self, LineMemos, PeriodicTable};
 use crate::gearset::GearSet;
 use crate::gearset::errors::{ErrorGear, ManufacturingError};
 
-/// Samples of a table per pitch of contact position: linear interpolation between them
-/// is within 2 × 10⁻⁵ of a run-out's sine over its shortest period (27 pitches, the
-/// paper's sun: (2π/(27·64))²/8 relative), and a pitch error's step at a pair's entry is
-/// spread over 1/64 of a pitch.
-pub const SAMPLES_PER_PITCH: usize = 64;
-
-/// One function of γ, periodic with `period` pitches, sampled [`SAMPLES_PER_PITCH`] times
-/// a pitch (the last sample repeats the first).
-#[derive(Debug, Clone, PartialEq)]
-struct PeriodicTable {
-    /// Samples in the period, as f64 (P × S).
-    samples: f64,
-    values: Vec<f64>,
-}
-
-impl PeriodicTable {
-    fn new(period_pitch: u32, f: impl Fn(f64) -> f64) -> Self {
-        let n = period_pitch as usize * SAMPLES_PER_PITCH;
-        let mut values: Vec<f64> = (0..n)
-            .map(|s| f(s as f64 / SAMPLES_PER_PITCH as f64))
-            .collect();
-        values.push(values[0]);
-        Self {
-            samples: n as f64,
-            values,
-        }
-    }
-
-    /// The sample index of sample number `b` (an integer-valued f64, any sign), in
-    /// 0..P·S: `b` mod P·S (0 for a NaN or a huge `b`, never a panic).
-    fn index(&self, b: f64) -> usize {
-        let n = self.samples;
-        let mut r = b - floor(b / n) * n;
-        if r >= n {
-            r -= n;
-        } else if r < 0.0 {
-            r += n;
-        }
-        // A NaN casts to 0; r < n, so i + 1 ≤ n is within the table.
-        (r as usize).min(self.values.len() - 2)
-    }
-
-    /// Samples `i` and i + 1.
-    fn pair(&self, i: usize) -> (f64, f64) {
-        (self.values[i], self.values[i + 1])
-    }
-}
-
-/// What the step's excitation lookup keeps between steps for a kernel of M meshes: each
-/// mesh's sample number b = ⌊γ S⌋ and the line through its two samples there, the sum
-/// of its central and planet tables' values (e = base + f · slope, f = γ S − b). The step
-/// only checks that every γ S is still within [b, b + 1), lanes at once, and the lines
-/// are renewed where one is not (every 1/64 pitch, tens of steps: a floor, a modulo and
-/// two table lookups a mesh in every step cost ≈ 320 instructions a step, callgrind).
-/// Plain data the caller owns.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ExcitationMemos<const M: usize> {
-    sample: [f64; M],
-    base: [f64; M],
-    slope: [f64; M],
-}
-
-impl<const M: usize> ExcitationMemos<M> {
-    /// Remembers nothing yet (NaN is within no interval).
-    pub const EMPTY: Self = Self {
-        sample: [f64::NAN; M],
-        base: [0.0; M],
-        slope: [0.0; M],
-    };
-}
+/// What the step's excitation lookup keeps between steps for a kernel of M meshes (one
+/// quantity: the sum of each mesh's central and planet tables, see [`LineMemos`]).
+pub type ExcitationMemos<const M: usize> = LineMemos<M, 1>;
 
 /// The excitation of one mesh: its central gear's part (period z_c, with the constants
 /// and the profile errors) and its planet's (period z_p).
 #[derive(Debug, Clone, PartialEq)]
 struct MeshExcitation {
-    central: PeriodicTable,
-    planet: PeriodicTable,
+    central: PeriodicTable<1>,
+    planet: PeriodicTable<1>,
 }
 
 /// Every mesh's excitation, in the 2N order (sun–planet 1..N, then ring–planet 1..N).
@@ -282,8 +216,8 @@ impl Excitation {
                 };
                 offsets_pitch.push(offset);
                 meshes.push(MeshExcitation {
-                    central: PeriodicTable::new(zc, |g| constant + part(true, g)),
-                    planet: PeriodicTable::new(zp, |g| part(false, g)),
+                    central: PeriodicTable::new(zc, |g| [constant + part(true, g)]),
+                    planet: PeriodicTable::new(zp, |g| [part(false, g)]),
                 });
             }
         }
@@ -304,55 +238,32 @@ impl Excitation {
         memos: &mut ExcitationMemos<M>,
         out: &mut [f64; M],
     ) {
-        let offsets = &self.offsets_pitch[..M];
-        let scale = SAMPLES_PER_PITCH as f64;
-        let t: [f64; M] = std::array::from_fn(|j| {
-            contact_gamma(self.planet_teeth, offsets[j], mesh_spin_rad[j]) * scale
-        });
-        let mut f: [f64; M] = std::array::from_fn(|j| t[j] - memos.sample[j]);
-        // False for a NaN: an empty memo, or a diverged spin (renumbered, to some sample).
-        let inside = (0..M).fold(true, |ok, j| ok & (f[j] >= 0.0) & (f[j] < 1.0));
-        if !inside {
-            self.renumber(&t, memos);
-            f = std::array::from_fn(|j| t[j] - memos.sample[j]);
-        }
-        for j in 0..M {
-            out[j] = memos.base[j] + f[j] * memos.slope[j];
-        }
+        let mut lanes = [[0.0; M]; 1];
+        let at = (self.planet_teeth, &self.offsets_pitch[..]);
+        periodic::lanes(
+            at,
+            mesh_spin_rad,
+            memos,
+            |j, b| [self.line(j, b)],
+            &mut lanes,
+        );
+        *out = lanes[0];
     }
 
     /// The line of mesh j at sample number `b`: (base, slope), its tables' values there
     /// and the change to the next sample.
     fn line(&self, j: usize, b: f64) -> (f64, f64) {
         let m = &self.meshes[j];
-        let (c0, c1) = m.central.pair(m.central.index(b));
-        let (p0, p1) = m.planet.pair(m.planet.index(b));
+        let ([c0], [c1]) = m.central.pair(m.central.index(b));
+        let ([p0], [p1]) = m.planet.pair(m.planet.index(b));
         (c0 + p0, (c1 - c0) + (p1 - p0))
-    }
-
-    /// The lines of the meshes whose `t` = γ S left their sample, into `memos`: once per
-    /// sample, so out of line.
-    #[cold]
-    #[inline(never)]
-    fn renumber<const M: usize>(&self, t: &[f64; M], memos: &mut ExcitationMemos<M>) {
-        for j in 0..M {
-            let f = t[j] - memos.sample[j];
-            if !(0.0..1.0).contains(&f) {
-                let b = floor(t[j]);
-                memos.sample[j] = b;
-                (memos.base[j], memos.slope[j]) = self.line(j, b);
-            }
-        }
     }
 
     /// e of mesh (`kind`, `planet`) at planet spin `planet_spin_rad`, m.
     pub fn at(&self, kind: MeshKind, planet: usize, planet_spin_rad: f64) -> f64 {
         let j = usize::from(kind == MeshKind::Ring) * (self.meshes.len() / 2) + planet;
         let gamma = contact_gamma(self.planet_teeth, self.offsets_pitch[j], planet_spin_rad);
-        let t = gamma * SAMPLES_PER_PITCH as f64;
-        let b = floor(t);
-        let (base, slope) = self.line(j, b);
-        base + (t - b) * slope
+        periodic::at(gamma, |b| [self.line(j, b)])[0]
     }
 }
 
@@ -389,24 +300,5 @@ mod tests {
                 );
             }
         }
-    }
-
-    #[test]
-    fn a_table_interpolates_and_wraps() {
-        let t = PeriodicTable::new(3, |g| (TAU * g / 3.0).sin());
-        let at = |g: f64| {
-            let s = g * SAMPLES_PER_PITCH as f64;
-            let b = floor(s);
-            let (a, c) = t.pair(t.index(b));
-            a + (s - b) * (c - a)
-        };
-        for g in [0.0, 0.3, 1.7, 2.999, 3.0, -0.4, 1234.56] {
-            let exact = (TAU * g / 3.0).sin();
-            // Linear interpolation of a sine of 192 samples a period: (2π/192)²/8.
-            assert!((at(g) - exact).abs() < 1.4e-4, "{g}: {} vs {exact}", at(g));
-        }
-        // A NaN or huge γ gives some sample, no panic.
-        assert_eq!(t.index(f64::NAN), 0);
-        assert!(t.index(1e300) < 192);
     }
 }

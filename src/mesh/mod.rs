@@ -10,15 +10,19 @@ pub mod energy;
 pub mod excitation;
 mod fault_curves;
 pub mod faults;
+mod friction;
 mod lanes;
 mod model;
 mod pair;
+mod periodic;
 mod phasing;
 
 pub use excitation::{Excitation, ExcitationMemos};
 pub use faults::{Fault, FaultError, FaultKind, Gear, ToothRef};
+pub use friction::{FrictionMemos, FrictionTables};
 pub use model::{MeshMemos, MeshModel, ToothMemo};
 pub use pair::{PairCurve, PairStiffness, PairTable};
+pub use periodic::{LineMemos, SAMPLES_PER_PITCH};
 pub use phasing::MeshPhasing;
 
 /// Which central gear a mesh is with.

@@ -5,6 +5,7 @@ use super::energy::{EnergyStage, PairMods};
 use super::excitation::{self, Excitation};
 use super::fault_curves::{FaultCurve, Inside, MeshFaults};
 use super::faults::{self, Effect, Fault, FaultError, Gear, MeshContext, Rule};
+use super::friction::FrictionTables;
 use super::lanes::MeshLanes;
 use super::pair::{PairCurve, PairStiffness, in_contact_range};
 use super::phasing::MeshPhasing;
@@ -77,6 +78,8 @@ pub struct MeshModel {
     lanes: Option<MeshLanes>,
     /// The gear set's manufacturing errors as each mesh's excitation (None: no error).
     excitation: Option<Box<Excitation>>,
+    /// Tooth friction's direction and arms by mesh (None: μ = 0).
+    friction: Option<Box<FrictionTables>>,
 }
 
 impl MeshModel {
@@ -149,6 +152,7 @@ impl MeshModel {
             faulted_mask: 0,
             lanes: None,
             excitation: None,
+            friction: None,
         };
         // A pin's tangential error turns its planet's meshes' phase (before the lanes take
         // the offsets).
@@ -198,6 +202,7 @@ impl MeshModel {
         let offsets = (&ph.sun_offset_pitch[..], &ph.ring_offset_pitch[..]);
         model.lanes = MeshLanes::new(model.planet_teeth, &meshes, offsets);
         model.excitation = Excitation::new(gs, &model).map(Box::new);
+        model.friction = FrictionTables::new(gs, &model).map(Box::new);
         Ok(model)
     }
 
@@ -212,6 +217,17 @@ impl MeshModel {
     /// The manufacturing errors' excitation of the meshes, where the gear set has errors.
     pub fn excitation(&self) -> Option<&Excitation> {
         self.excitation.as_deref()
+    }
+
+    /// Tooth friction's numbers by mesh, where the gear set has friction (μ > 0).
+    pub fn friction(&self) -> Option<&FrictionTables> {
+        self.friction.as_deref()
+    }
+
+    /// Whether the step needs more of the mesh than its stiffness: an excitation or
+    /// friction (the step loop of a gear set with neither is compiled without them).
+    pub fn has_realism(&self) -> bool {
+        self.excitation.is_some() || self.friction.is_some()
     }
 
     /// The meshes' phasing: offsets and tooth numbering.
@@ -231,6 +247,9 @@ impl MeshModel {
         }
         if let Some(lanes) = &mut self.lanes {
             lanes.set_offsets((&ph.sun_offset_pitch, &ph.ring_offset_pitch));
+        }
+        if let Some(friction) = &mut self.friction {
+            friction.set_offsets((&ph.sun_offset_pitch, &ph.ring_offset_pitch));
         }
     }
 

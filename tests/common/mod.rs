@@ -85,3 +85,16 @@ pub fn analyze_json(path: &std::path::Path, extra: &[&str]) -> serde_json::Value
     assert!(o.status.success(), "{}", stderr(&o));
     serde_json::from_slice(&o.stdout).unwrap()
 }
+
+/// `secs` s of `gs` at 237 rpm, anti-aliased, the samples after 1 s (past the start-up).
+pub fn run_237(gs: &gearscope::gearset::GearSet, secs: f64) -> Vec<gearscope::dynamics::Sample> {
+    let mut gs = gs.clone();
+    gs.sensor.sampling = gearscope::gearset::Sampling::Antialiased;
+    let config = gearscope::dynamics::RunConfig::paper(237.0);
+    config.validate(&gs).unwrap();
+    let mut sim = gearscope::dynamics::Simulation::new(&gs, &config);
+    (0..(secs * 40_000.0) as usize)
+        .map(|_| sim.next_sample().unwrap())
+        .filter(|s| s.time_s > 1.0)
+        .collect()
+}

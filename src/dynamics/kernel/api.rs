@@ -17,10 +17,10 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
     ) -> Result<(), SimError> {
         let forced = u64::from(forces_at_end && steps > 0);
         let plain = steps - forced;
-        // The manufacturing errors' loop is compiled apart (without errors, the loop of
-        // before) and per law too (read at run time, the linear step took ≈ 75
-        // instructions more, callgrind).
-        if mesh.excitation().is_some() {
+        // The loop of manufacturing errors and friction is compiled apart (without
+        // either, the loop of before) and per law too (read at run time, the linear step
+        // took ≈ 75 instructions more, callgrind).
+        if mesh.has_realism() {
             return by_law!(self.contact, LAW => {
                 #[cfg(target_arch = "x86_64")]
                 if self.avx2 {
@@ -46,7 +46,7 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
         steps: u64,
         sensors: &mut Sensors,
     ) -> Result<(), SimError> {
-        let excited = mesh.excitation().is_some();
+        let excited = mesh.has_realism();
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
             // SAFETY: as in `advance`.
@@ -120,7 +120,7 @@ impl<const D: usize, const M: usize> Kernel for Core<D, M> {
         self.v.copy_from_slice(v);
         self.a.copy_from_slice(a);
         let q = self.q.0;
-        if mesh.excitation().is_some() {
+        if mesh.has_realism() {
             self.update_mesh::<true>(mesh, &q);
         } else {
             self.update_mesh::<false>(mesh, &q);

@@ -9,7 +9,7 @@ use super::dispatch::has_avx2;
 use super::layout::{MeshVec, MeshVecs, StateVec, mesh_layout, planet_bearings};
 use super::rotation::CarrierRotation;
 use super::{Core, DECOUPLED, StepParams, coupled};
-use crate::mesh::{ExcitationMemos, MeshMemos};
+use crate::mesh::{ExcitationMemos, FrictionMemos, MeshMemos};
 
 impl<const D: usize, const M: usize> Core<D, M> {
     /// Builds the kernel for `model` (which must have D DOFs and M meshes).
@@ -53,6 +53,15 @@ impl<const D: usize, const M: usize> Core<D, M> {
                     a0_inv[(j, i)]
                 );
             }
+        }
+        // The step's friction relies on every planet's friction direction being the same,
+        // (cos α, −σ sin α) in its sun mesh and (cos α, σ sin α) in its ring mesh.
+        for d in &model.friction_directions {
+            let first = model.friction_directions[0];
+            assert!(
+                d[2] == first[2] && d[3].abs() == first[3].abs(),
+                "planet friction directions {d:?} vs {first:?}"
+            );
         }
         let wd = DMatrix::from_fn(D, M, |i, j| model.mesh_vectors[j].to_dense(D)[i]);
         let z = &a0_inv * &wd;
@@ -100,6 +109,11 @@ impl<const D: usize, const M: usize> Core<D, M> {
             excitation_m: [0.0; M],
             tooth_memo: MeshMemos::EMPTY,
             excitation_memo: ExcitationMemos::EMPTY,
+            friction_lanes: [[0.0; M]; 3],
+            friction_memo: FrictionMemos::EMPTY,
+            friction_dirs: std::array::from_fn(|k| {
+                std::array::from_fn(|j| model.friction_directions[j][k])
+            }),
             contact: p.contact.model,
             backlash: std::array::from_fn(|j| {
                 if j < M / 2 {

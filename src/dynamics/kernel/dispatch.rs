@@ -104,7 +104,7 @@ mod tests {
     /// The AVX2 build of the step loop and the baseline one give the same bits: 20 000
     /// steps (0.02 s: start-up, the load switching on, the broken tooth's impulses) of
     /// yang2017 with p = 1, under each contact law, without and with manufacturing
-    /// errors. Skipped where the CPU has no AVX2 (the
+    /// errors, and with errors and friction. Skipped where the CPU has no AVX2 (the
     /// baseline is then the only path).
     #[test]
     fn the_avx2_step_loop_is_bit_identical_to_the_baseline() {
@@ -112,18 +112,22 @@ mod tests {
             eprintln!("no AVX2 on this CPU: one path only");
             return;
         }
-        // The plain loops, and the excited ones (manufacturing errors).
+        // The plain loops, and the excited ones (manufacturing errors; errors and friction).
         let errors = [
             "pin@planet2,tangential_um=0.2",
             "runout@sun,amplitude_um=0.1",
         ];
-        for (contact, excited) in CONTACT_LAWS.iter().flat_map(|&c| [(c, false), (c, true)]) {
+        let cases = CONTACT_LAWS
+            .iter()
+            .flat_map(|&c| [(c, false, 0.0), (c, true, 0.0), (c, true, 0.05)]);
+        for (contact, excited, mu) in cases {
             let rig = if excited {
-                Rig::with_errors(contact, &errors)
+                Rig::realistic(contact, &errors, mu)
             } else {
                 Rig::new(contact)
             };
             assert_eq!(rig.mesh.excitation().is_some(), excited);
+            assert_eq!(rig.mesh.friction().is_some(), mu > 0.0);
             let run = |avx2: bool| {
                 let mut core = rig.core();
                 core.avx2 = avx2;

@@ -29,7 +29,13 @@ impl Rig {
 
     /// The run with the manufacturing errors `specs` (the excited step loop).
     pub(super) fn with_errors(contact: ContactModel, specs: &[&str]) -> Self {
+        Self::realistic(contact, specs, 0.0)
+    }
+
+    /// The run with the manufacturing errors `specs` and tooth friction `mu`.
+    pub(super) fn realistic(contact: ContactModel, specs: &[&str], mu: f64) -> Self {
         let mut gs = GearSet::load("yang2017").unwrap();
+        gs.friction.coeff = mu;
         let specs: Vec<String> = specs.iter().map(|s| s.to_string()).collect();
         crate::gearset::errors::add_specs(&mut gs, &specs).unwrap();
         gs.mesh.contact.model = contact;

@@ -35,6 +35,7 @@ mod dispatch;
 #[cfg(test)]
 mod fixture;
 mod forces;
+mod friction;
 mod layout;
 mod params;
 mod rotation;
@@ -43,7 +44,7 @@ use super::config::SimError;
 use super::model::{self, CENTRAL_TRANSLATIONS, Model};
 use super::sensor::Sensors;
 use crate::gearset::ContactModel;
-use crate::mesh::{ExcitationMemos, MeshMemos, MeshModel};
+use crate::mesh::{ExcitationMemos, FrictionMemos, MeshMemos, MeshModel};
 use contact::Projected;
 use law::{ANY_LAW, BACKLASH, LINEAR, SEPARATION};
 use layout::{Bearing, MeshVecs, StateVec, bearing_dof, rotate};
@@ -159,6 +160,14 @@ pub struct Core<const D: usize, const M: usize> {
     /// Each mesh's excitation line between table samples, kept between steps (see
     /// [`ExcitationMemos`]).
     excitation_memo: ExcitationMemos<M>,
+    /// Tooth friction's numbers S, C, P of each mesh at the step's predictor (see
+    /// `mesh::FrictionTables`; written where the gear set has friction).
+    friction_lanes: [[f64; M]; 3],
+    /// Each mesh's friction lines between table samples.
+    friction_memo: FrictionMemos<M>,
+    /// The model's friction directions, transposed (`friction_dirs[k][j]`: entry k of
+    /// mesh j, see `Model::friction_directions`).
+    friction_dirs: [[f64; M]; 4],
     contact: ContactModel,
     /// Backlash b_j per mesh, m.
     backlash: [f64; M],
@@ -189,8 +198,9 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// The stiffness function's k_j at `x` into `geometric_k` (the step copies it to
     /// `mesh_k` under the linear law at its end, the contact laws' solve sets `mesh_k`).
     /// Inlined, so that the step loop's AVX2 build evaluates the meshes' lanes 4 wide.
-    /// With `EXCITED` (the gear set has manufacturing errors) also each mesh's excitation
-    /// into `excitation_m`.
+    /// With `EXCITED` (the gear set has manufacturing errors or friction,
+    /// [`MeshModel::has_realism`]) also each mesh's excitation into `excitation_m` and its
+    /// friction numbers into `friction_lanes`, where the gear set has them.
     #[inline(always)]
     fn update_mesh<const EXCITED: bool>(&mut self, mesh: &MeshModel, x: &[f64; D]) {
         // Mesh j's planet is j mod N (the sun's meshes, then the ring's).
@@ -198,6 +208,9 @@ impl<const D: usize, const M: usize> Core<D, M> {
         mesh.all_stiffness_lanes(&spins, &mut self.geometric_k, &mut self.tooth_memo);
         if EXCITED && let Some(ex) = mesh.excitation() {
             ex.lanes(&spins, &mut self.excitation_memo, &mut self.excitation_m);
+        }
+        if EXCITED && let Some(fr) = mesh.friction() {
+            fr.lanes(&spins, &mut self.friction_memo, &mut self.friction_lanes);
         }
     }
 
@@ -218,7 +231,8 @@ impl<const D: usize, const M: usize> Core<D, M> {
     /// [`ANY_LAW`]); with
     /// `FORCES` it also leaves the mesh forces of its new state in `mesh_force` (see
     /// [`forces`]), which the other steps do not pay for.
-    /// With `EXCITED`, the meshes' loads take the manufacturing errors' excitation.
+    /// With `EXCITED`, the meshes' loads take the manufacturing errors' excitation and the
+    /// load vector tooth friction's forces ([`friction`]), where the gear set has them.
     #[inline(always)]
     fn step_once<const FORCES: bool, const LAW: u8, const EXCITED: bool>(
         &mut self,
@@ -303,9 +317,21 @@ impl<const D: usize, const M: usize> Core<D, M> {
             rhs[i] -= f * s.val[2];
         }
         (rhs[cx], rhs[cy]) = (rhs_x, rhs_y);
+        // With friction, W u (less e) is formed before b0 is complete: friction's forces
+        // take the meshes' normal forces from it.
+        let friction_wu = if EXCITED && mesh.friction().is_some() {
+            let wu = self.less_excitation::<EXCITED>(self.wt.dots(&u));
+            self.add_friction::<LAW>(&wu, &mut rhs);
+            Some(wu)
+        } else {
+            None
+        };
         let y0 = self.solve_free(&rhs);
         let wy0 = self.wt.dots(&y0);
-        let wu = self.less_excitation::<EXCITED>(self.wt.dots(&u));
+        let wu = match friction_wu {
+            Some(wu) => wu,
+            None => self.less_excitation::<EXCITED>(self.wt.dots(&u)),
+        };
         let g = if linear {
             let mut g = [0.0; M];
             self.solve_meshes(&self.factor_mesh(&self.geometric_k), &wy0, &wu, dt, &mut g)?;
