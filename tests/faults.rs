@@ -165,7 +165,7 @@ fn gallery_quick_writes_every_case() {
     let dir = tempfile::tempdir().unwrap();
     let o = gearscope(&["gallery", "--quick", "--out", dir.path().to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
-    for (file, _, _) in gearscope::report::gallery::CASES {
+    for (file, _, _, _) in gearscope::report::gallery::CASES {
         let png = dir.path().join(format!("{file}.png"));
         assert!(
             std::fs::metadata(&png)
@@ -175,7 +175,10 @@ fn gallery_quick_writes_every_case() {
         );
     }
     let md = std::fs::read_to_string(dir.path().join("gallery.md")).unwrap();
-    assert_eq!(md.lines().filter(|l| l.starts_with("| [")).count(), 10);
+    assert_eq!(md.lines().filter(|l| l.starts_with("| [")).count(), 12);
+    // The realistic cases' spectra beside energy-demo's.
+    let spectra = dir.path().join("realistic_spectra.png");
+    assert!(std::fs::metadata(&spectra).is_ok_and(|m| m.len() > 10_000));
 }
 
 fn energy_demo_text() -> String {

@@ -1,9 +1,10 @@
-//! The control panel: preset, breakage, speed, model options, analysis options and view
-//! options, each with a tooltip. Run settings take effect on "Apply & reset"; view and
+//! The control panel: preset, breakage, speed, model options, analysis options, the
+//! realism section (errors, friction, noise) and view options, each with a tooltip. Run settings take effect on "Apply & reset"; view and
 //! analysis options at once.
 
 use egui::{DragValue, RichText, Slider};
 
+use super::control_widgets::{optional, realism_controls, spec_list};
 use super::gear_view::GearViewOptions;
 use super::settings::{PAPER_SPEEDS_RPM, Settings};
 use crate::gearset::{BUILTIN, MassMatrixVariant, Sampling, SensorModel, StiffnessModel};
@@ -69,39 +70,6 @@ pub struct GearSetFacts {
     pub damping: (f64, f64),
 }
 
-/// The list of further faults: each spec editable and removable, and a field to add one.
-fn fault_list(ui: &mut egui::Ui, faults: &mut Vec<String>) {
-    ui.label("More faults (any gear):")
-        .on_hover_text(crate::mesh::faults::SPEC_HELP);
-    let mut remove = None;
-    for (i, spec) in faults.iter_mut().enumerate() {
-        ui.horizontal(|ui| {
-            ui.text_edit_singleline(spec);
-            if ui
-                .small_button("remove")
-                .on_hover_text("Remove this fault")
-                .clicked()
-            {
-                remove = Some(i);
-            }
-        });
-    }
-    if let Some(i) = remove {
-        faults.remove(i);
-    }
-    let id = ui.scope_id().with("new fault");
-    let mut draft: String = ui.data_mut(|d| d.get_temp(id)).unwrap_or_default();
-    ui.horizontal(|ui| {
-        ui.add(egui::TextEdit::singleline(&mut draft).hint_text("crack@planet1#3,depth=0.5"))
-            .on_hover_text(crate::mesh::faults::SPEC_HELP);
-        if ui.button("Add").clicked() && !draft.trim().is_empty() {
-            faults.push(draft.trim().to_string());
-            draft.clear();
-        }
-    });
-    ui.data_mut(|d| d.insert_temp(id, draft));
-}
-
 /// Draws the panel; `dirty` marks run settings not yet applied.
 pub fn show(
     ui: &mut egui::Ui,
@@ -150,7 +118,13 @@ pub fn show(
         .on_hover_text("p: the fraction of the tooth's contact arc that is lost (Eq. 13). 0 is healthy, 1 the whole tooth.");
     ui.add(Slider::new(&mut s.faulty_planet, 1..=planets.max(1)).text("planet"));
     ui.add(Slider::new(&mut s.faulty_tooth, 1..=planet_teeth.max(1)).text("tooth"));
-    fault_list(ui, &mut s.faults);
+    spec_list(
+        ui,
+        "More faults (any gear):",
+        crate::mesh::faults::SPEC_HELP,
+        "crack@planet1#3,depth=0.5",
+        &mut s.faults,
+    );
 
     ui.separator();
     ui.heading("Speed and model");
@@ -286,6 +260,7 @@ pub fn show(
     angle_controls(ui, live);
 
     measured_controls(ui, measured, &mut action);
+    realism_controls(ui, s);
 
     ui.separator();
     ui.heading("View");
@@ -307,26 +282,6 @@ pub fn show(
     pace_control(ui, &mut live.pace_x);
     ui.checkbox(&mut live.debug_overlay, "frame-time overlay");
     action
-}
-
-fn optional(ui: &mut egui::Ui, name: &str, value: &mut Option<f64>, default: f64, help: &str) {
-    ui.horizontal(|ui| {
-        let mut set = value.is_some();
-        let label = ui.checkbox(&mut set, name).on_hover_text(help).id;
-        match (set, value.as_mut()) {
-            (true, Some(v)) => {
-                // Named by its checkbox for screen readers (and kittest's check).
-                ui.add(
-                    DragValue::new(v)
-                        .range(0.0..=f64::MAX)
-                        .speed((default * 0.01).max(1e-12)),
-                )
-                .labelled_by(label);
-            }
-            (true, None) => *value = Some(default),
-            (false, _) => *value = None,
-        }
-    });
 }
 
 /// Sensor model, sampling and the housing sensor's angle.

@@ -6,6 +6,7 @@
 //! [`analysis`] thread → spectra. Nothing here computes physics of its own.
 
 pub mod analysis;
+mod control_widgets;
 pub mod controls;
 pub mod diagnostics;
 mod facts;

@@ -23,6 +23,13 @@ pub struct Settings {
     pub faulty_tooth: u32,
     /// Further faults as specs (`crack@planet1#3,depth=0.5`), added to the breakage.
     pub faults: Vec<String>,
+    /// Manufacturing errors as specs (`pin@planet1,tangential_um=10`), added to the
+    /// preset's `[[errors]]`.
+    pub errors: Vec<String>,
+    /// Tooth friction μ; None keeps the preset's `[mesh] friction_coeff`.
+    pub friction_coeff: Option<f64>,
+    /// The measurement chain's noise, m/s² RMS; None keeps the preset's `[daq]`.
+    pub noise_m_per_s2_rms: Option<f64>,
     /// Mesh-stiffness model; None keeps the preset's.
     pub stiffness_model: Option<StiffnessModel>,
     /// Set carrier speed, rpm.
@@ -69,6 +76,9 @@ impl Default for Settings {
             faulty_planet: 1,
             faulty_tooth: 1,
             faults: Vec::new(),
+            errors: Vec::new(),
+            friction_coeff: None,
+            noise_m_per_s2_rms: None,
             stiffness_model: None,
             set_speed_rpm: 237.0,
             run_up: false,
@@ -164,6 +174,20 @@ impl Settings {
             }
             gs.mesh.stiffness_model = m;
         }
+        crate::gearset::errors::add_specs(&mut gs, &self.errors)
+            .map_err(|e| SettingsError::GearSet(format!("manufacturing error: {e}")))?;
+        if let Some(mu) = self.friction_coeff {
+            gs.friction.coeff = mu;
+        }
+        gs.friction
+            .check(gs.contact_ratio)
+            .map_err(|(key, why)| SettingsError::Config(format!("tooth friction: {key} {why}")))?;
+        if let Some(rms) = self.noise_m_per_s2_rms {
+            gs.daq.noise_m_per_s2_rms = rms;
+        }
+        gs.daq.check().map_err(|(key, why)| {
+            SettingsError::Config(format!("measurement chain: {key} {why}"))
+        })?;
         Ok(gs)
     }
 
@@ -237,6 +261,42 @@ impl Settings {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_realism_controls_reach_the_gear_set_and_bad_values_are_named() {
+        let s = Settings {
+            errors: vec!["pin@planet1,tangential_um=10".into()],
+            friction_coeff: Some(0.06),
+            noise_m_per_s2_rms: Some(0.5),
+            ..Settings::default()
+        };
+        let gs = s.gear_set().unwrap();
+        assert_eq!(gs.errors.len(), 1);
+        assert_eq!(gs.friction.coeff, 0.06);
+        assert_eq!(gs.daq.noise_m_per_s2_rms, 0.5);
+        // The preset's values where the controls are unset.
+        let gs = Settings::default().gear_set().unwrap();
+        assert!(gs.errors.is_empty() && !gs.friction.is_on() && !gs.daq.is_on());
+        let bad = |s: Settings| s.gear_set().unwrap_err().to_string();
+        let mu = bad(Settings {
+            friction_coeff: Some(0.9),
+            ..Settings::default()
+        });
+        assert!(
+            mu.contains("friction_coeff") && mu.contains("[0, 0.5]"),
+            "{mu}"
+        );
+        let spec = bad(Settings {
+            errors: vec!["runout@moon,amplitude_um=3".into()],
+            ..Settings::default()
+        });
+        assert!(spec.contains("moon"), "{spec}");
+        let noise = bad(Settings {
+            noise_m_per_s2_rms: Some(f64::NAN),
+            ..Settings::default()
+        });
+        assert!(noise.contains("noise_m_per_s2_rms"), "{noise}");
+    }
 
     #[test]
     fn defaults_make_the_papers_run() {

@@ -41,6 +41,15 @@ pub struct Args {
     /// crack@planet1#3,depth=0.5 with --preset energy-demo); editable in the window.
     #[arg(long = "fault", value_name = "SPEC")]
     pub faults: Vec<String>,
+    /// A manufacturing error, repeatable (a spec as for `simulate --error`, e.g.
+    /// pin@planet1,tangential_um=10), added to the preset's [[errors]]; editable in the window.
+    #[arg(long = "error", value_name = "SPEC")]
+    pub errors: Vec<String>,
+    #[arg(long, value_name = "MU", help = super::args::FRICTION_HELP, allow_negative_numbers = true)]
+    pub friction: Option<f64>,
+    /// Additive white noise on the sensor samples, m/s^2 RMS (over the preset's [daq]).
+    #[arg(long, value_parser = non_negative, allow_negative_numbers = true)]
+    pub noise_rms: Option<f64>,
     /// Newmark time step, s.
     #[arg(long, default_value_t = 1e-6, value_parser = positive, allow_negative_numbers = true)]
     pub dt: f64,
@@ -214,6 +223,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         faulty_planet: a.planet,
         faulty_tooth: a.tooth,
         faults: a.faults.clone(),
+        errors: a.errors.clone(),
+        friction_coeff: a.friction,
+        noise_m_per_s2_rms: a.noise_rms,
         stiffness_model: a.preset.stiffness_model,
         set_speed_rpm: a.speed.unwrap_or(DEFAULT_SPEED_RPM),
         alpha_per_s: a.preset.alpha,

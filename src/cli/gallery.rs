@@ -3,7 +3,9 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use gearscope::report::gallery::{CASES, GalleryLine, durations, markdown, run_case};
+use gearscope::report::gallery::{
+    CASES, GalleryLine, durations, markdown, run_case, spectra_figure,
+};
 
 use super::args::{jobs, out_folder};
 
@@ -50,11 +52,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for (r, c) in results.into_iter().zip(CASES) {
         lines.push(r.map_err(|e| anyhow::anyhow!("gallery case `{}`: {e}", c.0))?);
     }
+    let spectra = spectra_figure(&args.out, &lines).map_err(|e| anyhow::anyhow!(e))?;
     let md = args.out.join("gallery.md");
     std::fs::write(&md, markdown(&lines, args.quick))
         .with_context(|| format!("cannot write `{}`", md.display()))?;
     for l in &lines {
         out!("{}", l.file.display());
+    }
+    if let Some(p) = spectra {
+        out!("{}", p.display());
     }
     out!("{}", md.display());
     Ok(())

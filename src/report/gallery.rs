@@ -21,53 +21,81 @@ pub const GALLERY_PRESET: &str = "energy-demo";
 /// Highest envelope frequency shown and searched, Hz.
 const ENVELOPE_MAX_HZ: f64 = 150.0;
 
-/// One case: output file stem, title and fault spec (None: healthy).
-pub const CASES: [(&str, &str, Option<&str>); 10] = [
-    ("healthy", "Healthy", None),
+/// The realistic cases' preset: the same stage with manufacturing errors, friction and a
+/// measurement chain.
+pub const REALISTIC_PRESET: &str = "rig-realistic";
+/// Highest frequency of the spectra figure, Hz (f_m and its first two harmonics with
+/// their sidebands at 237 rpm: f_m = 387 Hz).
+const SPECTRA_MAX_HZ: f64 = 1300.0;
+
+/// One case: output file stem, title, preset and fault spec (None: healthy).
+pub const CASES: [(&str, &str, &str, Option<&str>); 12] = [
+    ("healthy", "Healthy", GALLERY_PRESET, None),
     (
         "crack25",
         "Root crack 25 % of q_ref, planet 1 tooth 1",
+        GALLERY_PRESET,
         Some("crack@planet1#1,depth=0.25"),
     ),
     (
         "crack50",
         "Root crack 50 % of q_ref, planet 1 tooth 1",
+        GALLERY_PRESET,
         Some("crack@planet1#1,depth=0.5"),
     ),
     (
         "crack75",
         "Root crack 75 % of q_ref, planet 1 tooth 1",
+        GALLERY_PRESET,
         Some("crack@planet1#1,depth=0.75"),
     ),
     (
         "spall",
         "Spall on the sun flank (30-60 % of the profile, half the face), planet 1 tooth 1",
+        GALLERY_PRESET,
         Some("spall@planet1#1,start=0.3,length=0.3,width=0.5"),
     ),
     (
         "break50",
         "Broken tooth p = 0.5, planet 1 tooth 1",
+        GALLERY_PRESET,
         Some("break@planet1#1,size=0.5"),
     ),
     (
         "break100",
         "Broken tooth p = 1, planet 1 tooth 1",
+        GALLERY_PRESET,
         Some("break@planet1#1,size=1"),
     ),
     (
         "sun_break100",
         "Broken tooth p = 1, sun tooth 1",
+        GALLERY_PRESET,
         Some("break@sun#1,size=1"),
     ),
     (
         "ring_break100",
         "Broken tooth p = 1, ring tooth 1",
+        GALLERY_PRESET,
         Some("break@ring#1,size=1"),
     ),
     (
         "planet_break_and_crack",
         "Broken tooth p = 0.5 on planet 1 and a 50 % crack on planet 2",
+        GALLERY_PRESET,
         Some("break@planet1#1,size=0.5;crack@planet2#1,depth=0.5"),
+    ),
+    (
+        "realistic_healthy",
+        "rig-realistic: healthy",
+        REALISTIC_PRESET,
+        None,
+    ),
+    (
+        "realistic_break100",
+        "rig-realistic: broken tooth p = 1, planet 1 tooth 1",
+        REALISTIC_PRESET,
+        Some("break@planet1#1,size=1"),
     ),
 ];
 
@@ -92,6 +120,10 @@ pub struct GalleryLine {
     pub reasons: Vec<String>,
     /// The stiffness model's warnings (Sainsot's fit extrapolated).
     pub model_warnings: Vec<String>,
+    /// The case's preset.
+    pub preset: String,
+    /// The analysed signal's amplitude spectrum up to `SPECTRA_MAX_HZ`: (Hz, m/s²).
+    pub spectrum: Vec<(f64, f64)>,
 }
 
 /// Run lengths: (duration, analysed from), s.
@@ -138,12 +170,12 @@ fn affected(m: &MeshModel, n: usize) -> Vec<(MeshKind, usize)> {
 /// Runs one case and writes its figure into `dir`.
 pub fn run_case(
     dir: &Path,
-    case: (&str, &str, Option<&str>),
+    case: (&str, &str, &str, Option<&str>),
     quick: bool,
     progress: impl FnMut(u64),
 ) -> Result<GalleryLine, String> {
-    let (file, title, spec) = case;
-    let gs = GearSet::load(GALLERY_PRESET).map_err(|e| e.to_string())?;
+    let (file, title, preset, spec) = case;
+    let gs = GearSet::load(preset).map_err(|e| e.to_string())?;
     let faults = faults_of(spec)?;
     let mesh = MeshModel::new(&gs, &faults).map_err(|e| e.to_string())?;
     let config = RunConfig {
@@ -163,6 +195,11 @@ pub fn run_case(
     let env = an
         .envelope_spectrum(x, fs, band, 4, Window::Hann, 0)
         .map_err(|e| e.to_string())?;
+    let sp = an.spectrum(x, fs, Window::Hann, 0);
+    let spectrum: Vec<(f64, f64)> = (1..sp.amplitude.len())
+        .map(|i| (sp.frequency_hz(i), sp.amplitude[i]))
+        .take_while(|p| p.0 <= SPECTRA_MAX_HZ)
+        .collect();
     let k = Kinematics::new(&gs, run.carrier_rpm_mean)
         .at_model_mesh_rate(&gs)
         .with_faulty_central(faulty_central(&faults));
@@ -286,14 +323,68 @@ pub fn run_case(
         verdict: run.validity.verdict,
         reasons: run.validity.reasons.clone(),
         model_warnings: mesh.warnings.clone(),
+        preset: preset.to_string(),
+        spectrum,
     })
+}
+
+/// The figure of the realistic cases: the spectra of the healthy and the broken stage
+/// (p = 1 on planet 1) of `GALLERY_PRESET`, a perfect stage, beside those of
+/// `REALISTIC_PRESET`, the same stage with errors, friction and a measurement chain, in
+/// dB re 1 m/s², as `realistic_spectra.png` in `dir`. None where `lines` lacks a case.
+pub fn spectra_figure(dir: &Path, lines: &[GalleryLine]) -> Result<Option<PathBuf>, String> {
+    let find = |stem: &str| {
+        lines
+            .iter()
+            .find(|l| l.file.file_stem().is_some_and(|f| f == stem))
+    };
+    let db = |l: &GalleryLine| -> Vec<(f64, f64)> {
+        l.spectrum
+            .iter()
+            .map(|&(f, a)| (f, 20.0 * a.max(1e-9).log10()))
+            .collect()
+    };
+    let mut panels = Vec::new();
+    for (preset, healthy, broken, what) in [
+        (GALLERY_PRESET, "healthy", "break100", "a perfect stage"),
+        (
+            REALISTIC_PRESET,
+            "realistic_healthy",
+            "realistic_break100",
+            "ISO 6 errors, friction 0.06, accelerometer, noise, ADC",
+        ),
+    ] {
+        let (Some(h), Some(b)) = (find(healthy), find(broken)) else {
+            return Ok(None);
+        };
+        panels.push(Panel {
+            title: format!("{preset} ({what}) at {GALLERY_RPM} rpm: ring sensor spectrum"),
+            x_label: "frequency (Hz)".into(),
+            y_label: "amplitude (dB re 1 m/s^2)".into(),
+            series: vec![
+                Series {
+                    label: "broken tooth p = 1".into(),
+                    points: decimate(&db(b), 1500),
+                },
+                Series {
+                    label: "healthy".into(),
+                    points: decimate(&db(h), 1500),
+                },
+            ],
+            markers: Vec::new(),
+            x_range: Some((0.0, SPECTRA_MAX_HZ)),
+        });
+    }
+    let path = dir.join("realistic_spectra.png");
+    draw(&path, 1100, 320, &panels)?;
+    Ok(Some(path))
 }
 
 /// The Markdown table of `lines`.
 pub fn markdown(lines: &[GalleryLine], quick: bool) -> String {
     let (d, from) = durations(quick);
     let mut md = format!(
-        "# Fault gallery\n\nPreset `{GALLERY_PRESET}` (energy-method stiffness), {GALLERY_RPM} rpm, {d} s runs analysed from {from} s, envelope band from the fast kurtogram. Regenerate with `gearscope gallery --out DIR{}`.\n\n| case | faults | RMS (m/s²) | kurtosis | strongest envelope line | verdict |\n|---|---|---|---|---|---|\n",
+        "# Fault gallery\n\nPreset `{GALLERY_PRESET}` (energy-method stiffness; the last two cases `{REALISTIC_PRESET}`, the same stage with manufacturing errors, friction and a measurement chain, their spectra beside energy-demo's in [realistic_spectra.png](realistic_spectra.png)), {GALLERY_RPM} rpm, {d} s runs analysed from {from} s, envelope band from the fast kurtogram. Regenerate with `gearscope gallery --out DIR{}`.\n\n| case | faults | RMS (m/s²) | kurtosis | strongest envelope line | verdict |\n|---|---|---|---|---|---|\n",
         if quick { " --quick" } else { "" }
     );
     for l in lines {

@@ -179,6 +179,9 @@ impl ManufacturingError {
     }
 }
 
+/// The error specs in one line (the explorer's hover text; `--error`'s help says more).
+pub const SPEC_HELP: &str = "runout@GEAR,amplitude_um=A[,phase_deg=P] (GEAR sun, ring, carrier, planetN); pin@planetN,tangential_um=T,radial_um=R; pitch@GEAR,rms_um=S,seed=K or errors_um=[...]; profile@GEAR,amplitude_um=A[,harmonics=[...]]. ISO quality 6: run-out 11-14 um, profile 5 um";
+
 /// `specs` parsed and checked against `gs`, appended to its errors (the CLI's
 /// `--error`s after the preset's `[[errors]]`).
 pub fn add_specs(gs: &mut GearSet, specs: &[String]) -> Result<(), ErrorSpecError> {

@@ -1,0 +1,101 @@
+//! The control panel's reusable widgets (a list of specs, an optional value) and its
+//! realism section: manufacturing errors, tooth friction and the sensor's noise, applied
+//! with the run settings ("Apply & reset").
+
+use egui::DragValue;
+
+use super::settings::Settings;
+
+/// A list of specs: each editable and removable, and a field to add one (`hint` its
+/// example); the faults' and the errors' lists.
+pub(super) fn spec_list(
+    ui: &mut egui::Ui,
+    label: &str,
+    help: &str,
+    hint: &str,
+    specs: &mut Vec<String>,
+) {
+    ui.label(label).on_hover_text(help);
+    let mut remove = None;
+    for (i, spec) in specs.iter_mut().enumerate() {
+        ui.horizontal(|ui| {
+            ui.text_edit_singleline(spec);
+            if ui
+                .small_button("remove")
+                .on_hover_text("Remove this one")
+                .clicked()
+            {
+                remove = Some(i);
+            }
+        });
+    }
+    if let Some(i) = remove {
+        specs.remove(i);
+    }
+    let id = ui.scope_id().with(label);
+    let mut draft: String = ui.data_mut(|d| d.get_temp(id)).unwrap_or_default();
+    ui.horizontal(|ui| {
+        ui.add(egui::TextEdit::singleline(&mut draft).hint_text(hint))
+            .on_hover_text(help);
+        if ui.button("Add").clicked() && !draft.trim().is_empty() {
+            specs.push(draft.trim().to_string());
+            draft.clear();
+        }
+    });
+    ui.data_mut(|d| d.insert_temp(id, draft));
+}
+
+/// A value that is the preset's unless its box is ticked (then `default` to start).
+pub(super) fn optional(
+    ui: &mut egui::Ui,
+    name: &str,
+    value: &mut Option<f64>,
+    default: f64,
+    help: &str,
+) {
+    ui.horizontal(|ui| {
+        let mut set = value.is_some();
+        let label = ui.checkbox(&mut set, name).on_hover_text(help).id;
+        match (set, value.as_mut()) {
+            (true, Some(v)) => {
+                // Named by its checkbox for screen readers (and kittest's check).
+                ui.add(
+                    DragValue::new(v)
+                        .range(0.0..=f64::MAX)
+                        .speed((default * 0.01).max(1e-12)),
+                )
+                .labelled_by(label);
+            }
+            (true, None) => *value = Some(default),
+            (false, _) => *value = None,
+        }
+    });
+}
+
+/// Manufacturing errors, tooth friction and the sensor's noise (the guide's
+/// "Manufacturing errors", "Tooth friction" and "Sensors and sampling" pages).
+pub(super) fn realism_controls(ui: &mut egui::Ui, s: &mut Settings) {
+    ui.separator();
+    ui.heading("Realism");
+    spec_list(
+        ui,
+        "Manufacturing errors:",
+        crate::gearset::errors::SPEC_HELP,
+        "pin@planet1,tangential_um=10",
+        &mut s.errors,
+    );
+    optional(
+        ui,
+        "friction μ",
+        &mut s.friction_coeff,
+        0.06,
+        "Tooth friction coefficient in [0, 0.5] (Coulomb, reversing at the pitch point; 0.03-0.1 lubricated). Unset: the preset's [mesh] friction_coeff. A lightly damped preset can turn unstable with it (yang2017 from 0.035 at 237 rpm).",
+    );
+    optional(
+        ui,
+        "noise (m/s² RMS)",
+        &mut s.noise_m_per_s2_rms,
+        0.5,
+        "White noise added to each sensor sample (seeded: the same run, the same bits). Unset: the preset's [daq].",
+    );
+}
