@@ -350,3 +350,50 @@ fn orders_and_tsa_are_recorded() {
         assert!(names.iter().any(|n| n == want), "{want} not in {names:?}");
     }
 }
+
+#[test]
+fn a_realistic_run_records_its_load_shares_and_a_perfect_one_does_not() {
+    // energy-demo with a pin error and friction: run/load_share/{mean,peak}/planetN and
+    // k_gamma; the parameters list the friction. A perfect gear set's recording keeps
+    // the entities it had (its shares are 1).
+    let dir = tempfile::tempdir().unwrap();
+    let rec = |name: &str, extra: &[&str]| {
+        let rrd = dir.path().join(name);
+        let mut args = vec![
+            "record",
+            "--preset",
+            "energy-demo",
+            "--speed",
+            "237",
+            "--duration",
+            "0.2",
+            "--out",
+            rrd.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = gearscope(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        entities(&engine(&rrd))
+    };
+    let real = rec(
+        "real.rrd",
+        &[
+            "--error",
+            "pin@planet1,tangential_um=2",
+            "--friction",
+            "0.05",
+        ],
+    );
+    for n in 1..=3 {
+        for what in ["mean", "peak"] {
+            let want = format!("/run/load_share/{what}/planet{n}");
+            assert!(real.contains(&want), "{want} missing from {real:?}");
+        }
+    }
+    assert!(real.iter().any(|n| n == "/run/load_share/k_gamma"));
+    let perfect = rec("perfect.rrd", &[]);
+    assert!(
+        !perfect.iter().any(|n| n.starts_with("/run/load_share")),
+        "{perfect:?}"
+    );
+}

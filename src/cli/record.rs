@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
+use gearscope::dynamics::load_sharing::LoadShareMeter;
 use gearscope::dynamics::{Pose, RunConfig, Sample, Simulation};
 use gearscope::gearset::GearSet;
 use gearscope::mesh::{MeshKind, MeshModel};
@@ -265,6 +266,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         opts,
         !a.stiffness_only,
     )?;
+    let realistic = !gs.errors.is_empty() || gs.friction.is_on();
     let mut source = if a.stiffness_only {
         Source::Rigid(Box::new(
             MeshModel::new(&gs, &config.faults).map_err(usage)?,
@@ -272,8 +274,15 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     } else {
         let mut sim = Simulation::new(&gs, &config);
         sim.judge_from(from);
+        if realistic {
+            sim.keep_mesh_forces();
+        }
         Source::Run(Box::new(sim))
     };
+    // The planets' load shares over the judged window, for a gear set with errors or
+    // friction (a perfect one's are 1: its recordings stay as they were).
+    let realistic = realistic && !a.stiffness_only;
+    let mut shares = LoadShareMeter::new(gs.planet_count());
     recorder.log_faults(&source.mesh().faults)?;
     interrupt::install();
     let bar = progress(samples, "record")?;
@@ -294,7 +303,12 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             }
         };
         match step {
-            Ok((s, pose)) => recorder.push(&s, pose.as_ref())?,
+            Ok((s, pose)) => {
+                if let (true, Source::Run(sim)) = (realistic && s.time_s >= from, &source) {
+                    shares.add(sim.mesh_forces_n());
+                }
+                recorder.push(&s, pose.as_ref())?
+            }
             Err(e) => {
                 bar.abandon();
                 recorder.finish(&format!("incomplete: {e}"), None)?;
@@ -322,6 +336,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     bar.finish_and_clear();
     let validity = source.validity();
+    if let Some((mean, peak)) = shares.shares() {
+        recorder.log_load_shares(&mean, &peak)?;
+    }
     recorder.finish(&format!("complete: {samples} samples"), validity.as_ref())?;
     if let Some(out) = &a.out {
         let size = std::fs::metadata(out).map(|m| m.len()).unwrap_or(0);

@@ -41,6 +41,7 @@ mod analysis;
 
 use rerun::{RecordingStream, TimeColumn};
 
+use crate::dynamics::load_sharing::LoadShare;
 use crate::dynamics::{Pose, Sample, Validity};
 use crate::gearset::geometry::{GearShapes, planet_tooth_angle_rad};
 use crate::gearset::{FaultyCentral, GearSet};
@@ -533,6 +534,30 @@ impl Recorder {
             self.scalars(format!("speed/planet_{}_rpm", p + 1), &c.frame_times, rpm)?;
         }
         self.send_frames(&c.frame_times, c.frames)
+    }
+
+    /// Logs the planets' load shares of the run (`run/load_share/mean/planetN` and
+    /// `…/peak/planetN`, L_n of the mean and of the peak sun-mesh forces over the judged
+    /// window, and `run/load_share/k_gamma`), static scalars.
+    pub fn log_load_shares(
+        &mut self,
+        mean: &LoadShare,
+        peak: &LoadShare,
+    ) -> Result<(), RecordError> {
+        for (what, share) in [("mean", mean), ("peak", peak)] {
+            for (n, l) in share.load_share.iter().enumerate() {
+                send_static(
+                    &self.rec,
+                    format!("run/load_share/{what}/planet{}", n + 1),
+                    &rerun::Scalars::new([*l]),
+                )?;
+            }
+        }
+        send_static(
+            &self.rec,
+            "run/load_share/k_gamma",
+            &rerun::Scalars::new([mean.k_gamma]),
+        )
     }
 
     /// Sends what is buffered, the analysis (runs with a signal), the validity verdict
