@@ -32,6 +32,8 @@ pub struct Args {
     /// shaded, mesh harmonics meeting natural frequencies marked.
     #[arg(long, requires = "speeds")]
     out: Option<PathBuf>,
+    #[arg(long, value_name = "MU", help = super::args::FRICTION_HELP, allow_negative_numbers = true)]
+    friction: Option<f64>,
     /// Newmark time step, s (at most; the period is split into whole steps).
     #[arg(long, default_value_t = 1e-6, value_parser = positive, allow_negative_numbers = true)]
     dt: f64,
@@ -105,7 +107,7 @@ fn describe(name: &str, s: &Stability) -> String {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let gs = args.preset.load()?;
+    let gs = super::args::with_friction(args.preset.load()?, args.friction)?;
     if let Some(rpm) = args.speed {
         let s = stability(&gs, rpm, args.dt).map_err(usage)?;
         if args.json {
