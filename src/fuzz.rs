@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::gearset::GearSet;
+use crate::gearset::errors::ManufacturingError;
 use crate::io::{Selection, read_signal};
 use crate::mesh::{Fault, MeshModel, faults};
 use crate::signal::options::{parse_band, parse_list, parse_span};
@@ -97,17 +98,24 @@ pub fn sweep_file(data: &[u8]) {
 }
 
 /// A fault spec ([`Fault::parse`]), then checked against the paper's gear set and built
-/// into its mesh model.
+/// into its mesh model; and the same text as a manufacturing error's spec
+/// ([`ManufacturingError::parse`]), its excitation tabulated, with tooth friction on (the
+/// spec parsers share `gearset::spec_keys`, so one target covers both).
 pub fn fault_spec(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let Ok(fault) = Fault::parse(text) else {
-        return;
-    };
     let gs = paper_gear_set();
-    if faults::check_all(std::slice::from_ref(&fault), gs).is_ok() {
+    if let Ok(fault) = Fault::parse(text)
+        && faults::check_all(std::slice::from_ref(&fault), gs).is_ok()
+    {
         let _ = MeshModel::new(gs, &[fault]);
+    }
+    if let Ok(error) = ManufacturingError::parse(text, gs) {
+        let mut gs = gs.clone();
+        gs.errors.push(error);
+        gs.friction.coeff = 0.06;
+        let _ = MeshModel::healthy(&gs);
     }
 }
 
