@@ -176,11 +176,7 @@ impl Settings {
         }
         crate::gearset::errors::add_specs(&mut gs, &self.errors)
             .map_err(|e| SettingsError::GearSet(format!("manufacturing error: {e}")))?;
-        if let Some(mu) = self.friction_coeff {
-            gs.friction.coeff = mu;
-        }
-        gs.friction
-            .check(gs.contact_ratio)
+        gs.set_friction_coeff(self.friction_coeff)
             .map_err(|(key, why)| SettingsError::Config(format!("tooth friction: {key} {why}")))?;
         if let Some(rms) = self.noise_m_per_s2_rms {
             gs.daq.noise_m_per_s2_rms = rms;

@@ -278,10 +278,7 @@ pub fn with_errors(mut gs: GearSet, specs: &[String]) -> anyhow::Result<GearSet>
 /// `gs` with tooth friction's coefficient `mu` (`--friction`, over the preset's
 /// `[mesh] friction_coeff`), checked.
 pub fn with_friction(mut gs: GearSet, mu: Option<f64>) -> anyhow::Result<GearSet> {
-    if let Some(mu) = mu {
-        gs.friction.coeff = mu;
-    }
-    gs.friction.check(gs.contact_ratio).map_err(|(key, why)| {
+    gs.set_friction_coeff(mu).map_err(|(key, why)| {
         usage(format!(
             "invalid tooth friction: {key} {why} (preset `{}` [mesh] and --friction)",
             gs.name

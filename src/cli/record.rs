@@ -281,7 +281,6 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     };
     // The planets' load shares over the judged window, for a gear set with errors or
     // friction (a perfect one's are 1: its recordings stay as they were).
-    let realistic = realistic && !a.stiffness_only;
     let mut shares = LoadShareMeter::new(gs.planet_count());
     recorder.log_faults(&source.mesh().faults)?;
     interrupt::install();
@@ -336,7 +335,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     bar.finish_and_clear();
     let validity = source.validity();
-    if let Some((mean, peak)) = shares.shares() {
+    // An invalid run's shares are not results: run/validity says why, none are logged.
+    let valid = validity
+        .as_ref()
+        .is_some_and(|v| v.verdict != gearscope::dynamics::Verdict::Invalid);
+    if let (true, Some((mean, peak))) = (valid, shares.shares()) {
         recorder.log_load_shares(&mean, &peak)?;
     }
     recorder.finish(&format!("complete: {samples} samples"), validity.as_ref())?;

@@ -116,11 +116,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             if n > 0 { " (raise --adc-range)" } else { "" }
         );
     }
-    if let Some((mean, peak)) = shares.shares() {
-        eprintln!(
+    match shares.shares() {
+        Some(_) if validity.verdict == gearscope::dynamics::Verdict::Invalid => {
+            eprintln!("load sharing: not reported (the run is invalid, see below)");
+        }
+        Some((mean, peak)) => eprintln!(
             "load sharing from {from} s: L = {:.4?} of the mean sun-mesh forces (K_gamma {:.4}), K_gamma of the peaks {:.4}",
             mean.load_share, mean.k_gamma, peak.k_gamma
-        );
+        ),
+        None => {}
     }
     let delay = sim.sensor_delay_s();
     if delay > 0.0 {

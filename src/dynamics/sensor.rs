@@ -90,7 +90,8 @@ pub struct Sensors {
     /// sampling reads when there is one).
     last: (f64, f64),
     /// Whether the caller reads the mesh forces at the samples
-    /// (`Simulation::keep_mesh_forces`): the sensed steps then leave them too.
+    /// (`Simulation::keep_mesh_forces`): every step (sensed) or each sample's last step
+    /// then leaves them.
     forces_kept: bool,
 }
 
@@ -137,8 +138,8 @@ impl Sensors {
         }
     }
 
-    /// Makes the sensed steps leave their mesh forces, which the sensors themselves read
-    /// only for the transfer path ([`Self::needs_forces`]).
+    /// Makes the steps leave their mesh forces, which the sensors themselves read only for
+    /// the transfer path ([`Self::needs_forces`]).
     pub fn keep_forces(&mut self) {
         self.forces_kept = true;
     }

@@ -105,8 +105,6 @@ pub struct Simulation {
     chain: Option<SampleChain>,
     /// Whether the chain has an ADC.
     adc_on: bool,
-    /// Whether every sample leaves the mesh forces ([`Self::keep_mesh_forces`]).
-    forces: bool,
 }
 
 impl Simulation {
@@ -138,7 +136,6 @@ impl Simulation {
             sensors: Sensors::new(gs, config.steps_per_sample().unwrap_or(1), config.dt_s),
             chain: gs.daq.is_on().then(|| SampleChain::new(&gs.daq)),
             adc_on: gs.daq.adc.is_some(),
-            forces: false,
             planets: model.planets,
             monitor: ValidityMonitor::new(
                 config.set_speed_rpm,
@@ -215,10 +212,8 @@ impl Simulation {
     }
 
     /// Makes every sample leave the mesh forces of its state ([`Self::mesh_forces_n`]),
-    /// under point sampling (the anti-aliased sensors' loop computes them only for the
-    /// transfer path).
+    /// whatever the sampling (the anti-aliased sensors' loop then keeps them every step).
     pub fn keep_mesh_forces(&mut self) {
-        self.forces = true;
         self.sensors.keep_forces();
     }
 
@@ -263,7 +258,7 @@ impl Simulation {
             self.kernel.advance(
                 &self.mesh_model,
                 self.steps_per_sample,
-                self.sensors.needs_forces() || self.forces,
+                self.sensors.needs_forces(),
             )?;
         }
         let sampled = self.sampled();

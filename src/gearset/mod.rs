@@ -251,6 +251,16 @@ impl GearSet {
         preset::PresetFile::parse(text, source)?.into_gear_set(source)
     }
 
+    /// Sets tooth friction's coefficient to `mu` (None keeps the preset's) and checks
+    /// the friction settings: the error is (key, reason). The commands' `--friction` and
+    /// the explorer's control.
+    pub fn set_friction_coeff(&mut self, mu: Option<f64>) -> Result<(), (&'static str, String)> {
+        if let Some(mu) = mu {
+            self.friction.coeff = mu;
+        }
+        self.friction.check(self.contact_ratio)
+    }
+
     /// Number of planets N.
     pub fn planet_count(&self) -> usize {
         self.planet_angles_rad.len()

@@ -120,8 +120,6 @@ pub struct GalleryLine {
     pub reasons: Vec<String>,
     /// The stiffness model's warnings (Sainsot's fit extrapolated).
     pub model_warnings: Vec<String>,
-    /// The case's preset.
-    pub preset: String,
     /// The analysed signal's amplitude spectrum up to `SPECTRA_MAX_HZ`: (Hz, m/s²).
     pub spectrum: Vec<(f64, f64)>,
 }
@@ -323,7 +321,6 @@ pub fn run_case(
         verdict: run.validity.verdict,
         reasons: run.validity.reasons.clone(),
         model_warnings: mesh.warnings.clone(),
-        preset: preset.to_string(),
         spectrum,
     })
 }
@@ -361,16 +358,16 @@ pub fn spectra_figure(dir: &Path, lines: &[GalleryLine]) -> Result<Option<PathBu
             title: format!("{preset} ({what}) at {GALLERY_RPM} rpm: ring sensor spectrum"),
             x_label: "frequency (Hz)".into(),
             y_label: "amplitude (dB re 1 m/s^2)".into(),
-            series: vec![
-                Series {
-                    label: "broken tooth p = 1".into(),
-                    points: decimate(&db(b), 1500),
-                },
-                Series {
-                    label: "healthy".into(),
-                    points: decimate(&db(h), 1500),
-                },
-            ],
+            series: [(b, "broken tooth p = 1"), (h, "healthy")]
+                .map(|(l, name)| Series {
+                    // A run the verdict does not call valid says so in its label.
+                    label: match l.verdict {
+                        Verdict::Valid => name.to_string(),
+                        v => format!("{name} (verdict {})", v.name()),
+                    },
+                    points: decimate(&db(l), 1500),
+                })
+                .into(),
             markers: Vec::new(),
             x_range: Some((0.0, SPECTRA_MAX_HZ)),
         });
