@@ -131,7 +131,20 @@ fn the_cli_options_set_the_chain_and_bad_values_exit_2() {
     let (code, e, _) = run(&["--adc-bits", "8", "--adc-range", "0.01"]);
     assert_eq!(code, Some(0), "{e}");
     assert!(e.contains("8-bit ADC") && e.contains("clipped"), "{e}");
+    // An SNR: a clean pass measures the signal, the noise follows (the library's test
+    // checks the SNR the noisy run has).
+    let (code, e, _) = run(&["--snr-db", "30"]);
+    assert_eq!(code, Some(0), "{e}");
+    assert!(e.contains("snr 30 dB") && e.contains("noise RMS"), "{e}");
     for (extra, needle) in [
+        (
+            vec!["--snr-db", "200"],
+            "snr_db must be in [-20, 120] dB, got 200",
+        ),
+        (
+            vec!["--snr-db", "20", "--noise-rms", "1"],
+            "cannot be used with",
+        ),
         (
             vec!["--adc-bits", "40", "--adc-range", "1"],
             "bits must be in 2..=32, got 40",

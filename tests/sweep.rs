@@ -419,3 +419,68 @@ fn sweep_planet_indicators() {
         }
     }
 }
+
+/// `--error` templates: a sweep over a pin error's size (no fault of its own) carries each
+/// point's load shares. At size 0 the planets share equally (the shares' floor: 1e-9 of
+/// numerical noise over the window); under the linear contact law the run is linear in
+/// the error and ΣF is set by the drive torque, so planet 1's excess share L₁ − 1 doubles
+/// with the error within 1 % (measured: 2.3491 at 10 µm, 4.6986 at 20 µm on yang2017);
+/// the CSV round-trips the shares, and the settings line names the template.
+#[test]
+fn an_error_template_sweeps_the_errors_size_and_rows_carry_load_shares() {
+    let gs = GearSet::load("yang2017").unwrap();
+    let grid = Grid::of_error_sizes(vec![0.0, 10.0, 20.0], vec![237.0]).unwrap();
+    let settings = SweepSettings {
+        fault_template: None,
+        error_templates: vec!["pin@planet1,tangential_um={}".into()],
+        ..short()
+    };
+    settings.check_templates(&gs, &grid).unwrap();
+    let out = run_sweep(&gs, &grid, &settings, Shard::all(), 2, &|_| {}).unwrap();
+    assert!(out.failures.is_empty(), "{:?}", out.failures);
+    let rows = out.rows;
+    assert_eq!(rows[1].errors, "pin@planet1,tangential_um=10,radial_um=0");
+    assert_eq!(rows[1].fault, "");
+    for l in &rows[0].load_share {
+        assert!((l - 1.0).abs() < 1e-9, "{:?}", rows[0].load_share);
+    }
+    let excess = |r: &gearscope::sweep::SweepRow| r.load_share[0] - 1.0;
+    let ratio = excess(&rows[2]) / excess(&rows[1]);
+    assert!((ratio - 2.0).abs() < 0.02, "{ratio}");
+    assert_eq!(rows[2].k_gamma, Some(rows[2].load_share[0]));
+    let (text, back) = round_trip(&rows);
+    assert!(
+        text.contains(",load_share_planet3,k_gamma,fault\n"),
+        "{text}"
+    );
+    for (a, b) in rows.iter().zip(&back.rows) {
+        assert_eq!(a.load_share, b.load_share);
+        assert_eq!(a.k_gamma, b.k_gamma);
+    }
+    // A template without `{}` and a fault template's range are named with their option.
+    let bad = SweepSettings {
+        error_templates: vec!["pin@planet1,tangential_um=3".into()],
+        ..settings.clone()
+    };
+    assert_eq!(bad.check_templates(&gs, &grid).unwrap_err().0, "--error");
+    assert_usage(
+        &[
+            "sweep",
+            "--error",
+            "pin@planet1,tangential_um={}",
+            "--size",
+            "0,x",
+        ],
+        "`x`",
+    );
+    assert_usage(
+        &[
+            "sweep",
+            "--error",
+            "pin@planet9,tangential_um={}",
+            "--size",
+            "0,5",
+        ],
+        "planet9",
+    );
+}

@@ -180,6 +180,7 @@ impl Settings {
             .map_err(|(key, why)| SettingsError::Config(format!("tooth friction: {key} {why}")))?;
         if let Some(rms) = self.noise_m_per_s2_rms {
             gs.daq.noise_m_per_s2_rms = rms;
+            gs.daq.snr_db = None;
         }
         gs.daq.check().map_err(|(key, why)| {
             SettingsError::Config(format!("measurement chain: {key} {why}"))
@@ -233,8 +234,9 @@ impl Settings {
         } else {
             config
         };
+        // A preset's snr_db is measured by the simulation thread (a clean pass first).
         config
-            .validate(&gs)
+            .validate_parameters(&gs)
             .map_err(|e| SettingsError::Config(e.to_string()))?;
         Ok(RunSetup {
             gear_set: gs,

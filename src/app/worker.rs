@@ -8,7 +8,9 @@ use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
 
 use super::pace::Pace;
-use crate::dynamics::{Pose, RunConfig, Sample, SimError, Simulation, Validity, stability};
+use crate::dynamics::{
+    Pose, RunConfig, Sample, SimError, Simulation, Validity, resolve_snr, stability,
+};
 use crate::gearset::GearSet;
 
 /// Seconds of simulated samples the thread holds back while the UI is behind.
@@ -22,6 +24,9 @@ const MAX_PACE_WAIT: Duration = Duration::from_millis(50);
 /// The validity verdict judges the run from this time on, s (the CLI's default for runs
 /// of 2 s or more).
 pub const JUDGE_FROM_S: f64 = 1.0;
+/// A preset's `snr_db` is measured on the clean run's signal over this long from
+/// [`JUDGE_FROM_S`] on, s (the explorer's run has no fixed end).
+pub const SNR_WINDOW_S: f64 = 1.0;
 
 /// What a run simulates.
 #[derive(Debug, Clone)]
@@ -160,10 +165,23 @@ struct Run {
     sim: Simulation,
     healthy: Option<Simulation>,
     samples: u64,
+    /// Why the run cannot start (a noise level given as an SNR that could not be measured).
+    refused: Option<String>,
 }
 
 impl Run {
-    fn new(setup: RunSetup) -> Self {
+    fn new(mut setup: RunSetup) -> Self {
+        let window = (JUDGE_FROM_S, JUDGE_FROM_S + SNR_WINDOW_S);
+        let refused = match resolve_snr(&setup.gear_set, &setup.config, window.0, window.1) {
+            Ok((gs, _)) => {
+                setup.gear_set = gs;
+                None
+            }
+            Err(e) => {
+                setup.gear_set.daq.snr_db = None;
+                Some(e)
+            }
+        };
         let mut sim = Simulation::new(&setup.gear_set, &setup.config);
         sim.judge_from(JUDGE_FROM_S);
         let healthy = (setup.with_healthy && !setup.config.faults.is_empty()).then(|| {
@@ -179,7 +197,13 @@ impl Run {
             sim,
             healthy,
             samples: 0,
+            refused,
         }
+    }
+
+    /// How a new run waits: paused, or failed where it cannot start.
+    fn first_halt(&self) -> Halt {
+        self.refused.clone().map_or(Halt::Paused, Halt::Failed)
     }
 
     fn step(&mut self, batch: &mut Batch) -> Result<(), SimError> {
@@ -207,9 +231,11 @@ impl Run {
     }
 
     fn finished(&self) -> bool {
-        self.setup
-            .duration_s
-            .is_some_and(|d| self.sim.time_s() >= d)
+        self.refused.is_some()
+            || self
+                .setup
+                .duration_s
+                .is_some_and(|d| self.sim.time_s() >= d)
     }
 }
 
@@ -237,7 +263,7 @@ impl Thread {
         let run = Run::new(setup);
         let pending = Batch {
             poses: vec![Pose::of(&run.sim, &run.setup.gear_set)],
-            halt: Some(Halt::Paused),
+            halt: Some(run.first_halt()),
             max_multiplier: Some(run.max_multiplier()),
             ..Batch::default()
         };
@@ -268,7 +294,7 @@ impl Thread {
             Command::Pace(limit_x) => self.pace.set(limit_x),
             Command::Pause => {
                 self.running = false;
-                self.pending.halt = Some(Halt::Paused);
+                self.pending.halt = Some(self.run.first_halt());
             }
             Command::Reset { run, setup } => {
                 self.run = Run::new(*setup);
@@ -276,7 +302,7 @@ impl Thread {
                 self.running = false;
                 self.pending = Batch {
                     poses: vec![Pose::of(&self.run.sim, &self.run.setup.gear_set)],
-                    halt: Some(Halt::Paused),
+                    halt: Some(self.run.first_halt()),
                     max_multiplier: Some(self.run.max_multiplier()),
                     ..Batch::default()
                 };

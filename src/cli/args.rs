@@ -287,6 +287,25 @@ pub fn with_friction(mut gs: GearSet, mu: Option<f64>) -> anyhow::Result<GearSet
     Ok(gs)
 }
 
+/// `gs` with its `snr_db` turned into a noise level by a clean pass of `config` over the
+/// window `from_s < t <= to_s` (said on stderr); unchanged without `snr_db`.
+pub fn resolve_snr(
+    gs: GearSet,
+    config: &gearscope::dynamics::RunConfig,
+    from_s: f64,
+    to_s: f64,
+) -> anyhow::Result<GearSet> {
+    let (gs, level) =
+        gearscope::dynamics::resolve_snr(&gs, config, from_s, to_s).map_err(anyhow::Error::msg)?;
+    if let Some(l) = level {
+        eprintln!(
+            "measurement chain: snr {} dB: a clean pass measured the signal's RMS {:.6} m/s^2 from {from_s} s to {to_s} s, so the noise RMS is {:.6} m/s^2",
+            l.snr_db, l.signal_rms_m_per_s2, l.noise_rms_m_per_s2
+        );
+    }
+    Ok(gs)
+}
+
 /// The --friction option's help (simulate, record, sweep, load-sharing, app).
 pub const FRICTION_HELP: &str = "Tooth friction coefficient mu in [0, 0.5] (Coulomb, on every pair in contact, reversing at the pitch point; 0.03-0.1 for lubricated steel), over the preset's [mesh] friction_coeff; 0 = none";
 
@@ -329,6 +348,11 @@ pub struct DaqArgs {
     /// Additive white Gaussian noise on each sensor sample, m/s^2 RMS (0 = none).
     #[arg(long, value_parser = non_negative, allow_negative_numbers = true)]
     pub noise_rms: Option<f64>,
+    /// The noise as a signal-to-noise ratio instead, dB in [-20, 120]: a clean pass of the
+    /// same run first measures the signal's RMS over the analysed window (the run then
+    /// costs twice).
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "noise_rms")]
+    pub snr_db: Option<f64>,
     /// Seed of the noise (the same seed gives the same bits).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -353,6 +377,11 @@ impl DaqArgs {
         let d = &mut gs.daq;
         if let Some(x) = self.noise_rms {
             d.noise_m_per_s2_rms = x;
+            d.snr_db = None;
+        }
+        if let Some(x) = self.snr_db {
+            d.snr_db = Some(x);
+            d.noise_m_per_s2_rms = 0.0;
         }
         if let Some(x) = self.seed {
             d.seed = x;
@@ -372,7 +401,7 @@ impl DaqArgs {
             });
         }
         d.check().map_err(|(key, why)| {
-            usage(format!("invalid measurement chain: {key} {why} (preset `{}` [daq] and the --noise-rms/--accel-*/--adc-* options)", gs.name))
+            usage(format!("invalid measurement chain: {key} {why} (preset `{}` [daq] and the --noise-rms/--snr-db/--accel-*/--adc-* options)", gs.name))
         })?;
         Ok(gs)
     }
@@ -398,7 +427,7 @@ impl RunArgs {
             Some(p) => config.with_profile(p.clone()),
             None => config,
         };
-        config.validate(gs).map_err(usage)?;
+        config.validate_parameters(gs).map_err(usage)?;
         for w in gearscope::mesh::MeshModel::warnings_of(gs) {
             eprintln!("warning: {w}");
         }

@@ -204,6 +204,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let band = band_choice(&a.band)?;
     let from = analyze_from(a.analyze_from, a.run.duration)?;
     a.verdict.check()?;
+    let gs = if a.stiffness_only {
+        gs
+    } else {
+        super::args::resolve_snr(gs, &config, from, a.run.duration)?
+    };
     // Everything that determines the recording's content (the output path does not).
     // The manufacturing errors, the measurement chain and friction joined the gear set
     // after these ids were defined: a run without them keeps the id it had.

@@ -41,6 +41,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     check_output_dir(&args.out)?;
     args.verdict.check()?;
     let from = analyze_from(args.analyze_from, args.run.duration)?;
+    let gs = super::args::resolve_snr(gs, &config, from, args.run.duration)?;
     let mut writer = SampleWriter::create(
         &args.out,
         format,

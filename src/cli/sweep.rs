@@ -40,8 +40,10 @@ struct MergeArgs {
 pub struct RunSweep {
     #[command(flatten)]
     preset: PresetArgs,
-    /// Sizes, comma-separated, each in [0, 1] (default: the paper's 8 breakage sizes): the
-    /// values that replace `{}` in --fault (the breakage p by default).
+    /// Sizes, comma-separated (default: the paper's 8 breakage sizes): the values that
+    /// replace `{}` in --fault (the breakage p by default), each in [0, 1], and in the
+    /// --error templates (µm for a run-out or pin error: any finite values when no
+    /// --fault is given, each template checking its own range).
     #[arg(
         long,
         visible_alias = "size",
@@ -54,9 +56,13 @@ pub struct RunSweep {
     #[arg(long = "fault", value_name = "TEMPLATE")]
     fault: Option<String>,
     /// A manufacturing error on every point, repeatable (as simulate's --error), added to
-    /// the preset's [[errors]] (the same errors at every grid point).
+    /// the preset's [[errors]]. With `{}` it is a template that takes each size, e.g.
+    /// 'pin@planet1,tangential_um={}'; with an error template and no --fault, the points
+    /// have no fault of their own (a sweep of the error's size).
     #[arg(long = "error", value_name = "SPEC")]
     errors: Vec<String>,
+    #[command(flatten)]
+    daq: super::args::DaqArgs,
     #[arg(long, value_name = "MU", help = super::args::FRICTION_HELP, allow_negative_numbers = true)]
     friction: Option<f64>,
     /// Set speeds in rpm, comma-separated (default: the paper's 7).
@@ -134,12 +140,27 @@ fn write(path: &Path, file: &SweepFile) -> anyhow::Result<()> {
 }
 
 fn run_grid(a: RunSweep) -> anyhow::Result<()> {
-    let gs = super::args::with_friction(with_errors(a.preset.load()?, &a.errors)?, a.friction)?;
+    let (error_templates, errors): (Vec<String>, Vec<String>) =
+        a.errors.iter().cloned().partition(|e| e.contains("{}"));
+    let gs = super::args::with_friction(with_errors(a.preset.load()?, &errors)?, a.friction)?;
+    let gs = a.daq.apply(gs)?;
     let speeds = match &a.speed_profile {
         Some(p) => vec![p.final_rpm()],
         None => float_list(&a.speed, "speed")?,
     };
-    let grid = Grid::new(float_list(&a.breakage, "breakage")?, speeds).map_err(usage)?;
+    let sizes = float_list(&a.breakage, "breakage")?;
+    // Without --fault, an error template makes the sizes the error's (no default break).
+    let fault_template = match (&a.fault, error_templates.is_empty()) {
+        (Some(f), _) => Some(f.clone()),
+        (None, true) => Some(breakage_template(a.planet - 1, a.tooth)),
+        (None, false) => None,
+    };
+    let grid = if fault_template.is_some() {
+        Grid::new(sizes, speeds)
+    } else {
+        Grid::of_error_sizes(sizes, speeds)
+    }
+    .map_err(usage)?;
     let shard = match &a.shard {
         Some(s) => Shard::parse(s).map_err(usage)?,
         None => Shard::all(),
@@ -162,18 +183,16 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
         duration_s: a.duration,
         analyze_from_s: from,
         band: band_choice(&a.band)?,
-        fault_template: a
-            .fault
-            .clone()
-            .unwrap_or_else(|| breakage_template(a.planet - 1, a.tooth)),
+        fault_template,
         extra_faults: preset_faults(&gs)?,
+        error_templates,
         speed_profile: a.speed_profile.clone(),
         indicators: a.indicators,
         ..SweepSettings::paper()
     };
     settings
-        .check_faults(&gs, &grid)
-        .map_err(|e| usage(format!("--fault: {e}")))?;
+        .check_templates(&gs, &grid)
+        .map_err(|(option, e)| usage(format!("{option}: {e}")))?;
     if let Some(out) = &a.out {
         out_format(out)?;
         check_output_dir(out)?;
@@ -220,7 +239,7 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
             settings.dt_s,
             settings.sample_rate_hz,
             gs.mesh.stiffness_model.name(),
-            settings.fault_template,
+            settings.fault_template.as_deref().unwrap_or("none"),
             gearscope::mesh::faults::describe(&settings.extra_faults).replace(' ', ""),
             gs.sensor.model.name(),
             gs.sensor.sampling.name(),
@@ -235,7 +254,8 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
             )
         } else {
             String::new()
-        } + if a.indicators { " indicators=true" } else { "" },
+        } + &realism_settings(&gs, &settings)
+            + if a.indicators { " indicators=true" } else { "" },
         grid: format!(
             "breakages={} speeds_rpm={}",
             join(&grid.breakages),
@@ -251,6 +271,30 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
         eprintln!("wrote {}", out.display());
     }
     report_failures(&file)
+}
+
+/// The settings-line keys of errors, friction and the measurement chain, each only where
+/// set (a perfect gear set's line as before, so its shards still merge with older ones).
+fn realism_settings(gs: &gearscope::gearset::GearSet, settings: &SweepSettings) -> String {
+    let mut out = String::new();
+    if !gs.errors.is_empty() {
+        out += &format!(
+            " errors={}",
+            gearscope::gearset::errors::describe(&gs.errors).replace(' ', "")
+        );
+    }
+    if !settings.error_templates.is_empty() {
+        out += &format!(" error_templates={}", settings.error_templates.join(";"));
+    }
+    if gs.friction.is_on() {
+        out += " friction=";
+        out += &format!("{:?}", gs.friction).replace(' ', "");
+    }
+    if gs.daq.is_on() {
+        out += " daq=";
+        out += &format!("{:?}", gs.daq).replace(' ', "");
+    }
+    out
 }
 
 fn join(v: &[f64]) -> String {
@@ -271,11 +315,16 @@ fn print_warnings(w: &[String]) {
 fn print_table(f: &SweepFile) {
     // Widths of COLUMNS; the verdict (text) is column 11.
     let widths = [5, 8, 9, 11, 10, 10, 7, 8, 9, 15, 15, 7, 16];
-    let header: Vec<String> = COLUMNS
+    let mut header: Vec<String> = COLUMNS
         .iter()
         .zip(widths)
         .map(|(c, w)| format!("{c:>w$}"))
         .collect();
+    // Gear sets with errors or friction: K_γ of each point's mean mesh forces.
+    let k_gamma = f.rows.iter().any(|r| r.k_gamma.is_some());
+    if k_gamma {
+        header.push(format!("{:>8}", "k_gamma"));
+    }
     out!("{}", header.join(" "));
     let numeric: Vec<usize> = widths
         .iter()
@@ -298,6 +347,9 @@ fn print_table(f: &SweepFile) {
             })
             .collect();
         cells.insert(11, format!("{:>7}", r.verdict.name()));
+        if k_gamma {
+            cells.push(format!("{:>8.4}", r.k_gamma.unwrap_or(f64::NAN)));
+        }
         out!("{}", cells.join(" "));
     }
 }

@@ -53,7 +53,7 @@ impl RunConfig {
     }
 
     /// Checks every value against `gs`; the error names the option, value and range.
-    pub fn validate(&self, gs: &GearSet) -> Result<(), ConfigError> {
+    pub fn validate_parameters(&self, gs: &GearSet) -> Result<(), ConfigError> {
         let bad = |option: &'static str, value: String, allowed: String| ConfigError {
             option,
             value,
@@ -97,6 +97,20 @@ impl RunConfig {
                 format!("a fault that fits the gear set ({})", e.reason),
             )
         })?;
+        Ok(())
+    }
+
+    /// [`Self::validate_parameters`], and `gs`'s noise level resolved ([`super::resolve_snr`]): a
+    /// run cannot know its signal's RMS before it, so `snr_db` must have been measured.
+    pub fn validate(&self, gs: &GearSet) -> Result<(), ConfigError> {
+        self.validate_parameters(gs)?;
+        if let Some(snr) = gs.daq.snr_db {
+            return Err(ConfigError {
+                option: "snr-db",
+                value: format!("{snr} (unresolved)"),
+                allowed: "a noise level measured first (dynamics::resolve_snr)".into(),
+            });
+        }
         Ok(())
     }
 

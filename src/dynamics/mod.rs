@@ -9,6 +9,7 @@ pub mod model;
 mod pose;
 mod profile;
 mod sensor;
+mod snr;
 mod stepper;
 pub mod validity;
 
@@ -18,5 +19,6 @@ pub use modal::{ModalResult, ModeClass, natural_frequencies};
 pub use model::Model;
 pub use pose::Pose;
 pub use profile::{PAPER_RUN_UP, ProfileError, SpeedProfile};
+pub use snr::{SnrLevel, resolve_snr};
 pub use stepper::{MAX_MESHES, Sample, Simulation, StateView};
 pub use validity::{Validity, Verdict};

@@ -31,6 +31,11 @@ pub struct Daq {
     pub accelerometer: Option<Accelerometer>,
     /// White Gaussian noise added to each sample, RMS m/s² (0: none).
     pub noise_m_per_s2_rms: f64,
+    /// The noise given as a signal-to-noise ratio instead, dB (None: `noise_m_per_s2_rms`
+    /// decides): the noise RMS is the clean signal's RMS over the analysed window times
+    /// 10^(−snr/20), measured by a clean pass of the same run before it
+    /// ([`crate::dynamics::resolve_snr`]). Exclusive with `noise_m_per_s2_rms`.
+    pub snr_db: Option<f64>,
     /// The ADC (after the noise).
     pub adc: Option<Adc>,
     /// The noise generator's seed (the same seed, the same bits).
@@ -40,7 +45,16 @@ pub struct Daq {
 impl Daq {
     /// Whether any stage is on.
     pub fn is_on(&self) -> bool {
-        self.accelerometer.is_some() || self.noise_m_per_s2_rms > 0.0 || self.adc.is_some()
+        self.accelerometer.is_some()
+            || self.noise_m_per_s2_rms > 0.0
+            || self.snr_db.is_some()
+            || self.adc.is_some()
+    }
+
+    /// The noise RMS that gives `snr_db` on a signal of RMS `signal_rms` (m/s²): the
+    /// power ratio's definition, SNR = 20 log10(RMS_signal / RMS_noise).
+    pub fn noise_rms_for_snr(signal_rms: f64, snr_db: f64) -> f64 {
+        signal_rms * 10f64.powf(-snr_db / 20.0)
     }
 
     /// Checks every value against its allowed range: the error is (key, reason).
@@ -68,6 +82,23 @@ impl Daq {
                 ),
             ));
         }
+        if let Some(snr) = self.snr_db {
+            if !(snr.is_finite() && (SNR_DB_MIN..=SNR_DB_MAX).contains(&snr)) {
+                return Err((
+                    "snr_db",
+                    format!("must be in [{SNR_DB_MIN}, {SNR_DB_MAX}] dB, got {snr}"),
+                ));
+            }
+            if self.noise_m_per_s2_rms > 0.0 {
+                return Err((
+                    "snr_db",
+                    format!(
+                        "and noise_m_per_s2_rms ({}) both set the noise: give one of them",
+                        self.noise_m_per_s2_rms
+                    ),
+                ));
+            }
+        }
         if let Some(adc) = self.adc {
             if !(2..=32).contains(&adc.bits) {
                 return Err(("bits", format!("must be in 2..=32, got {}", adc.bits)));
@@ -83,6 +114,11 @@ impl Daq {
     }
 }
 
+/// The range of `snr_db`, dB: from noise 10× the signal's RMS to noise 10⁻⁶ of it.
+pub const SNR_DB_MIN: f64 = -20.0;
+/// See [`SNR_DB_MIN`].
+pub const SNR_DB_MAX: f64 = 120.0;
+
 /// `[daq]` as written in a preset (every key optional; the accelerometer needs both of
 /// its keys, the ADC both of its).
 #[derive(Debug, Default, Deserialize)]
@@ -92,6 +128,7 @@ pub(crate) struct DaqFile {
     damping_ratio: Option<f64>,
     #[serde(default)]
     noise_m_per_s2_rms: f64,
+    snr_db: Option<f64>,
     bits: Option<u32>,
     range_m_per_s2: Option<f64>,
     #[serde(default)]
@@ -125,6 +162,7 @@ impl DaqFile {
         let daq = Daq {
             accelerometer,
             noise_m_per_s2_rms: self.noise_m_per_s2_rms,
+            snr_db: self.snr_db,
             adc,
             seed: self.seed,
         };

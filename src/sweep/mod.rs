@@ -8,7 +8,9 @@ mod table;
 
 use serde::Serialize;
 
+use crate::dynamics::load_sharing::{LoadShare, LoadShareMeter};
 use crate::dynamics::{RunConfig, Simulation, SpeedProfile, Validity, Verdict};
+use crate::gearset::errors::ErrorSpecError;
 use crate::gearset::{GearSet, Kinematics, SensorModel};
 use crate::mesh::{Fault, FaultError};
 use crate::signal::angle::CarrierAngle;
@@ -18,7 +20,7 @@ use crate::signal::orders::{OrderResampler, default_samples_per_rev};
 use crate::signal::{Analyzer, BandChoice, Stats, Window, cursors, line_value};
 
 pub use table::{
-    COLUMNS, FORMAT_VERSION, SweepFile, TableError, merge, read_csv, write_csv, write_json,
+    COLUMNS, FORMAT_VERSION, Layout, SweepFile, TableError, merge, read_csv, write_csv, write_json,
 };
 
 /// The paper's breakage sizes.
@@ -96,6 +98,17 @@ impl Grid {
         Ok(Self {
             breakages,
             speeds_rpm,
+        })
+    }
+
+    /// A grid whose sizes fill error templates only (no fault template): any finite
+    /// sizes, the templates' own checks give their ranges.
+    pub fn of_error_sizes(sizes: Vec<f64>, speeds_rpm: Vec<f64>) -> Result<Self, GridError> {
+        check_list("size", &sizes, f64::is_finite, "a finite number")?;
+        let speeds = Self::new(vec![0.0], speeds_rpm)?.speeds_rpm;
+        Ok(Self {
+            breakages: sizes,
+            speeds_rpm: speeds,
         })
     }
 
@@ -196,16 +209,25 @@ pub struct SweepSettings {
     /// Sensor sample rate, Hz.
     pub sample_rate_hz: f64,
     /// The fault of every point, a spec whose `{}` takes the point's size (the grid's
-    /// first axis): `break@planet1#1,size={}` is the paper's sweep.
-    pub fault_template: String,
+    /// first axis): `break@planet1#1,size={}` is the paper's sweep. None: no fault of
+    /// its own (a sweep of error templates).
+    pub fault_template: Option<String>,
     /// Faults every point has besides the template's (a preset's `[[faults]]`).
     pub extra_faults: Vec<Fault>,
+    /// Manufacturing errors whose `{}` takes the point's size, added to the gear set's
+    /// own (`--error 'pin@planet1,tangential_um={}'`): a sweep over an error's size.
+    pub error_templates: Vec<String>,
     /// A set-speed profile every point follows (its grid speed is then the profile's final
     /// speed); None: each point's constant grid speed.
     pub speed_profile: Option<SpeedProfile>,
     /// Add the condition indicators of the analysed window's TSA to every row (order
     /// tracked from the run's carrier speed, see [`crate::signal::diagnose`]).
     pub indicators: bool,
+}
+
+/// A template with its `{}` replaced by `size` (its shortest exact text).
+fn fill(template: &str, size: f64) -> String {
+    template.replace("{}", &size.to_string())
 }
 
 /// The default template: the paper's broken tooth on planet `planet` (0-based), tooth
@@ -223,32 +245,70 @@ impl SweepSettings {
             band: BandChoice::Fixed(1700.0, 2500.0),
             dt_s: 1e-6,
             sample_rate_hz: 40_000.0,
-            fault_template: breakage_template(0, 1),
+            fault_template: Some(breakage_template(0, 1)),
             extra_faults: Vec::new(),
+            error_templates: Vec::new(),
             speed_profile: None,
             indicators: false,
         }
     }
 
-    /// The fault at grid size `size` (the template with `{}` replaced).
-    pub fn fault(&self, size: f64) -> Result<Fault, FaultError> {
-        Fault::parse(&self.fault_template.replace("{}", &size.to_string()))
+    /// The fault at grid size `size` (the template with `{}` replaced), if there is one.
+    pub fn fault(&self, size: f64) -> Result<Option<Fault>, FaultError> {
+        self.fault_template
+            .as_ref()
+            .map(|t| Fault::parse(&fill(t, size)))
+            .transpose()
     }
 
-    /// Checks the template against `gs` at every size of `grid`, before anything runs.
-    pub fn check_faults(&self, gs: &GearSet, grid: &Grid) -> Result<(), FaultError> {
-        if !self.fault_template.contains("{}") {
-            return Err(FaultError {
-                spec: self.fault_template.clone(),
+    /// The gear set of grid size `size`: `gs` with the error templates filled in added.
+    pub fn gear_set(&self, gs: &GearSet, size: f64) -> Result<GearSet, ErrorSpecError> {
+        let mut out = gs.clone();
+        let specs: Vec<String> = self.error_templates.iter().map(|t| fill(t, size)).collect();
+        crate::gearset::errors::add_specs(&mut out, &specs)?;
+        Ok(out)
+    }
+
+    /// Checks the templates against `gs` at every size of `grid`, before anything runs:
+    /// a fault template, an error template or both, each with `{}`. The error is the
+    /// option's name and why.
+    pub fn check_templates(&self, gs: &GearSet, grid: &Grid) -> Result<(), (&'static str, String)> {
+        if self.fault_template.is_none() && self.error_templates.is_empty() {
+            return Err((
+                "--fault",
+                "a sweep needs a fault template or an error template with `{}`".into(),
+            ));
+        }
+        if let Some(t) = self.fault_template.as_ref().filter(|t| !t.contains("{}")) {
+            return Err(("--fault", FaultError {
+                spec: t.clone(),
                 reason: "a sweep's fault template needs `{}` where each --size goes, e.g. crack@planet1#1,depth={}".into(),
-            });
+            }.to_string()));
+        }
+        if let Some(t) = self.error_templates.iter().find(|t| !t.contains("{}")) {
+            return Err((
+                "--error",
+                format!(
+                    "`{t}`: an error template needs `{{}}` where each --size goes, e.g. pin@planet1,tangential_um={{}}"
+                ),
+            ));
         }
         for &p in &grid.breakages {
+            let with_errors = self
+                .gear_set(gs, p)
+                .map_err(|e| ("--error", e.to_string()))?;
             let mut all = self.extra_faults.clone();
-            all.push(self.fault(p)?);
-            crate::mesh::faults::check_all(&all, gs)?;
+            all.extend(self.fault(p).map_err(|e| ("--fault", e.to_string()))?);
+            crate::mesh::faults::check_all(&all, &with_errors)
+                .map_err(|e| ("--fault", e.to_string()))?;
         }
         Ok(())
+    }
+
+    /// Whether the points' gear sets have manufacturing errors or friction, so their
+    /// rows carry the planets' load shares.
+    pub fn realistic(&self, gs: &GearSet) -> bool {
+        !self.error_templates.is_empty() || !gs.errors.is_empty() || gs.friction.is_on()
     }
 
     /// The run configuration of `point`.
@@ -262,7 +322,7 @@ impl SweepSettings {
                 .extra_faults
                 .iter()
                 .copied()
-                .chain([self.fault(point.breakage)?])
+                .chain(self.fault(point.breakage)?)
                 .collect(),
         };
         Ok(match &self.speed_profile {
@@ -316,6 +376,18 @@ pub struct SweepRow {
     /// --planet-separation` does (NaN where they could not be computed).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub planet_indicators: Vec<Indicators>,
+    /// The point's manufacturing errors (specs joined by `; `; empty without; not a CSV
+    /// column: the CSV's settings line has the templates, `size` their value).
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub errors: String,
+    /// Each planet's load share of the mean mesh forces over the analysed window
+    /// ([`LoadShare`]), for a gear set with errors or friction (empty: a perfect one; NaN
+    /// for an invalid run).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub load_share: Vec<f64>,
+    /// K_γ, the largest of `load_share` (None where it is empty).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub k_gamma: Option<f64>,
 }
 
 /// A row and what it could not report (unresolved lines, the verdict's reasons).
@@ -347,6 +419,9 @@ pub struct SimulatedSignal {
     pub carrier_rpm_mean: f64,
     /// The run's validity verdict.
     pub validity: Validity,
+    /// The planets' load shares of the mean mesh forces over the window, for a gear set
+    /// with manufacturing errors or friction (None: a perfect one, whose shares are 1).
+    pub load_share: Option<LoadShare>,
 }
 
 /// Simulates one run and keeps the signal from `from_s` on.
@@ -357,10 +432,17 @@ pub fn simulate_signal(
     from_s: f64,
     mut progress: impl FnMut(u64),
 ) -> Result<SimulatedSignal, String> {
-    config.validate(gs).map_err(|e| e.to_string())?;
+    config.validate_parameters(gs).map_err(|e| e.to_string())?;
+    // A noise level given as an SNR is each run's own (a clean pass of it first).
+    let (gs, _) = crate::dynamics::resolve_snr(gs, config, from_s, duration_s)?;
+    let gs = &gs;
     let samples = (duration_s * config.sample_rate_hz).round() as u64;
     let mut sim = Simulation::new(gs, config);
     sim.judge_from(from_s);
+    let mut meter = (!gs.errors.is_empty() || gs.friction.is_on()).then(|| {
+        sim.keep_mesh_forces();
+        LoadShareMeter::new(gs.planet_count())
+    });
     let mut signal = Vec::new();
     let mut carrier_rpm = Vec::new();
     for i in 0..samples {
@@ -368,6 +450,9 @@ pub fn simulate_signal(
         if s.time_s > from_s + 1e-12 {
             signal.push(s.analysed(gs.sensor.model));
             carrier_rpm.push(s.carrier_speed_rpm);
+            if let Some(m) = &mut meter {
+                m.add(sim.mesh_forces_n());
+            }
         }
         if i % 4096 == 4095 {
             progress(4096);
@@ -385,6 +470,7 @@ pub fn simulate_signal(
         carrier_rpm,
         carrier_rpm_mean,
         validity: sim.validity(),
+        load_share: meter.and_then(|m| m.shares()).map(|(mean, _)| mean),
     })
 }
 
@@ -396,11 +482,15 @@ pub fn run_point(
     progress: impl FnMut(u64),
 ) -> Result<PointResult, String> {
     let config = settings.config(point).map_err(|e| e.to_string())?;
+    let gs = &settings
+        .gear_set(gs, point.breakage)
+        .map_err(|e| e.to_string())?;
     let SimulatedSignal {
         signal: x,
         carrier_rpm,
         carrier_rpm_mean,
         validity,
+        load_share,
     } = simulate_signal(
         gs,
         &config,
@@ -459,7 +549,7 @@ pub fn run_point(
     } else {
         (None, Vec::new())
     };
-    let row = SweepRow {
+    let mut row = SweepRow {
         index: point.index,
         breakage: point.breakage,
         speed_rpm: point.speed_rpm,
@@ -482,7 +572,21 @@ pub fn run_point(
             .join("; "),
         indicators,
         planet_indicators,
+        errors: if gs.errors.is_empty() {
+            String::new()
+        } else {
+            crate::gearset::errors::describe(&gs.errors)
+        },
+        load_share: Vec::new(),
+        k_gamma: None,
     };
+    // An invalid run's forces are not a load share (record and simulate say the same).
+    if let Some(l) = load_share {
+        let ok = validity.verdict != Verdict::Invalid;
+        let nan_if_invalid = |x: f64| if ok { x } else { f64::NAN };
+        row.load_share = l.load_share.iter().map(|&x| nan_if_invalid(x)).collect();
+        row.k_gamma = Some(nan_if_invalid(l.k_gamma));
+    }
     warnings.extend(validity.reasons.iter().map(|r| {
         format!(
             "point {} (p = {}, {} rpm) is {}: {r}",

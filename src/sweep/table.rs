@@ -20,6 +20,7 @@ use crate::signal::indicators::Indicators;
 /// Version of the CSV layout; merge refuses files of another version (v2 added
 /// `verdict` and `contact_loss_max`, and NaN for unresolved envelope lines; v3 `size` and
 /// `fault`, the point's fault spec, quoted since it holds commas; it is the last column).
+/// The optional load-share columns came within v3: a file without them reads as before.
 pub const FORMAT_VERSION: u32 = 3;
 
 /// The column of the verdict (text); every other column is a number.
@@ -28,7 +29,8 @@ const VERDICT_COLUMN: usize = 11;
 /// The CSV columns: [`SweepRow::values`] with `verdict` inserted at `VERDICT_COLUMN`,
 /// then the fault spec. A sweep with indicators has the 11 columns `tsa_rms` … `tsa_slf`
 /// ([`Indicators::NAMES`]) before `fault`, and with separated planets 11 more per planet,
-/// `planet1_rms` … `planetN_slf` (`columns`).
+/// `planet1_rms` … `planetN_slf`; a sweep of gear sets with errors or friction then has
+/// `load_share_planet1` … `load_share_planetN` and `k_gamma` (`columns`).
 pub const COLUMNS: [&str; 15] = [
     "index",
     "breakage",
@@ -47,28 +49,62 @@ pub const COLUMNS: [&str; 15] = [
     "fault",
 ];
 
-/// The header's columns, with or without the indicator columns, and with those of
-/// `planets` separated planets.
-pub fn columns(with_indicators: bool, planets: usize) -> Vec<String> {
-    let n = COLUMNS.len();
-    let mut c: Vec<String> = COLUMNS[..n - 1].iter().map(|s| s.to_string()).collect();
-    if with_indicators {
-        c.extend(Indicators::NAMES.iter().map(|n| format!("tsa_{n}")));
-        for p in 1..=planets {
-            c.extend(Indicators::NAMES.iter().map(|n| format!("planet{p}_{n}")));
-        }
-    }
-    c.push(COLUMNS[n - 1].to_string());
-    c
+/// Which optional columns a sweep file has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Layout {
+    /// The TSA's indicator columns.
+    pub indicators: bool,
+    /// How many separated planets' indicator columns (with `indicators`).
+    pub planets: usize,
+    /// How many planets' load-share columns (then also `k_gamma`; 0: none).
+    pub load_shares: usize,
 }
 
-/// The indicator columns a header has: none, the TSA's, and how many planets' (None: not
-/// a header [`columns`] writes).
-fn header_layout(header: &str) -> Option<(bool, usize)> {
-    let planets = header.matches(",planet").count() / Indicators::NAMES.len();
-    [(false, 0), (true, planets)]
-        .into_iter()
-        .find(|&(with, p)| header == columns(with, p).join(","))
+impl Layout {
+    /// The layout that holds `rows`.
+    pub fn of(rows: &[SweepRow]) -> Self {
+        Self {
+            indicators: rows.iter().any(|r| r.indicators.is_some()),
+            planets: rows
+                .iter()
+                .map(|r| r.planet_indicators.len())
+                .max()
+                .unwrap_or(0),
+            load_shares: rows.iter().map(|r| r.load_share.len()).max().unwrap_or(0),
+        }
+    }
+
+    /// The header's columns.
+    pub fn columns(&self) -> Vec<String> {
+        let n = COLUMNS.len();
+        let mut c: Vec<String> = COLUMNS[..n - 1].iter().map(|s| s.to_string()).collect();
+        if self.indicators {
+            c.extend(Indicators::NAMES.iter().map(|n| format!("tsa_{n}")));
+            for p in 1..=self.planets {
+                c.extend(Indicators::NAMES.iter().map(|n| format!("planet{p}_{n}")));
+            }
+        }
+        if self.load_shares > 0 {
+            c.extend((1..=self.load_shares).map(|p| format!("load_share_planet{p}")));
+            c.push("k_gamma".into());
+        }
+        c.push(COLUMNS[n - 1].to_string());
+        c
+    }
+
+    /// The layout of a header (None: not a header [`Self::columns`] writes).
+    fn of_header(header: &str) -> Option<Self> {
+        let planets = header.matches(",planet").count() / Indicators::NAMES.len();
+        let load_shares = header.matches(",load_share_planet").count();
+        [false, true]
+            .into_iter()
+            .map(|indicators| Self {
+                indicators,
+                planets: if indicators { planets } else { 0 },
+                load_shares,
+            })
+            .find(|l| header == l.columns().join(","))
+    }
 }
 
 /// A sweep's results with what identifies the sweep.
@@ -178,6 +214,9 @@ impl SweepRow {
             fault,
             indicators: None,
             planet_indicators: Vec::new(),
+            errors: String::new(),
+            load_share: Vec::new(),
+            k_gamma: None,
         }
     }
 }
@@ -196,14 +235,8 @@ pub fn write_csv(path: &Path, file: &SweepFile) -> Result<(), TableError> {
     out.push_str(&format!("# settings: {}\n", file.settings));
     out.push_str(&format!("# grid: {}\n", file.grid));
     out.push_str(&format!("# shard: {}\n", file.shard));
-    let with_indicators = file.rows.iter().any(|r| r.indicators.is_some());
-    let planets = file
-        .rows
-        .iter()
-        .map(|r| r.planet_indicators.len())
-        .max()
-        .unwrap_or(0);
-    out.push_str(&columns(with_indicators, planets).join(","));
+    let layout = Layout::of(&file.rows);
+    out.push_str(&layout.columns().join(","));
     out.push('\n');
     for r in &file.rows {
         let v = r.values();
@@ -214,13 +247,20 @@ pub fn write_csv(path: &Path, file: &SweepFile) -> Result<(), TableError> {
             .chain(v[4..].iter().map(|x| format!("{x:e}")))
             .collect();
         cells.insert(VERDICT_COLUMN, r.verdict.name().to_string());
-        if with_indicators {
+        if layout.indicators {
             let nan = [f64::NAN; 11];
             let tsa = r.indicators.map_or(nan, |i| i.values());
             let planet = |p: usize| r.planet_indicators.get(p).map_or(nan, Indicators::values);
-            for v in std::iter::once(tsa).chain((0..planets).map(planet)) {
+            for v in std::iter::once(tsa).chain((0..layout.planets).map(planet)) {
                 cells.extend(v.iter().map(|x| format!("{x:e}")));
             }
+        }
+        if layout.load_shares > 0 {
+            let share = |p: usize| r.load_share.get(p).copied().unwrap_or(f64::NAN);
+            let values = (0..layout.load_shares)
+                .map(share)
+                .chain([r.k_gamma.unwrap_or(f64::NAN)]);
+            cells.extend(values.map(|x| format!("{x:e}")));
         }
         cells.push(format!("\"{}\"", r.fault.replace('"', "")));
         out.push_str(&cells.join(","));
@@ -278,9 +318,9 @@ pub fn read_csv(path: &Path) -> Result<SweepFile, TableError> {
     let grid = header("# grid:")?;
     let shard = header("# shard:")?;
     let header_columns = header("")?;
-    let (with_indicators, planets) = header_layout(&header_columns)
+    let layout = Layout::of_header(&header_columns)
         .ok_or_else(|| fmt(5, format!("unexpected columns `{header_columns}`")))?;
-    let names = columns(with_indicators, planets);
+    let names = layout.columns();
     let mut rows = Vec::new();
     let mut failures = Vec::new();
     for (i, l) in lines {
@@ -325,11 +365,17 @@ pub fn read_csv(path: &Path) -> Result<SweepFile, TableError> {
         let fault = cells[names.len() - 1].trim().trim_matches('"').to_string();
         let base: [f64; 13] = std::array::from_fn(|k| v[k]);
         let mut row = SweepRow::from_values(base, verdict, fault);
-        if with_indicators {
+        let mut at = 13;
+        if layout.indicators {
             let block =
-                |b: usize| Indicators::from_values(std::array::from_fn(|k| v[13 + 11 * b + k]));
+                |b: usize| Indicators::from_values(std::array::from_fn(|k| v[at + 11 * b + k]));
             row.indicators = Some(block(0));
-            row.planet_indicators = (1..=planets).map(block).collect();
+            row.planet_indicators = (1..=layout.planets).map(block).collect();
+            at += 11 * (1 + layout.planets);
+        }
+        if layout.load_shares > 0 {
+            row.load_share = v[at..at + layout.load_shares].to_vec();
+            row.k_gamma = Some(v[at + layout.load_shares]);
         }
         rows.push(row);
     }
