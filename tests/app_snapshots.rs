@@ -223,6 +223,7 @@ fn gear_view_snapshot(
                 faults: labels.clone(),
                 caption: caption.clone(),
                 sensor,
+                load_share: None,
             };
             gear_view::show(ui, &mut options, &input, egui::vec2(480.0, 480.0));
         });

@@ -153,3 +153,58 @@ fn the_pace_holds_the_simulation_to_a_multiple_of_real_time() {
         "{simulated_s} s simulated in {wall_s} s"
     );
 }
+
+/// A gear set with a pin error: the thread reports the planets' load shares from 1 s on,
+/// the same numbers `LoadShareMeter` gives on the run's own mesh forces (so the explorer's
+/// row says what `simulate` says); a preset's `snr_db` is measured on the thread before
+/// the run.
+#[test]
+fn realistic_runs_report_load_shares_and_measure_an_snr() {
+    let mut gs = GearSet::load("yang2017").unwrap();
+    gearscope::gearset::errors::add_specs(&mut gs, &["pin@planet1,tangential_um=2".into()])
+        .unwrap();
+    gs.daq.snr_db = Some(20.0);
+    let run = RunSetup {
+        gear_set: gs,
+        config: RunConfig::paper(237.0),
+        with_healthy: false,
+        duration_s: Some(1.1),
+        pose_every: 400,
+    };
+    let w = Worker::spawn(run, || {}).unwrap();
+    assert!(w.send(Command::Run));
+    let batches = collect(&w, |b| b.iter().any(|x| x.halt == Some(Halt::Finished)));
+    let before: Vec<_> = batches
+        .iter()
+        .filter(|b| b.samples.last().is_some_and(|s| s.time_s < 1.0))
+        .collect();
+    assert!(before.iter().all(|b| b.load_share.is_none()));
+    let last = batches
+        .iter()
+        .rev()
+        .find_map(|b| b.load_share.clone())
+        .unwrap();
+    // 2 µm of pin error on yang2017 (linear law): planet 1 carries more, the shares sum to
+    // N (to rounding: they are N F_n / ΣF).
+    assert!(last.load_share[0] > 1.05, "{:?}", last.load_share);
+    let sum: f64 = last.load_share.iter().sum();
+    assert!((sum - 3.0).abs() < 1e-9, "{sum}");
+    // The noise is in: against the same run without it, over 1-1.1 s, the difference's
+    // RMS is 0.1 of the signal's (20 dB; the level was measured over 1-2 s, whose RMS
+    // differs from this window's by a few %, and 4 400 noise samples scatter by 1 %: 10 %).
+    let mut clean_gs = GearSet::load("yang2017").unwrap();
+    gearscope::gearset::errors::add_specs(&mut clean_gs, &["pin@planet1,tangential_um=2".into()])
+        .unwrap();
+    let mut sim = gearscope::dynamics::Simulation::new(&clean_gs, &RunConfig::paper(237.0));
+    let (mut signal, mut noise) = (0.0, 0.0);
+    for s in batches.iter().flat_map(|b| &b.samples) {
+        let c = sim.next_sample().unwrap();
+        assert_eq!(c.time_s, s.time_s);
+        if s.time_s > 1.0 {
+            signal += c.signal_m_per_s2 * c.signal_m_per_s2;
+            noise += (s.signal_m_per_s2 - c.signal_m_per_s2).powi(2);
+        }
+    }
+    let ratio = (noise / signal).sqrt();
+    assert!((ratio - 0.1).abs() < 0.01, "{ratio}");
+}

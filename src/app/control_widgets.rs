@@ -4,7 +4,10 @@
 
 use egui::DragValue;
 
-use super::settings::Settings;
+use super::settings::{
+    DEFAULT_ACCEL_DAMPING_RATIO, DEFAULT_ACCEL_RESONANCE_HZ, DEFAULT_ADC_BITS,
+    DEFAULT_ADC_RANGE_M_PER_S2, Settings,
+};
 
 /// A list of specs: each editable and removable, and a field to add one (`hint` its
 /// example); the faults' and the errors' lists.
@@ -46,11 +49,11 @@ pub(super) fn spec_list(
 }
 
 /// A value that is the preset's unless its box is ticked (then `default` to start).
-pub(super) fn optional(
+pub(super) fn optional<T: egui::emath::Numeric>(
     ui: &mut egui::Ui,
     name: &str,
-    value: &mut Option<f64>,
-    default: f64,
+    value: &mut Option<T>,
+    default: T,
     help: &str,
 ) {
     ui.horizontal(|ui| {
@@ -61,8 +64,8 @@ pub(super) fn optional(
                 // Named by its checkbox for screen readers (and kittest's check).
                 ui.add(
                     DragValue::new(v)
-                        .range(0.0..=f64::MAX)
-                        .speed((default * 0.01).max(1e-12)),
+                        .range(T::from_f64(0.0)..=T::MAX)
+                        .speed((default.to_f64() * 0.01).max(1e-12)),
                 )
                 .labelled_by(label);
             }
@@ -97,5 +100,36 @@ pub(super) fn realism_controls(ui: &mut egui::Ui, s: &mut Settings) {
         &mut s.noise_m_per_s2_rms,
         0.5,
         "White noise added to each sensor sample (seeded: the same run, the same bits). Unset: the preset's [daq].",
+    );
+    let chain = "The measurement chain (the guide's \"Sensors and sampling\" page): either value of a stage puts the stage in; the other is the preset's, else the default shown when ticked. Unset: the preset's [daq].";
+    optional(
+        ui,
+        "accelerometer f_n (Hz)",
+        &mut s.accel_resonance_hz,
+        DEFAULT_ACCEL_RESONANCE_HZ,
+        &format!(
+            "{chain} A single-degree-of-freedom accelerometer: its resonance, > 0 Hz (use antialiased sampling with one below the modes)."
+        ),
+    );
+    optional(
+        ui,
+        "accelerometer ζ",
+        &mut s.accel_damping_ratio,
+        DEFAULT_ACCEL_DAMPING_RATIO,
+        &format!("{chain} Its damping ratio, in (0, 1]."),
+    );
+    optional(
+        ui,
+        "ADC bits",
+        &mut s.adc_bits,
+        DEFAULT_ADC_BITS,
+        &format!("{chain} The ADC's resolution, 2..=32 bits; clipped values are counted."),
+    );
+    optional(
+        ui,
+        "ADC range (±m/s²)",
+        &mut s.adc_range_m_per_s2,
+        DEFAULT_ADC_RANGE_M_PER_S2,
+        &format!("{chain} Its full scale, > 0."),
     );
 }

@@ -110,6 +110,9 @@ pub struct GearViewInput<'a> {
     pub caption: String,
     /// The transfer-path sensor on the housing, when the run has one.
     pub sensor: Option<SensorMark>,
+    /// Each planet's load share, shown under its label (a gear set with errors or
+    /// friction, once measured).
+    pub load_share: Option<Vec<f64>>,
 }
 
 /// The housing accelerometer of the transfer-path model, for drawing.
@@ -234,10 +237,14 @@ pub fn show(
     }
     if options.labels {
         for (i, b) in input.frame.bodies.iter().enumerate().skip(3) {
+            let share = input.load_share.as_ref().and_then(|l| l.get(i - 3));
             painter.text(
                 to_screen(DVec2::new(b[0], b[1])),
                 Align2::CENTER_CENTER,
-                format!("P{}", i - 2),
+                match share {
+                    Some(l) => format!("P{}\nL {l:.3}", i - 2),
+                    None => format!("P{}", i - 2),
+                },
                 FontId::proportional(13.0),
                 text,
             );

@@ -136,6 +136,8 @@ pub struct Explorer {
     validity: Option<Validity>,
     /// The stage's largest Floquet multiplier at the applied speed.
     max_multiplier: Option<Result<f64, String>>,
+    /// The planets' load shares from 1 s on (a gear set with errors or friction).
+    load_share: Option<crate::dynamics::load_sharing::LoadShare>,
     playback: Playback,
     hover_s: Option<f64>,
     view: GearViewOptions,
@@ -200,6 +202,7 @@ impl Explorer {
             halt: None,
             validity: None,
             max_multiplier: None,
+            load_share: None,
             playback: Playback::default(),
             hover_s: None,
             view: GearViewOptions::default(),
@@ -244,6 +247,7 @@ impl Explorer {
         self.halt = None;
         self.validity = None;
         self.max_multiplier = None;
+        self.load_share = None;
         self.playback.time_s = 0.0;
         if self.running {
             self.worker.send(Command::Run);
@@ -270,6 +274,9 @@ impl Explorer {
             }
             if b.max_multiplier.is_some() {
                 self.max_multiplier = b.max_multiplier;
+            }
+            if b.load_share.is_some() {
+                self.load_share = b.load_share;
             }
             if let Some(h) = b.halt {
                 if h != Halt::Paused {
@@ -518,6 +525,10 @@ impl Explorer {
         ui.separator();
         facts::frequency_help(ui, &self.loaded.kinematics(self.applied.set_speed_rpm));
         facts::stability_row(ui, self.max_multiplier.as_ref());
+        let gs = self.loaded.gs();
+        if !gs.errors.is_empty() || gs.friction.is_on() {
+            facts::load_share_row(ui, self.load_share.as_ref());
+        }
     }
 
     fn toolbar(&mut self, ui: &mut egui::Ui, span: (f64, f64)) {
@@ -648,6 +659,7 @@ impl Explorer {
                     faults: self.loaded.faults.clone(),
                     caption: format!("t = {t:.6} s"),
                     sensor: self.loaded.sensor_mark,
+                    load_share: self.load_share.as_ref().map(|l| l.load_share.clone()),
                 };
                 gear_view::show(ui, &mut self.view, &input, egui::vec2(side, side));
             }

@@ -10,6 +10,16 @@ use crate::signal::BandChoice;
 /// The paper's seven set speeds, rpm (quick picks).
 pub use crate::sweep::PAPER_SPEEDS_RPM;
 
+/// The measurement chain's values a control starts from where the preset has none (the
+/// `rig-realistic` preset's).
+pub const DEFAULT_ACCEL_RESONANCE_HZ: f64 = 25_000.0;
+/// See [`DEFAULT_ACCEL_RESONANCE_HZ`].
+pub const DEFAULT_ACCEL_DAMPING_RATIO: f64 = 0.05;
+/// See [`DEFAULT_ACCEL_RESONANCE_HZ`].
+pub const DEFAULT_ADC_BITS: u32 = 16;
+/// See [`DEFAULT_ACCEL_RESONANCE_HZ`].
+pub const DEFAULT_ADC_RANGE_M_PER_S2: f64 = 1000.0;
+
 /// Control-panel values (SI except where a name says otherwise).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Settings {
@@ -30,6 +40,16 @@ pub struct Settings {
     pub friction_coeff: Option<f64>,
     /// The measurement chain's noise, m/s² RMS; None keeps the preset's `[daq]`.
     pub noise_m_per_s2_rms: Option<f64>,
+    /// The accelerometer's resonance f_n, Hz, and damping ratio ζ; either set puts an
+    /// accelerometer in the chain (the other from the preset's, else 25 kHz / 0.05).
+    pub accel_resonance_hz: Option<f64>,
+    /// See `accel_resonance_hz`.
+    pub accel_damping_ratio: Option<f64>,
+    /// The ADC's bits and full scale (±m/s²); either set puts an ADC in the chain (the
+    /// other from the preset's, else 16 bits / ±1000 m/s²).
+    pub adc_bits: Option<u32>,
+    /// See `adc_bits`.
+    pub adc_range_m_per_s2: Option<f64>,
     /// Mesh-stiffness model; None keeps the preset's.
     pub stiffness_model: Option<StiffnessModel>,
     /// Set carrier speed, rpm.
@@ -79,6 +99,10 @@ impl Default for Settings {
             errors: Vec::new(),
             friction_coeff: None,
             noise_m_per_s2_rms: None,
+            accel_resonance_hz: None,
+            accel_damping_ratio: None,
+            adc_bits: None,
+            adc_range_m_per_s2: None,
             stiffness_model: None,
             set_speed_rpm: 237.0,
             run_up: false,
@@ -181,6 +205,32 @@ impl Settings {
         if let Some(rms) = self.noise_m_per_s2_rms {
             gs.daq.noise_m_per_s2_rms = rms;
             gs.daq.snr_db = None;
+        }
+        if self.accel_resonance_hz.is_some() || self.accel_damping_ratio.is_some() {
+            let preset = gs.daq.accelerometer;
+            gs.daq.accelerometer = Some(crate::gearset::Accelerometer {
+                resonance_hz: self
+                    .accel_resonance_hz
+                    .or(preset.map(|a| a.resonance_hz))
+                    .unwrap_or(DEFAULT_ACCEL_RESONANCE_HZ),
+                damping_ratio: self
+                    .accel_damping_ratio
+                    .or(preset.map(|a| a.damping_ratio))
+                    .unwrap_or(DEFAULT_ACCEL_DAMPING_RATIO),
+            });
+        }
+        if self.adc_bits.is_some() || self.adc_range_m_per_s2.is_some() {
+            let preset = gs.daq.adc;
+            gs.daq.adc = Some(crate::gearset::Adc {
+                bits: self
+                    .adc_bits
+                    .or(preset.map(|a| a.bits))
+                    .unwrap_or(DEFAULT_ADC_BITS),
+                range_m_per_s2: self
+                    .adc_range_m_per_s2
+                    .or(preset.map(|a| a.range_m_per_s2))
+                    .unwrap_or(DEFAULT_ADC_RANGE_M_PER_S2),
+            });
         }
         gs.daq.check().map_err(|(key, why)| {
             SettingsError::Config(format!("measurement chain: {key} {why}"))
@@ -294,6 +344,23 @@ mod tests {
             ..Settings::default()
         });
         assert!(noise.contains("noise_m_per_s2_rms"), "{noise}");
+        // One of a stage's two values puts the stage in, the other the default; a bad
+        // one is named with its range.
+        let gs = Settings {
+            accel_damping_ratio: Some(0.1),
+            adc_bits: Some(12),
+            ..Settings::default()
+        }
+        .gear_set()
+        .unwrap();
+        let (a, adc) = (gs.daq.accelerometer.unwrap(), gs.daq.adc.unwrap());
+        assert_eq!((a.resonance_hz, a.damping_ratio), (25_000.0, 0.1));
+        assert_eq!((adc.bits, adc.range_m_per_s2), (12, 1000.0));
+        let bits = bad(Settings {
+            adc_bits: Some(40),
+            ..Settings::default()
+        });
+        assert!(bits.contains("2..=32"), "{bits}");
     }
 
     #[test]

@@ -8,6 +8,7 @@ use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
 
 use super::pace::Pace;
+use crate::dynamics::load_sharing::{LoadShare, LoadShareMeter};
 use crate::dynamics::{
     Pose, RunConfig, Sample, SimError, Simulation, Validity, resolve_snr, stability,
 };
@@ -98,6 +99,9 @@ pub struct Batch {
     /// The largest Floquet multiplier of the run's stage at its set speed (first batch
     /// of a run), or why it could not be computed.
     pub max_multiplier: Option<Result<f64, String>>,
+    /// The planets' load shares of the mean mesh forces from [`JUDGE_FROM_S`] on (batches
+    /// with samples of a gear set with manufacturing errors or friction, once past it).
+    pub load_share: Option<LoadShare>,
 }
 
 /// Handle of the simulation thread; dropping it shuts the thread down and joins it.
@@ -167,6 +171,9 @@ struct Run {
     samples: u64,
     /// Why the run cannot start (a noise level given as an SNR that could not be measured).
     refused: Option<String>,
+    /// The planets' mesh forces summed from [`JUDGE_FROM_S`] on, where the gear set has
+    /// manufacturing errors or friction (a perfect one's shares are 1).
+    shares: Option<LoadShareMeter>,
 }
 
 impl Run {
@@ -184,6 +191,11 @@ impl Run {
         };
         let mut sim = Simulation::new(&setup.gear_set, &setup.config);
         sim.judge_from(JUDGE_FROM_S);
+        let gs = &setup.gear_set;
+        let shares = (!gs.errors.is_empty() || gs.friction.is_on()).then(|| {
+            sim.keep_mesh_forces();
+            LoadShareMeter::new(gs.planet_count())
+        });
         let healthy = (setup.with_healthy && !setup.config.faults.is_empty()).then(|| {
             let config = RunConfig {
                 speed_profile: None,
@@ -198,6 +210,7 @@ impl Run {
             healthy,
             samples: 0,
             refused,
+            shares,
         }
     }
 
@@ -208,6 +221,11 @@ impl Run {
 
     fn step(&mut self, batch: &mut Batch) -> Result<(), SimError> {
         let s = self.sim.next_sample()?;
+        if let Some(m) = &mut self.shares
+            && s.time_s >= JUDGE_FROM_S
+        {
+            m.add(self.sim.mesh_forces_n());
+        }
         batch.samples.push(s);
         if let Some(h) = &mut self.healthy {
             batch.healthy.push(h.next_sample()?);
@@ -325,6 +343,12 @@ impl Thread {
         batch.run = self.run_id;
         if !batch.samples.is_empty() {
             batch.validity = Some(self.run.sim.validity());
+            batch.load_share = self
+                .run
+                .shares
+                .as_ref()
+                .and_then(LoadShareMeter::shares)
+                .map(|(mean, _)| mean);
         }
         batch.speed_x_real_time = speed;
         match self.batches.try_send(batch) {

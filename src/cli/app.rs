@@ -50,6 +50,19 @@ pub struct Args {
     /// Additive white noise on the sensor samples, m/s^2 RMS (over the preset's [daq]).
     #[arg(long, value_parser = non_negative, allow_negative_numbers = true)]
     pub noise_rms: Option<f64>,
+    /// Accelerometer resonance f_n, Hz (over the preset's [daq]; the damping from
+    /// --accel-damping, the preset's or 0.05).
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+    pub accel_resonance: Option<f64>,
+    /// Accelerometer damping ratio, (0, 1].
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+    pub accel_damping: Option<f64>,
+    /// ADC resolution, 2..=32 bits (the range from --adc-range, the preset's or ±1000).
+    #[arg(long)]
+    pub adc_bits: Option<u32>,
+    /// ADC full scale, +-m/s^2.
+    #[arg(long, value_parser = positive, allow_negative_numbers = true)]
+    pub adc_range: Option<f64>,
     /// Newmark time step, s.
     #[arg(long, default_value_t = 1e-6, value_parser = positive, allow_negative_numbers = true)]
     pub dt: f64,
@@ -226,6 +239,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         errors: a.errors.clone(),
         friction_coeff: a.friction,
         noise_m_per_s2_rms: a.noise_rms,
+        accel_resonance_hz: a.accel_resonance,
+        accel_damping_ratio: a.accel_damping,
+        adc_bits: a.adc_bits,
+        adc_range_m_per_s2: a.adc_range,
         stiffness_model: a.preset.stiffness_model,
         set_speed_rpm: a.speed.unwrap_or(DEFAULT_SPEED_RPM),
         alpha_per_s: a.preset.alpha,

@@ -14,7 +14,9 @@ use glam::DVec2;
 
 use crate::dynamics::Pose;
 use crate::gearset::GearSet;
+use crate::gearset::errors::{ErrorGear, ManufacturingError};
 use crate::gearset::geometry::{GearShape, GearShapes, planet_tooth_angle_rad};
+use crate::mesh::excitation::pin_displacements_m;
 use crate::mesh::{Fault, FaultKind, Gear, MeshKind, MeshModel};
 
 /// Bodies the pass can move: carrier, ring, sun and up to 13 planets.
@@ -325,7 +327,12 @@ impl Scene {
     }
 
     /// The per-frame transforms and lights of `pose`; translations of the vibration
-    /// (displacement from the rigid position) are multiplied by `exaggeration`.
+    /// (displacement from the rigid position) are multiplied by `exaggeration`, and so
+    /// are the gear set's assembly errors, drawn where they put the gears: a planet's pin
+    /// error (and the carrier's run-out, as the pins it moves) shifts the planet from its
+    /// nominal place, a gear's run-out offsets its centre towards the eccentricity, which
+    /// turns with the gear ([`crate::gearset::errors`]). Pitch and profile errors are
+    /// tooth-scale: not drawn.
     pub fn frame(&self, gs: &GearSet, mesh: &MeshModel, pose: &Pose, exaggeration: f64) -> Frame {
         let mut f = Frame {
             bodies: vec![[0.0; 3]; 3 + pose.planets.len()],
@@ -335,12 +342,32 @@ impl Scene {
         f.bodies[CARRIER as usize] = shake(pose.carrier);
         f.bodies[RING as usize] = shake(pose.ring);
         f.bodies[SUN as usize] = shake(pose.sun);
+        let errors = AssemblyErrors::of(gs);
+        if let Some(errors) = &errors {
+            for (body, gear, angle) in [
+                (RING as usize, ErrorGear::Ring, pose.ring[2]),
+                (SUN as usize, ErrorGear::Sun, pose.sun[2]),
+            ] {
+                let e = errors.run_out_m(gear, angle) * exaggeration;
+                f.bodies[body][0] += e.x;
+                f.bodies[body][1] += e.y;
+            }
+        }
         let th_c = pose.carrier[2];
         let [z_ring, z_sun, z_planet] = self.teeth.map(f64::from);
         for (i, pl) in pose.planets.iter().enumerate() {
             let orbit = gs.planet_angles_rad[i] + th_c;
             let nominal = gs.carrier_radius_m * DVec2::from_angle(orbit);
-            let at = nominal + (DVec2::new(pl[0], pl[1]) - nominal) * exaggeration;
+            let shaken = DVec2::new(pl[0], pl[1]) - nominal;
+            let at = match &errors {
+                Some(e) => {
+                    let (radial, tangential) = e.pins_m[i];
+                    let pin = DVec2::from_angle(orbit).rotate(DVec2::new(radial, tangential));
+                    let error = pin + e.run_out_m(ErrorGear::Planet(i), pl[2]);
+                    nominal + (shaken + error) * exaggeration
+                }
+                None => nominal + shaken * exaggeration,
+            };
             f.bodies[3 + i] = [at.x, at.y, pl[2]];
             let spin = pl[2] - th_c;
             for kind in [MeshKind::Sun, MeshKind::Ring] {
@@ -370,6 +397,38 @@ impl Scene {
             }
         }
         f
+    }
+}
+
+/// The assembly errors the gear view draws: each planet's pin displacement and every
+/// run-out.
+struct AssemblyErrors<'a> {
+    /// Each planet's (radial, tangential) pin displacement, m.
+    pins_m: Vec<(f64, f64)>,
+    errors: &'a [ManufacturingError],
+}
+
+impl<'a> AssemblyErrors<'a> {
+    /// None for a gear set without errors (its frames as before, to the bit).
+    fn of(gs: &'a GearSet) -> Option<Self> {
+        (!gs.errors.is_empty()).then(|| Self {
+            pins_m: pin_displacements_m(gs),
+            errors: &gs.errors,
+        })
+    }
+
+    /// The offset of `gear`'s centre by its run-outs at its absolute angle `angle_rad`,
+    /// m: the eccentricity e turns with the gear, at `angle + phase`.
+    fn run_out_m(&self, gear: ErrorGear, angle_rad: f64) -> DVec2 {
+        self.errors
+            .iter()
+            .filter_map(|e| match e {
+                ManufacturingError::RunOut(r) if r.gear == gear => {
+                    Some(r.amplitude_m * DVec2::from_angle(angle_rad + r.phase_rad))
+                }
+                _ => None,
+            })
+            .sum()
     }
 }
 
@@ -416,6 +475,54 @@ pub fn lines_of_action(gs: &GearSet) -> Vec<(DVec2, DVec2)> {
 mod tests {
     use super::*;
     use crate::dynamics::{RunConfig, Simulation};
+
+    /// The pin error and the run-outs are drawn where they put the gears, × the
+    /// exaggeration: the same pose, with errors and without, differs by exactly the
+    /// errors' displacements (to 1e-12 m of rounding on metre-sized numbers).
+    #[test]
+    fn assembly_errors_are_drawn_exaggerated() {
+        let perfect = yang();
+        let mut gs = yang();
+        let specs = [
+            "pin@planet1,tangential_um=10,radial_um=-4",
+            "runout@sun,amplitude_um=12,phase_deg=90",
+        ];
+        crate::gearset::errors::add_specs(&mut gs, &specs.map(String::from)).unwrap();
+        let mesh = MeshModel::healthy(&perfect);
+        let mut sim = Simulation::new(&perfect, &RunConfig::paper(237.0));
+        for _ in 0..200 {
+            sim.next_sample().unwrap();
+        }
+        let pose = Pose::of(&sim, &perfect);
+        let scene = Scene::build(&perfect, &[]);
+        let ex = 1000.0;
+        let (a, b) = (
+            scene.frame(&perfect, &mesh, &pose, ex),
+            scene.frame(&gs, &mesh, &pose, ex),
+        );
+        let moved = |body: usize| {
+            DVec2::new(
+                b.bodies[body][0] - a.bodies[body][0],
+                b.bodies[body][1] - a.bodies[body][1],
+            )
+        };
+        let orbit = gs.planet_angles_rad[0] + pose.carrier[2];
+        let pin = DVec2::from_angle(orbit).rotate(DVec2::new(-4e-6, 10e-6)) * ex;
+        assert!(
+            (moved(3) - pin).length() < 1e-12,
+            "{:?} vs {pin:?}",
+            moved(3)
+        );
+        let sun = 12e-6 * ex * DVec2::from_angle(pose.sun[2] + std::f64::consts::FRAC_PI_2);
+        assert!(
+            (moved(SUN as usize) - sun).length() < 1e-12,
+            "{:?}",
+            moved(SUN as usize)
+        );
+        // Planets 2 and 3 and the ring have no error: drawn as before, to the bit.
+        assert_eq!(a.bodies[4], b.bodies[4]);
+        assert_eq!(a.bodies[RING as usize], b.bodies[RING as usize]);
+    }
 
     fn yang() -> GearSet {
         GearSet::load("yang2017").unwrap()
