@@ -30,7 +30,7 @@ use std::f64::consts::TAU;
 
 use super::MeshKind;
 use super::model::{MeshModel, contact_gamma};
-use super::periodic::{self, LineMemos, PeriodicTable};
+use super::periodic::{self, LineMemos, PeriodicTable, Positions};
 use crate::gearset::GearSet;
 use crate::gearset::errors::{ErrorGear, ManufacturingError};
 
@@ -234,15 +234,14 @@ impl Excitation {
     #[inline(always)]
     pub fn lanes<const M: usize>(
         &self,
-        mesh_spin_rad: &[f64; M],
+        at: Positions<'_, M>,
         memos: &mut ExcitationMemos<M>,
         out: &mut [f64; M],
     ) {
         let mut lanes = [[0.0; M]; 1];
-        let at = (self.planet_teeth, &self.offsets_pitch[..]);
         periodic::lanes(
+            self.lookup(),
             at,
-            mesh_spin_rad,
             memos,
             |j, b| [self.line(j, b)],
             &mut lanes,
@@ -250,9 +249,15 @@ impl Excitation {
         *out = lanes[0];
     }
 
+    /// The lookup's planet teeth and mesh offsets (pitches).
+    pub(super) fn lookup(&self) -> (f64, &[f64]) {
+        (self.planet_teeth, &self.offsets_pitch)
+    }
+
     /// The line of mesh j at sample number `b`: (base, slope), its tables' values there
     /// and the change to the next sample.
-    fn line(&self, j: usize, b: f64) -> (f64, f64) {
+    #[inline]
+    pub(super) fn line(&self, j: usize, b: f64) -> (f64, f64) {
         let m = &self.meshes[j];
         let ([c0], [c1]) = m.central.pair(m.central.index(b));
         let ([p0], [p1]) = m.planet.pair(m.planet.index(b));
@@ -286,7 +291,7 @@ mod tests {
         for step in 0..20_000 {
             // Backwards and forwards over many samples and several revolutions.
             let spin = -(step as f64 * 1e-3).sin() * 40.0 - step as f64 * 1e-4;
-            ex.lanes(&[spin; 6], &mut memos, &mut out);
+            ex.lanes(Positions::Spins(&[spin; 6]), &mut memos, &mut out);
             for j in 0..6 {
                 let (kind, p) = if j < 3 {
                     (MeshKind::Sun, j)

@@ -29,7 +29,7 @@
 
 use super::MeshKind;
 use super::model::{MeshModel, contact_gamma};
-use super::periodic::{self, LineMemos, PeriodicTable};
+use super::periodic::{self, LineMemos, PeriodicTable, Positions};
 use crate::gearset::GearSet;
 
 /// What the step's friction lookup keeps between steps for M meshes ([`LineMemos`] of
@@ -193,8 +193,13 @@ impl FrictionTables {
         }
     }
 
+    /// The lookup's planet teeth and mesh offsets (pitches).
+    pub(super) fn lookup(&self) -> (f64, &[f64]) {
+        (self.planet_teeth, &self.offsets_pitch)
+    }
+
     /// The lines of mesh j's three numbers at sample number `b`.
-    fn line(&self, j: usize, b: f64) -> [(f64, f64); 3] {
+    pub(super) fn line(&self, j: usize, b: f64) -> [(f64, f64); 3] {
         self.meshes[j].table.line(b)
     }
 
@@ -204,12 +209,11 @@ impl FrictionTables {
     #[inline(always)]
     pub fn lanes<const M: usize>(
         &self,
-        mesh_spin_rad: &[f64; M],
+        at: Positions<'_, M>,
         memos: &mut FrictionMemos<M>,
         out: &mut [[f64; M]; 3],
     ) {
-        let at = (self.planet_teeth, &self.offsets_pitch[..]);
-        periodic::lanes(at, mesh_spin_rad, memos, |j, b| self.line(j, b), out);
+        periodic::lanes(self.lookup(), at, memos, |j, b| self.line(j, b), out);
     }
 
     /// (S, C, P) of mesh (`kind`, `planet`) at planet spin `planet_spin_rad`.

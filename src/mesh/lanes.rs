@@ -43,6 +43,9 @@ pub(super) struct LaneSums<const M: usize> {
     pub(super) base: [f64; M],
     /// X = γ − ⌊γ⌋, pitches: the newest pair's contact position.
     pub(super) x: [f64; M],
+    /// γ, pitches (the errors' and friction's lookups take it: the same bits as their own
+    /// `contact_gamma` of the same offsets and spins).
+    pub(super) gamma: [f64; M],
 }
 
 /// The first M of a padded per-mesh array.
@@ -285,6 +288,7 @@ impl MeshLanes {
             k_n_per_m: k,
             base,
             x: x0,
+            gamma,
         })
     }
 }

@@ -16,14 +16,16 @@ mod model;
 mod pair;
 mod periodic;
 mod phasing;
+mod realism;
 
 pub use excitation::{Excitation, ExcitationMemos};
 pub use faults::{Fault, FaultError, FaultKind, Gear, ToothRef};
 pub use friction::{FrictionMemos, FrictionTables};
 pub use model::{MeshMemos, MeshModel, ToothMemo};
 pub use pair::{PairCurve, PairStiffness, PairTable};
-pub use periodic::{LineMemos, SAMPLES_PER_PITCH};
+pub use periodic::{LineMemos, Positions, SAMPLES_PER_PITCH};
 pub use phasing::MeshPhasing;
+pub use realism::RealismMemos;
 
 /// Which central gear a mesh is with.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -8,7 +8,9 @@ use super::faults::{self, Effect, Fault, FaultError, Gear, MeshContext, Rule};
 use super::friction::FrictionTables;
 use super::lanes::MeshLanes;
 use super::pair::{PairCurve, PairStiffness, in_contact_range};
+use super::periodic::Positions;
 use super::phasing::MeshPhasing;
+use super::realism;
 use super::{MeshKind, MeshState, PairContact};
 use crate::gearset::{GearSet, StiffnessModel};
 
@@ -80,6 +82,9 @@ pub struct MeshModel {
     excitation: Option<Box<Excitation>>,
     /// Tooth friction's direction and arms by mesh (None: μ = 0).
     friction: Option<Box<FrictionTables>>,
+    /// Whether the excitation and friction are both there and share one lookup
+    /// (`super::realism`).
+    realism_shared: bool,
 }
 
 impl MeshModel {
@@ -153,6 +158,7 @@ impl MeshModel {
             lanes: None,
             excitation: None,
             friction: None,
+            realism_shared: false,
         };
         // A pin's tangential error turns its planet's meshes' phase (before the lanes take
         // the offsets).
@@ -203,7 +209,34 @@ impl MeshModel {
         model.lanes = MeshLanes::new(model.planet_teeth, &meshes, offsets);
         model.excitation = Excitation::new(gs, &model).map(Box::new);
         model.friction = FrictionTables::new(gs, &model).map(Box::new);
+        model.share_realism();
         Ok(model)
+    }
+
+    fn share_realism(&mut self) {
+        self.realism_shared = match (&self.excitation, &self.friction) {
+            (Some(ex), Some(fr)) => realism::can_share(ex, fr),
+            _ => false,
+        };
+    }
+
+    /// e_j and friction's S, C, P of every mesh in one lookup, where the gear set has
+    /// both and they share it (else false, nothing written: look them up apart).
+    #[inline(always)]
+    pub fn realism_lanes<const M: usize>(
+        &self,
+        at: Positions<'_, M>,
+        memos: &mut realism::RealismMemos<M>,
+        excitation_m: &mut [f64; M],
+        friction: &mut [[f64; M]; 3],
+    ) -> bool {
+        match (&self.excitation, &self.friction) {
+            (Some(ex), Some(fr)) if self.realism_shared => {
+                realism::lanes(ex, fr, at, memos, excitation_m, friction);
+                true
+            }
+            _ => false,
+        }
     }
 
     /// The model without the manufacturing errors' excitation (their phase shifts of the
@@ -211,6 +244,7 @@ impl MeshModel {
     /// where a forcing term would make the period map affine.
     pub fn without_excitation(mut self) -> Self {
         self.excitation = None;
+        self.share_realism();
         self
     }
 
@@ -251,6 +285,7 @@ impl MeshModel {
         if let Some(friction) = &mut self.friction {
             friction.set_offsets((&ph.sun_offset_pitch, &ph.ring_offset_pitch));
         }
+        self.share_realism();
     }
 
     /// The lanes of the healthy meshes, where the model has them.

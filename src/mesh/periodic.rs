@@ -23,8 +23,8 @@ const ONE_BITS: u64 = 0x3ff0_0000_0000_0000;
 /// (one index, one cache line for all Q).
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct PeriodicTable<const Q: usize> {
-    /// Samples in the period, as f64 (P × S).
-    samples: f64,
+    /// Samples in the period (P × S).
+    samples: i64,
     values: Vec<[f64; Q]>,
 }
 
@@ -36,23 +36,25 @@ impl<const Q: usize> PeriodicTable<Q> {
             .collect();
         values.push(values[0]);
         Self {
-            samples: n as f64,
+            samples: n as i64,
             values,
         }
     }
 
     /// The sample index of sample number `b` (an integer-valued f64, any sign), in
-    /// 0..P·S: `b` mod P·S (0 for a NaN or a huge `b`, never a panic).
+    /// 0..P·S: `b` mod P·S in integers (a float floor, divide and two corrections cost
+    /// ≈ 15 instructions more a lookup, callgrind); 0 for a NaN or a `b` beyond 2⁵², never
+    /// a panic.
+    #[inline]
     pub(super) fn index(&self, b: f64) -> usize {
-        let n = self.samples;
-        let mut r = b - floor(b / n) * n;
-        if r >= n {
-            r -= n;
-        } else if r < 0.0 {
-            r += n;
+        if b.abs() < 4_503_599_627_370_496.0 {
+            // SAFETY: |b| < 2^52 was checked (a NaN fails it), so b fits an i64.
+            let i = unsafe { b.to_int_unchecked::<i64>() };
+            // rem_euclid is in 0..n, so i + 1 ≤ n is within the table.
+            i.rem_euclid(self.samples) as usize
+        } else {
+            0
         }
-        // A NaN casts to 0; r < n, so i + 1 ≤ n is within the table.
-        (r as usize).min(self.values.len() - 2)
     }
 
     /// Samples `i` and i + 1.
@@ -90,21 +92,36 @@ impl<const M: usize, const Q: usize> LineMemos<M, Q> {
     };
 }
 
-/// Q quantities of every mesh at the planet spins `mesh_spin_rad` (mesh j's planet's spin
-/// in lane j) into `out[q][j]`, mesh j's contact position γ_j = −φ z_p/2π + `offsets[j]`;
-/// `line(j, b)` gives mesh j's Q lines at sample number b (see [`LineMemos`]).
+/// Where a lookup's contact positions come from: the planet spins (mesh j's planet's
+/// spin in lane j), or the γ the stiffness lanes already computed from them with the
+/// same offsets (the same bits, a multiply and a divide a lane fewer).
+#[derive(Debug, Clone, Copy)]
+pub enum Positions<'a, const M: usize> {
+    /// Planet spins, rad.
+    Spins(&'a [f64; M]),
+    /// γ_j, pitches.
+    Gamma(&'a [f64; M]),
+}
+
+/// Q quantities of every mesh at `at` into `out[q][j]`, mesh j's contact position
+/// γ_j = −φ z_p/2π + `offsets[j]`; `line(j, b)` gives mesh j's Q lines at sample number b
+/// (see [`LineMemos`]).
 #[inline(always)]
 pub(super) fn lanes<const M: usize, const Q: usize>(
     (planet_teeth, offsets): (f64, &[f64]),
-    mesh_spin_rad: &[f64; M],
+    at: Positions<'_, M>,
     memos: &mut LineMemos<M, Q>,
     line: impl Fn(usize, f64) -> [(f64, f64); Q],
     out: &mut [[f64; M]; Q],
 ) {
     let offsets = &offsets[..M];
     let scale = SAMPLES_PER_PITCH as f64;
-    let t: [f64; M] =
-        std::array::from_fn(|j| contact_gamma(planet_teeth, offsets[j], mesh_spin_rad[j]) * scale);
+    let t: [f64; M] = match at {
+        Positions::Spins(spins) => {
+            std::array::from_fn(|j| contact_gamma(planet_teeth, offsets[j], spins[j]) * scale)
+        }
+        Positions::Gamma(gamma) => std::array::from_fn(|j| gamma[j] * scale),
+    };
     let mut f: [f64; M] = std::array::from_fn(|j| t[j] - memos.sample[j]);
     // f in [0, 1) is a bit pattern below 1.0's: a negative f has its sign bit set, a NaN
     // (an empty memo, a diverged spin: renumbered, to some sample) an exponent above, so

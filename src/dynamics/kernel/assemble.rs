@@ -9,7 +9,7 @@ use super::dispatch::has_avx2;
 use super::layout::{MeshVec, MeshVecs, StateVec, mesh_layout, planet_bearings};
 use super::rotation::CarrierRotation;
 use super::{Core, DECOUPLED, StepParams, coupled};
-use crate::mesh::{ExcitationMemos, FrictionMemos, MeshMemos};
+use crate::mesh::{ExcitationMemos, FrictionMemos, MeshMemos, RealismMemos};
 
 impl<const D: usize, const M: usize> Core<D, M> {
     /// Builds the kernel for `model` (which must have D DOFs and M meshes).
@@ -111,6 +111,7 @@ impl<const D: usize, const M: usize> Core<D, M> {
             excitation_memo: ExcitationMemos::EMPTY,
             friction_lanes: [[0.0; M]; 3],
             friction_memo: FrictionMemos::EMPTY,
+            realism_memo: RealismMemos::EMPTY,
             friction_dirs: std::array::from_fn(|k| {
                 std::array::from_fn(|j| model.friction_directions[j][k])
             }),

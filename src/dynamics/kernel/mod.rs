@@ -44,7 +44,7 @@ use super::config::SimError;
 use super::model::{self, CENTRAL_TRANSLATIONS, Model};
 use super::sensor::Sensors;
 use crate::gearset::ContactModel;
-use crate::mesh::{ExcitationMemos, FrictionMemos, MeshMemos, MeshModel};
+use crate::mesh::{ExcitationMemos, FrictionMemos, MeshMemos, MeshModel, Positions, RealismMemos};
 use contact::Projected;
 use law::{ANY_LAW, BACKLASH, LINEAR, SEPARATION};
 use layout::{Bearing, MeshVecs, StateVec, bearing_dof, rotate};
@@ -165,6 +165,8 @@ pub struct Core<const D: usize, const M: usize> {
     friction_lanes: [[f64; M]; 3],
     /// Each mesh's friction lines between table samples.
     friction_memo: FrictionMemos<M>,
+    /// Both kinds of lines, where errors and friction share one lookup.
+    realism_memo: RealismMemos<M>,
     /// The model's friction directions, transposed (`friction_dirs[k][j]`: entry k of
     /// mesh j, see `Model::friction_directions`).
     friction_dirs: [[f64; M]; 4],
@@ -205,12 +207,29 @@ impl<const D: usize, const M: usize> Core<D, M> {
     fn update_mesh<const EXCITED: bool>(&mut self, mesh: &MeshModel, x: &[f64; D]) {
         // Mesh j's planet is j mod N (the sun's meshes, then the ring's).
         let spins: [f64; M] = std::array::from_fn(|j| x[model::planet(j % (M / 2)) + 2]);
-        mesh.all_stiffness_lanes(&spins, &mut self.geometric_k, &mut self.tooth_memo);
-        if EXCITED && let Some(ex) = mesh.excitation() {
-            ex.lanes(&spins, &mut self.excitation_memo, &mut self.excitation_m);
+        let gamma = mesh.all_stiffness_lanes(&spins, &mut self.geometric_k, &mut self.tooth_memo);
+        if !EXCITED {
+            return;
         }
-        if EXCITED && let Some(fr) = mesh.friction() {
-            fr.lanes(&spins, &mut self.friction_memo, &mut self.friction_lanes);
+        // The contact positions the stiffness lanes found, else from the spins.
+        let at = match &gamma {
+            Some(g) => Positions::Gamma(g),
+            None => Positions::Spins(&spins),
+        };
+        // Errors and friction together: one lookup (a third of their lanes' cost).
+        if mesh.realism_lanes(
+            at,
+            &mut self.realism_memo,
+            &mut self.excitation_m,
+            &mut self.friction_lanes,
+        ) {
+            return;
+        }
+        if let Some(ex) = mesh.excitation() {
+            ex.lanes(at, &mut self.excitation_memo, &mut self.excitation_m);
+        }
+        if let Some(fr) = mesh.friction() {
+            fr.lanes(at, &mut self.friction_memo, &mut self.friction_lanes);
         }
     }
 
@@ -317,21 +336,22 @@ impl<const D: usize, const M: usize> Core<D, M> {
             rhs[i] -= f * s.val[2];
         }
         (rhs[cx], rhs[cy]) = (rhs_x, rhs_y);
-        // With friction, W u (less e) is formed before b0 is complete: friction's forces
-        // take the meshes' normal forces from it.
-        let friction_wu = if EXCITED && mesh.friction().is_some() {
+        // With errors or friction, W u (less e) is formed before b0 is complete: friction's
+        // forces take the meshes' normal forces from it. The plain loop forms it after the
+        // free solve, as before (an `Option` of it across the solve cost ≈ 30 instructions
+        // a step, forming it first in the plain loop ≈ 5, callgrind).
+        let early_wu = if EXCITED {
             let wu = self.less_excitation::<EXCITED>(self.wt.dots(&u));
-            self.add_friction::<LAW>(&wu, &mut rhs);
-            Some(wu)
+            if mesh.friction().is_some() {
+                self.add_friction::<LAW>(&wu, &mut rhs);
+            }
+            wu
         } else {
-            None
+            [0.0; M]
         };
         let y0 = self.solve_free(&rhs);
         let wy0 = self.wt.dots(&y0);
-        let wu = match friction_wu {
-            Some(wu) => wu,
-            None => self.less_excitation::<EXCITED>(self.wt.dots(&u)),
-        };
+        let wu = if EXCITED { early_wu } else { self.wt.dots(&u) };
         let g = if linear {
             let mut g = [0.0; M];
             self.solve_meshes(&self.factor_mesh(&self.geometric_k), &wy0, &wu, dt, &mut g)?;

@@ -42,29 +42,30 @@ impl MeshModel {
     /// hold the same spin): every mesh's healthy sum in lanes (`MeshLanes`), then
     /// each faulted mesh's own where a faulted tooth is in contact; the same bits as
     /// [`Self::all_stiffness`] (tests in `lanes`). Spins so large that the lanes'
-    /// rounding is not exact take [`Self::all_stiffness`].
+    /// rounding is not exact take [`Self::all_stiffness`]. Returns the meshes' contact
+    /// positions γ where the lanes computed them (for [`Self::realism_lanes`]).
     #[inline(always)]
     pub fn all_stiffness_lanes<const M: usize>(
         &self,
         mesh_spin_rad: &[f64; M],
         out: &mut [f64; M],
         memos: &mut MeshMemos<M>,
-    ) {
+    ) -> Option<[f64; M]> {
         let n = M / 2;
         let Some(lanes) = self.lanes.as_ref().and_then(|l| l.sums(mesh_spin_rad)) else {
             self.all_stiffness(&mesh_spin_rad[..n], out, &mut memos.teeth);
-            return;
+            return None;
         };
         *out = lanes.k_n_per_m;
         if self.faulted_mask == 0 {
-            return;
+            return Some(lanes.gamma);
         }
         // NaN (no ⌊γ⌋ known healthy) differs from every ⌊γ⌋.
         let moved = (0..M).fold(false, |moved, j| {
             moved | (lanes.base[j] != memos.healthy_base[j])
         });
         if !moved {
-            return;
+            return Some(lanes.gamma);
         }
         let known = memos.healthy_base;
         memos.healthy_base = lanes.base;
@@ -93,5 +94,6 @@ impl MeshModel {
                 memos.healthy_base[j] = f64::NAN;
             }
         }
+        Some(lanes.gamma)
     }
 }
