@@ -173,3 +173,45 @@ fn a_floating_sun_runs_modes_simulate_and_load_sharing() {
         assert!(o.status.success(), "{args:?}: {}", common::stderr(&o));
     }
 }
+
+/// `simulate --summary-json` carries the run's load shares for a gear set with errors
+/// (the mean shares sum to N: they are N F_n / ΣF, to rounding), and a perfect gear set's
+/// summary is as before (no `load_share` key).
+#[test]
+fn the_summary_json_carries_the_load_shares_of_a_realistic_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let run = |extra: &[&str]| {
+        let (out, json) = (path("x.csv"), path("s.json"));
+        let mut args = vec![
+            "simulate",
+            "--speed",
+            "237",
+            "--duration",
+            "0.6",
+            "--analyze-from",
+            "0.3",
+            "--summary-json",
+            &json,
+            "--out",
+            &out,
+        ];
+        args.extend(extra);
+        let o = common::gearscope(&args);
+        assert!(o.status.success(), "{}", common::stderr(&o));
+        let text = std::fs::read_to_string(&json).unwrap();
+        serde_json::from_str::<serde_json::Value>(&text).unwrap()
+    };
+    let j = run(&["--error", "pin@planet1,tangential_um=2"]);
+    let mean: Vec<f64> = j["load_share"]["mean"]["load_share"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(mean.len(), 3);
+    assert!(mean[0] > 1.05, "{mean:?}");
+    assert!((mean.iter().sum::<f64>() - 3.0).abs() < 1e-9, "{mean:?}");
+    assert!(j["load_share"]["peak"]["k_gamma"].as_f64().unwrap() > 0.0);
+    assert!(run(&[]).get("load_share").is_none());
+}

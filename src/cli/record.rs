@@ -362,7 +362,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 .out
                 .as_deref()
                 .unwrap_or(std::path::Path::new("the stream"));
-            a.verdict.report(v, config.set_speed_rpm, what)
+            a.verdict.report(
+                v,
+                config.set_speed_rpm,
+                what,
+                realistic.then(|| shares.shares()).flatten(),
+                None,
+            )
         }
         None => Ok(()),
     }

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use gearscope::dynamics::Simulation;
+use gearscope::dynamics::{Simulation, convergence};
 use gearscope::io::{Format, SampleWriter};
 
 use super::args::{PresetArgs, RunArgs, check_output_dir, progress, usage};
@@ -27,6 +27,13 @@ pub struct Args {
     analyze_from: Option<f64>,
     #[command(flatten)]
     verdict: VerdictArgs,
+    /// Check that the step has converged: run the same case again at dt/2 (the run then
+    /// costs three times) and compare the analysed window's RMS and its five strongest
+    /// spectrum lines; both within 1 % is converged, else the verdict warns. Printed, and
+    /// in --summary-json as `convergence` (dt_s, rms_change, lines_change_max, lines_hz,
+    /// converged).
+    #[arg(long)]
+    check_convergence: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -54,6 +61,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     // The planets' load shares over the judged window, from the mesh forces at the samples.
     sim.keep_mesh_forces();
     let mut shares = LoadShareMeter::new(gs.planet_count());
+    // The analysed window's signal, for the convergence check.
+    let mut analysed = Vec::new();
     interrupt::install();
     let bar = progress(samples, "simulate")?;
     for i in 0..samples {
@@ -62,6 +71,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 writer.write(&s)?;
                 if s.time_s >= from {
                     shares.add(sim.mesh_forces_n());
+                }
+                if args.check_convergence && s.time_s > from + 1e-12 {
+                    // The halved run keeps the samples with the same test.
+                    analysed.push(s.analysed(gs.sensor.model));
                 }
             }
             Err(e) => {
@@ -88,7 +101,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     }
     bar.finish_and_clear();
-    let validity = sim.validity();
+    let mut validity = sim.validity();
+    let convergence = if args.check_convergence {
+        eprintln!("convergence check: the same run at dt/2 …");
+        let (dt, halved) = convergence::halved_run(&gs, &config, args.run.duration, from)
+            .map_err(anyhow::Error::msg)?;
+        let c = convergence::compare(&analysed, &halved, config.sample_rate_hz, dt);
+        if let Some(w) = c.warning() {
+            validity.add_warning(w);
+        }
+        Some(c)
+    } else {
+        None
+    };
     // Only an invalid run is marked in the file (a warning is on stderr and in the JSON),
     // so a warned-about CSV still parses as a plain table.
     if validity.verdict != gearscope::dynamics::Verdict::Invalid {
@@ -135,6 +160,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             delay * 1e3
         );
     }
-    args.verdict
-        .report(&validity, config.set_speed_rpm, &args.out)
+    let realistic = !gs.errors.is_empty() || gs.friction.is_on();
+    args.verdict.report(
+        &validity,
+        config.set_speed_rpm,
+        &args.out,
+        realistic.then(|| shares.shares()).flatten(),
+        convergence.as_ref(),
+    )
 }

@@ -4,6 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use gearscope::dynamics::convergence::Convergence;
+use gearscope::dynamics::load_sharing::LoadShare;
 use gearscope::dynamics::{Validity, Verdict};
 
 use super::args::{check_output_dir, usage};
@@ -18,7 +20,9 @@ pub struct InvalidRun(pub String);
 pub struct VerdictArgs {
     /// Write the validity verdict as JSON (verdict, reasons, carrier_rpm_mean,
     /// speed_ratio, speed_deviation_max, reverses, growth, contact_loss_fraction,
-    /// contact_loss_max).
+    /// contact_loss_max; with manufacturing errors or friction also load_share: the
+    /// planets' shares of the mean and peak sun-mesh forces over the judged window, not
+    /// for an invalid run).
     #[arg(long)]
     pub summary_json: Option<PathBuf>,
     /// Exit 0 even when the run is `invalid` (otherwise the exit status is 3); the output
@@ -35,13 +39,46 @@ impl VerdictArgs {
             .map_or(Ok(()), check_output_dir)
     }
 
-    /// Prints the summary on stderr, writes the JSON, and fails an `invalid` run unless
-    /// allowed. `what` names the output (it is written and marked either way).
-    pub fn report(&self, v: &Validity, set_speed_rpm: f64, what: &Path) -> anyhow::Result<()> {
+    /// Prints the summary on stderr, writes the JSON (with the run's load shares
+    /// (mean, peak) where given and the run is not invalid), and fails an `invalid` run
+    /// unless allowed. `what` names the output (it is written and marked either way).
+    pub fn report(
+        &self,
+        v: &Validity,
+        set_speed_rpm: f64,
+        what: &Path,
+        load_share: Option<(LoadShare, LoadShare)>,
+        convergence: Option<&Convergence>,
+    ) -> anyhow::Result<()> {
         eprintln!("{}", v.summary());
+        if let Some(c) = convergence {
+            eprintln!(
+                "convergence (dt halved to {:.3e} s): RMS {:+.3} %, the five strongest lines (at {}) up to {:.3} %: {}",
+                c.dt_s,
+                100.0 * c.rms_change,
+                c.lines_hz
+                    .iter()
+                    .map(|f| format!("{f:.1}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+                    + " Hz",
+                100.0 * c.lines_change_max,
+                if c.converged {
+                    "converged"
+                } else {
+                    "NOT converged"
+                }
+            );
+        }
         if let Some(path) = &self.summary_json {
             let mut j = serde_json::to_value(v)?;
             j["set_speed_rpm"] = set_speed_rpm.into();
+            if let (Some((mean, peak)), true) = (load_share, v.verdict != Verdict::Invalid) {
+                j["load_share"] = serde_json::json!({"mean": mean, "peak": peak});
+            }
+            if let Some(c) = convergence {
+                j["convergence"] = serde_json::to_value(c)?;
+            }
             std::fs::write(path, serde_json::to_string_pretty(&j)? + "\n")
                 .with_context(|| format!("cannot write `{}`", path.display()))?;
         }

@@ -1,6 +1,7 @@
 //! The dynamic model: assembly, modal analysis, loads and the Newmark stepper.
 
 mod config;
+pub mod convergence;
 pub mod floquet;
 mod kernel;
 pub mod load_sharing;

@@ -121,6 +121,15 @@ impl Validity {
         }
         s
     }
+
+    /// Adds a reason for a warning: a `valid` run becomes `warning`, an `invalid` one
+    /// stays `invalid` (e.g. a convergence check that failed).
+    pub fn add_warning(&mut self, reason: String) {
+        if self.verdict == Verdict::Valid {
+            self.verdict = Verdict::Warning;
+        }
+        self.reasons.push(reason);
+    }
 }
 
 /// The signal's energy in blocks of samples, merged pairwise when they pass

@@ -1,0 +1,69 @@
+//! `simulate --check-convergence`: the same run at dt/2 against the run (issue 42's
+//! convergence check), on the cases of the issue's table.
+
+mod common;
+
+/// The summary JSON of a 2-s run at 237 rpm analysed from 1 s (the issue's window),
+/// with `--check-convergence` and `extra`.
+fn convergence(extra: &[&str]) -> (serde_json::Value, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, json) = (dir.path().join("x.csv"), dir.path().join("s.json"));
+    let (out, json) = (out.to_str().unwrap(), json.to_str().unwrap());
+    let mut args = vec![
+        "simulate",
+        "--speed",
+        "237",
+        "--duration",
+        "2",
+        "--analyze-from",
+        "1",
+        "--check-convergence",
+        "--allow-invalid",
+        "--summary-json",
+        json,
+        "--out",
+        out,
+    ];
+    args.extend(extra);
+    let o = common::gearscope(&args);
+    let e = common::stderr(&o);
+    assert!(o.status.success(), "{e}");
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
+    (j, e)
+}
+
+/// yang2017 healthy, linear law: halving the paper's 1 µs moves the RMS and the five
+/// strongest lines by less than the 1 % tolerance (the issue's table: +0.64 % RMS and
+/// 0.9 % lines from 1 µs to 0.25 µs, so about two thirds of that from 1 to 0.5 µs at first
+/// order), so it is converged and the verdict is unchanged; the `backlash` case (50 µm,
+/// p = 1: −9.2 % RMS from 1 to 0.25 µs) is not, and the verdict warns with the numbers.
+#[test]
+fn the_linear_healthy_run_converges_and_the_backlash_run_does_not() {
+    let (healthy, _) = convergence(&[]);
+    let c = &healthy["convergence"];
+    assert_eq!(c["dt_s"].as_f64(), Some(5e-7));
+    assert!(c["rms_change"].as_f64().unwrap().abs() < 0.01, "{c}");
+    assert!(c["lines_change_max"].as_f64().unwrap() < 0.01, "{c}");
+    assert_eq!(c["converged"], true);
+    assert_eq!(c["lines_hz"].as_array().unwrap().len(), 5);
+    let (rattle, e) = convergence(&[
+        "--contact",
+        "backlash",
+        "--backlash-um",
+        "50",
+        "--breakage",
+        "1",
+    ]);
+    let c = &rattle["convergence"];
+    assert_eq!(c["converged"], false, "{c}");
+    assert!(
+        c["rms_change"].as_f64().unwrap().abs() > 0.01
+            || c["lines_change_max"].as_f64().unwrap() > 0.01
+    );
+    assert_ne!(rattle["verdict"], "valid");
+    assert!(
+        e.contains("NOT converged") && e.contains("not converged in the step"),
+        "{e}"
+    );
+}
