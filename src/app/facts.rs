@@ -49,9 +49,14 @@ pub fn stability_row(ui: &mut egui::Ui, m: Option<&Result<f64, String>>) {
 }
 
 /// The planets' load shares (a gear set with manufacturing errors or friction).
-pub fn load_share_row(ui: &mut egui::Ui, share: Option<&crate::dynamics::load_sharing::LoadShare>) {
+pub fn load_share_row(
+    ui: &mut egui::Ui,
+    share: Option<&crate::dynamics::load_sharing::LoadShare>,
+    invalid: bool,
+) {
     let help = "Load sharing: each planet's share L_n = N F_n / ΣF of the mean sun-mesh forces from 1 s on (1 for every planet of a perfect stage), and K_γ = max L_n, the load-sharing factor of ISO 6336 / AGMA 6123 (gearscope load-sharing; the guide's Manufacturing errors page). Pin-hole errors unload or overload planets; a floating sun evens them out.";
     let text = match share {
+        _ if invalid => "not reported: the run is invalid".to_string(),
         None => "from 1 s on…".to_string(),
         Some(l) => {
             let each: Vec<String> = l.load_share.iter().map(|x| format!("{x:.3}")).collect();

@@ -294,6 +294,14 @@ impl Explorer {
         self.submit_analysis();
     }
 
+    /// Whether the running simulation is judged `invalid` (its forces are then no load
+    /// shares: not shown, as `simulate` does not report them).
+    fn run_is_invalid(&self) -> bool {
+        self.validity
+            .as_ref()
+            .is_some_and(|v| v.verdict == crate::dynamics::Verdict::Invalid)
+    }
+
     /// Shown instant: the hovered time in a plot, else the playhead.
     fn shown_time_s(&self) -> f64 {
         self.hover_s.unwrap_or(self.playback.time_s)
@@ -526,8 +534,8 @@ impl Explorer {
         facts::frequency_help(ui, &self.loaded.kinematics(self.applied.set_speed_rpm));
         facts::stability_row(ui, self.max_multiplier.as_ref());
         let gs = self.loaded.gs();
-        if !gs.errors.is_empty() || gs.friction.is_on() {
-            facts::load_share_row(ui, self.load_share.as_ref());
+        if gs.has_realism() {
+            facts::load_share_row(ui, self.load_share.as_ref(), self.run_is_invalid());
         }
     }
 
@@ -659,7 +667,11 @@ impl Explorer {
                     faults: self.loaded.faults.clone(),
                     caption: format!("t = {t:.6} s"),
                     sensor: self.loaded.sensor_mark,
-                    load_share: self.load_share.as_ref().map(|l| l.load_share.clone()),
+                    load_share: self
+                        .load_share
+                        .as_ref()
+                        .filter(|_| !self.run_is_invalid())
+                        .map(|l| l.load_share.clone()),
                 };
                 gear_view::show(ui, &mut self.view, &input, egui::vec2(side, side));
             }

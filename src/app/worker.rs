@@ -192,7 +192,7 @@ impl Run {
         let mut sim = Simulation::new(&setup.gear_set, &setup.config);
         sim.judge_from(JUDGE_FROM_S);
         let gs = &setup.gear_set;
-        let shares = (!gs.errors.is_empty() || gs.friction.is_on()).then(|| {
+        let shares = gs.has_realism().then(|| {
             sim.keep_mesh_forces();
             LoadShareMeter::new(gs.planet_count())
         });

@@ -271,7 +271,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         opts,
         !a.stiffness_only,
     )?;
-    let realistic = !gs.errors.is_empty() || gs.friction.is_on();
+    let realistic = gs.has_realism();
     let mut source = if a.stiffness_only {
         Source::Rigid(Box::new(
             MeshModel::new(&gs, &config.faults).map_err(usage)?,

@@ -104,13 +104,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut validity = sim.validity();
     let convergence = if args.check_convergence {
         eprintln!("convergence check: the same run at dt/2 …");
-        let (dt, halved) = convergence::halved_run(&gs, &config, args.run.duration, from)
-            .map_err(anyhow::Error::msg)?;
-        let c = convergence::compare(&analysed, &halved, config.sample_rate_hz, dt);
-        if let Some(w) = c.warning() {
-            validity.add_warning(w);
+        // A halved run that cannot run (or diverges) is the verdict's warning, not an
+        // error: the run's own output is still finished below.
+        match convergence::halved_run(&gs, &config, args.run.duration, from) {
+            Ok((dt, halved)) => {
+                let c = convergence::compare(&analysed, &halved, config.sample_rate_hz, dt);
+                if let Some(w) = c.warning() {
+                    validity.add_warning(w);
+                }
+                Some(c)
+            }
+            Err(e) => {
+                validity.add_warning(format!("convergence not checked: {e}"));
+                None
+            }
         }
-        Some(c)
     } else {
         None
     };
@@ -160,7 +168,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             delay * 1e3
         );
     }
-    let realistic = !gs.errors.is_empty() || gs.friction.is_on();
+    let realistic = gs.has_realism();
     args.verdict.report(
         &validity,
         config.set_speed_rpm,

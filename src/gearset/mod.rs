@@ -251,6 +251,13 @@ impl GearSet {
         preset::PresetFile::parse(text, source)?.into_gear_set(source)
     }
 
+    /// Whether the gear set has manufacturing errors or tooth friction: its planets need
+    /// not share the load equally, so the commands report their load shares (a perfect
+    /// one's are 1 and its outputs stay as they were).
+    pub fn has_realism(&self) -> bool {
+        !self.errors.is_empty() || self.friction.is_on()
+    }
+
     /// Sets tooth friction's coefficient to `mu` (None keeps the preset's) and checks
     /// the friction settings: the error is (key, reason). The commands' `--friction` and
     /// the explorer's control.

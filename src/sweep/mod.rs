@@ -305,12 +305,6 @@ impl SweepSettings {
         Ok(())
     }
 
-    /// Whether the points' gear sets have manufacturing errors or friction, so their
-    /// rows carry the planets' load shares.
-    pub fn realistic(&self, gs: &GearSet) -> bool {
-        !self.error_templates.is_empty() || !gs.errors.is_empty() || gs.friction.is_on()
-    }
-
     /// The run configuration of `point`.
     pub fn config(&self, point: &GridPoint) -> Result<RunConfig, FaultError> {
         let config = RunConfig {
@@ -439,7 +433,7 @@ pub fn simulate_signal(
     let samples = (duration_s * config.sample_rate_hz).round() as u64;
     let mut sim = Simulation::new(gs, config);
     sim.judge_from(from_s);
-    let mut meter = (!gs.errors.is_empty() || gs.friction.is_on()).then(|| {
+    let mut meter = gs.has_realism().then(|| {
         sim.keep_mesh_forces();
         LoadShareMeter::new(gs.planet_count())
     });
