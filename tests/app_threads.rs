@@ -97,3 +97,45 @@ fn a_diverging_run_shows_where_it_stopped() {
     h.run_steps(2);
     h.get_by_label_contains("stopped: the simulation diverged (NaN/Inf) at t = ");
 }
+
+/// The convergence check on demand: the facts panel's button starts it on its own
+/// thread while the window keeps drawing, and the row then says what halving the step
+/// changed — the numbers of `convergence::check_case` on the applied run (the default:
+/// yang2017, 237 rpm, p = 1, linear), which the CLI's check also computes.
+#[test]
+fn the_convergence_button_checks_the_applied_run() {
+    use gearscope::app::convergence_check::{JUDGE_WINDOW, Status};
+    let e = Explorer::new(Settings::default(), false, || {}).unwrap();
+    let mut h = Harness::builder()
+        .with_size([1280.0, 2000.0])
+        .build_ui_state(|ui, e: &mut Explorer| e.ui(ui), e);
+    h.run_steps(2);
+    h.get_by_label("check (dt/2)").click();
+    h.run_steps(1);
+    let start = Instant::now();
+    let status = loop {
+        assert!(start.elapsed() < Duration::from_secs(120), "timed out");
+        match h.state_mut().convergence_status() {
+            Some(Status::Done(r)) => break r,
+            Some(Status::Running(_)) => std::thread::sleep(Duration::from_millis(20)),
+            None => panic!("the button did not start a check"),
+        }
+    };
+    let c = status.expect("the default run is checked");
+    let setup = Settings::default().setup().unwrap();
+    let direct = gearscope::dynamics::convergence::check_case(
+        &setup.gear_set,
+        &setup.config,
+        JUDGE_WINDOW,
+        &mut |_| Ok(()),
+    )
+    .unwrap();
+    assert_eq!(c, direct);
+    h.run_steps(2);
+    let word = if c.converged {
+        "converged:"
+    } else {
+        "NOT converged:"
+    };
+    h.get_by_label_contains(word);
+}

@@ -67,3 +67,90 @@ fn the_linear_healthy_run_converges_and_the_backlash_run_does_not() {
         "{e}"
     );
 }
+
+/// `record` and `sweep` run the same check as `simulate`: on one case (p = 1, 0.5 s,
+/// analysed from 0.1 s) all three report the same numbers, to the bit (the same runs and
+/// the same window: nothing of the check is command-specific); the sweep's CSV carries
+/// them as columns that `sweep merge` reads back (without `lines_hz`, which only the JSON
+/// has), and its row's verdict has the warning where the case did not converge.
+#[test]
+fn record_and_sweep_check_the_same_numbers_as_simulate() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let case = [
+        "--speed",
+        "237",
+        "--duration",
+        "0.5",
+        "--analyze-from",
+        "0.1",
+    ];
+    let run = |cmd: &str, out: &str, json: &str| {
+        let mut args = vec![cmd];
+        args.extend(case);
+        args.extend([
+            "--breakage",
+            "1",
+            "--check-convergence",
+            "--summary-json",
+            json,
+            "--out",
+            out,
+        ]);
+        let o = common::gearscope(&args);
+        assert!(o.status.success(), "{}", common::stderr(&o));
+        let j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
+        j["convergence"].clone()
+    };
+    let simulated = run("simulate", &path("s.csv"), &path("s.json"));
+    let recorded = run("record", &path("r.rrd"), &path("r.json"));
+    assert_eq!(simulated, recorded);
+    let number = |c: &serde_json::Value, k: &str| c[k].as_f64().unwrap();
+    assert!(number(&simulated, "rms_change").is_finite(), "{simulated}");
+    let mut args = vec!["sweep", "--size", "1", "--check-convergence"];
+    args.extend(case);
+    let csv = path("sweep.csv");
+    args.extend(["--out", &csv]);
+    let o = common::gearscope(&args);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.contains("check_convergence=true"), "{text}");
+    assert!(
+        text.contains(",conv_dt_s,rms_change,lines_change_max,converged,fault"),
+        "{text}"
+    );
+    let merged = path("merged.json");
+    let o = common::gearscope(&["sweep", "merge", &csv, "--out", &merged]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let rows: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&merged).unwrap()).unwrap();
+    let swept = &rows[0]["convergence"];
+    for k in ["dt_s", "rms_change", "lines_change_max"] {
+        assert_eq!(
+            number(swept, k),
+            number(&simulated, k),
+            "{k}: {swept} vs {simulated}"
+        );
+    }
+    assert_eq!(swept["converged"], simulated["converged"]);
+    if simulated["converged"] == false {
+        assert_ne!(rows[0]["verdict"], "valid");
+    }
+}
+
+/// `record --stiffness-only` has no dynamics to check: the two options conflict (exit 2).
+#[test]
+fn a_stiffness_only_recording_has_no_convergence_to_check() {
+    let o = common::gearscope(&[
+        "record",
+        "--speed",
+        "237",
+        "--stiffness-only",
+        "--check-convergence",
+        "--out",
+        "/tmp/never.rrd",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(common::stderr(&o).contains("--check-convergence"));
+}

@@ -8,6 +8,7 @@
 pub mod analysis;
 mod control_widgets;
 pub mod controls;
+pub mod convergence_check;
 pub mod diagnostics;
 mod facts;
 pub mod failure;
@@ -138,6 +139,8 @@ pub struct Explorer {
     max_multiplier: Option<Result<f64, String>>,
     /// The planets' load shares from 1 s on (a gear set with errors or friction).
     load_share: Option<crate::dynamics::load_sharing::LoadShare>,
+    /// The applied run's convergence check, once asked for (a new run drops it).
+    convergence: Option<convergence_check::Check>,
     playback: Playback,
     hover_s: Option<f64>,
     view: GearViewOptions,
@@ -203,6 +206,7 @@ impl Explorer {
             validity: None,
             max_multiplier: None,
             load_share: None,
+            convergence: None,
             playback: Playback::default(),
             hover_s: None,
             view: GearViewOptions::default(),
@@ -248,6 +252,7 @@ impl Explorer {
         self.validity = None;
         self.max_multiplier = None;
         self.load_share = None;
+        self.convergence = None;
         self.playback.time_s = 0.0;
         if self.running {
             self.worker.send(Command::Run);
@@ -537,6 +542,29 @@ impl Explorer {
         if gs.has_realism() {
             facts::load_share_row(ui, self.load_share.as_ref(), self.run_is_invalid());
         }
+        let status = self
+            .convergence
+            .as_mut()
+            .map(convergence_check::Check::status);
+        if convergence_check::row(ui, status.as_ref()) {
+            self.check_convergence();
+        }
+    }
+
+    /// Starts the applied run's convergence check (the facts panel's button), or says
+    /// why it could not start.
+    pub fn check_convergence(&mut self) {
+        match convergence_check::Check::spawn(&self.loaded.setup, (self.notify)()) {
+            Ok(c) => self.convergence = Some(c),
+            Err(e) => self.error = Some(format!("cannot start the convergence check: {e}")),
+        }
+    }
+
+    /// The convergence check's status (None: not asked for since the run was applied).
+    pub fn convergence_status(&mut self) -> Option<convergence_check::Status> {
+        self.convergence
+            .as_mut()
+            .map(convergence_check::Check::status)
     }
 
     fn toolbar(&mut self, ui: &mut egui::Ui, span: (f64, f64)) {

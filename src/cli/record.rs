@@ -12,7 +12,7 @@ use gearscope::record::{RecordOptions, Recorder};
 use super::args::{PresetArgs, RunArgs, check_output_dir, positive, progress, usage};
 use super::interrupt::{self, Interrupted};
 use super::parse::band_choice;
-use super::verdict::{VerdictArgs, analyze_from};
+use super::verdict::{ConvergenceArgs, VerdictArgs, analyze_from};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -28,7 +28,7 @@ pub struct Args {
     connect: Option<String>,
     /// Only the mesh stiffness at constant speed (rigid kinematics) and the animation;
     /// no dynamics, no sensor signal.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "check_convergence")]
     stiffness_only: bool,
     /// Animation frames per second of simulated time.
     #[arg(long, default_value_t = 500.0, value_parser = positive, allow_negative_numbers = true)]
@@ -46,6 +46,8 @@ pub struct Args {
     recording_id: Option<String>,
     #[command(flatten)]
     verdict: VerdictArgs,
+    #[command(flatten)]
+    convergence: ConvergenceArgs,
 }
 
 fn parameters(gs: &GearSet, a: &Args, config: &RunConfig, id: &str, from: f64) -> String {
@@ -287,6 +289,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     // The planets' load shares over the judged window, for a gear set with errors or
     // friction (a perfect one's are 1: its recordings stay as they were).
     let mut shares = LoadShareMeter::new(gs.planet_count());
+    // The analysed window's signal, for the convergence check.
+    let mut analysed = Vec::new();
     recorder.log_faults(&source.mesh().faults)?;
     interrupt::install();
     let bar = progress(samples, "record")?;
@@ -310,6 +314,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             Ok((s, pose)) => {
                 if let (true, Source::Run(sim)) = (realistic && s.time_s >= from, &source) {
                     shares.add(sim.mesh_forces_n());
+                }
+                if a.convergence.check_convergence && s.time_s > from + 1e-12 {
+                    // The halved run keeps the samples with the same test.
+                    analysed.push(s.analysed(gs.sensor.model));
                 }
                 recorder.push(&s, pose.as_ref())?
             }
@@ -339,7 +347,14 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         }
     }
     bar.finish_and_clear();
-    let validity = source.validity();
+    let mut validity = source.validity();
+    // Checked before the recording is finished, so that its verdict has the outcome.
+    let convergence = match &mut validity {
+        Some(v) => a
+            .convergence
+            .check(&gs, &config, (a.run.duration, from), &analysed, v)?,
+        None => None,
+    };
     // An invalid run's shares are not results: run/validity says why, none are logged.
     let valid = validity
         .as_ref()
@@ -367,7 +382,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 config.set_speed_rpm,
                 what,
                 realistic.then(|| shares.shares()).flatten(),
-                None,
+                convergence.as_ref(),
             )
         }
         None => Ok(()),

@@ -2,12 +2,12 @@
 
 use std::path::PathBuf;
 
-use gearscope::dynamics::{Simulation, convergence};
+use gearscope::dynamics::Simulation;
 use gearscope::io::{Format, SampleWriter};
 
 use super::args::{PresetArgs, RunArgs, check_output_dir, progress, usage};
 use super::interrupt::{self, Interrupted};
-use super::verdict::{VerdictArgs, analyze_from};
+use super::verdict::{ConvergenceArgs, VerdictArgs, analyze_from};
 use gearscope::dynamics::load_sharing::LoadShareMeter;
 
 #[derive(Debug, clap::Args)]
@@ -27,13 +27,8 @@ pub struct Args {
     analyze_from: Option<f64>,
     #[command(flatten)]
     verdict: VerdictArgs,
-    /// Check that the step has converged: run the same case again at dt/2 (the run then
-    /// costs three times) and compare the analysed window's RMS and its five strongest
-    /// spectrum lines; both within 1 % is converged, else the verdict warns. Printed, and
-    /// in --summary-json as `convergence` (dt_s, rms_change, lines_change_max, lines_hz,
-    /// converged).
-    #[arg(long)]
-    check_convergence: bool,
+    #[command(flatten)]
+    convergence: ConvergenceArgs,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -72,7 +67,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 if s.time_s >= from {
                     shares.add(sim.mesh_forces_n());
                 }
-                if args.check_convergence && s.time_s > from + 1e-12 {
+                if args.convergence.check_convergence && s.time_s > from + 1e-12 {
                     // The halved run keeps the samples with the same test.
                     analysed.push(s.analysed(gs.sensor.model));
                 }
@@ -102,26 +97,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     bar.finish_and_clear();
     let mut validity = sim.validity();
-    let convergence = if args.check_convergence {
-        eprintln!("convergence check: the same run at dt/2 …");
-        // A halved run that cannot run (or diverges) is the verdict's warning, not an
-        // error: the run's own output is still finished below.
-        match convergence::halved_run(&gs, &config, args.run.duration, from) {
-            Ok((dt, halved)) => {
-                let c = convergence::compare(&analysed, &halved, config.sample_rate_hz, dt);
-                if let Some(w) = c.warning() {
-                    validity.add_warning(w);
-                }
-                Some(c)
-            }
-            Err(e) => {
-                validity.add_warning(format!("convergence not checked: {e}"));
-                None
-            }
-        }
-    } else {
-        None
-    };
+    // A halved run that cannot run (or diverges) is the verdict's warning, not an error:
+    // the run's own output is still finished below.
+    let convergence = args.convergence.check(
+        &gs,
+        &config,
+        (args.run.duration, from),
+        &analysed,
+        &mut validity,
+    )?;
     // Only an invalid run is marked in the file (a warning is on stderr and in the JSON),
     // so a warned-about CSV still parses as a plain table.
     if validity.verdict != gearscope::dynamics::Verdict::Invalid {

@@ -9,7 +9,7 @@ use gearscope::sweep::{
 
 use super::args::{PresetArgs, check_output_dir, positive, preset_faults, usage, with_errors};
 use super::parse::{band_choice, float_list};
-use super::verdict::analyze_from;
+use super::verdict::{ConvergenceArgs, analyze_from};
 
 #[derive(Debug, clap::Args)]
 #[command(args_conflicts_with_subcommands = true)]
@@ -105,6 +105,8 @@ pub struct RunSweep {
     /// the analysed window, else the point's indicators are NaN and a warning says why.
     #[arg(long)]
     indicators: bool,
+    #[command(flatten)]
+    convergence: ConvergenceArgs,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -188,6 +190,7 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
         error_templates,
         speed_profile: a.speed_profile.clone(),
         indicators: a.indicators,
+        check_convergence: a.convergence.check_convergence,
         ..SweepSettings::paper()
     };
     settings
@@ -204,7 +207,9 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
         return Err(usage("invalid value 0 for --jobs: allowed 1 or more"));
     }
     let points = grid.points().iter().filter(|p| shard.contains(p)).count();
-    let per_point = (settings.duration_s * settings.sample_rate_hz).round() as u64;
+    // A convergence check's halved run counts twice (two steps for each of the run's).
+    let per_point = (settings.duration_s * settings.sample_rate_hz).round() as u64
+        * if settings.check_convergence { 3 } else { 1 };
     let bar = indicatif::ProgressBar::new(points as u64 * per_point);
     bar.set_style(
         indicatif::ProgressStyle::with_template(&format!(
@@ -217,7 +222,8 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
     bar.finish_and_clear();
     print_warnings(&outcome.warnings);
     let secs = start.elapsed().as_secs_f64();
-    let steps = points as f64 * settings.duration_s / settings.dt_s;
+    let steps = points as f64 * settings.duration_s / settings.dt_s
+        * if settings.check_convergence { 3.0 } else { 1.0 };
     eprintln!(
         "{points} points in {secs:.1} s ({:.2} M steps/s per thread)",
         steps / secs / jobs.min(points.max(1)) as f64 / 1e6
@@ -255,7 +261,12 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
         } else {
             String::new()
         } + &realism_settings(&gs, &settings)
-            + if a.indicators { " indicators=true" } else { "" },
+            + if a.indicators { " indicators=true" } else { "" }
+            + if settings.check_convergence {
+                " check_convergence=true"
+            } else {
+                ""
+            },
         grid: format!(
             "breakages={} speeds_rpm={}",
             join(&grid.breakages),
@@ -325,6 +336,11 @@ fn print_table(f: &SweepFile) {
     if k_gamma {
         header.push(format!("{:>8}", "k_gamma"));
     }
+    // A convergence check: the RMS's change with dt halved, and whether it converged.
+    let checked = f.rows.iter().any(|r| r.convergence.is_some());
+    if checked {
+        header.push(format!("{:>10} {:>9}", "rms_change", "converged"));
+    }
     out!("{}", header.join(" "));
     let numeric: Vec<usize> = widths
         .iter()
@@ -349,6 +365,16 @@ fn print_table(f: &SweepFile) {
         cells.insert(11, format!("{:>7}", r.verdict.name()));
         if k_gamma {
             cells.push(format!("{:>8.4}", r.k_gamma.unwrap_or(f64::NAN)));
+        }
+        if checked {
+            cells.push(match &r.convergence {
+                Some(c) => format!(
+                    "{:>9.3}% {:>9}",
+                    100.0 * c.rms_change,
+                    if c.converged { "yes" } else { "no" }
+                ),
+                None => format!("{:>10} {:>9}", "-", "unchecked"),
+            });
         }
         out!("{}", cells.join(" "));
     }

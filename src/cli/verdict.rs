@@ -4,11 +4,13 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use gearscope::dynamics::convergence::Convergence;
+use gearscope::dynamics::RunConfig;
+use gearscope::dynamics::convergence::{self, Convergence};
 use gearscope::dynamics::load_sharing::LoadShare;
 use gearscope::dynamics::{Validity, Verdict};
+use gearscope::gearset::GearSet;
 
-use super::args::{check_output_dir, usage};
+use super::args::{check_output_dir, progress, usage};
 
 /// The run is `invalid` and `--allow-invalid` was not given: the binary exits with 3.
 #[derive(Debug, thiserror::Error)]
@@ -29,6 +31,46 @@ pub struct VerdictArgs {
     /// is written and marked either way.
     #[arg(long)]
     pub allow_invalid: bool,
+}
+
+/// `--check-convergence` (simulate, record, sweep).
+#[derive(Debug, clap::Args)]
+pub struct ConvergenceArgs {
+    /// Check that the step has converged: run the same case again at dt/2 (the run then
+    /// costs three times) and compare the analysed window's RMS and its five strongest
+    /// spectrum lines; both within 1 % is converged, else the verdict warns (so does a
+    /// halved run that cannot run). Printed, and in --summary-json as `convergence`
+    /// (dt_s, rms_change, lines_change_max, lines_hz, converged); a sweep's rows get the
+    /// columns conv_dt_s, rms_change, lines_change_max and converged (1 or 0).
+    #[arg(long)]
+    pub check_convergence: bool,
+}
+
+impl ConvergenceArgs {
+    /// With `--check-convergence`, the halved run of `config` (a progress bar on stderr)
+    /// against the run's analysed window `reference` (samples with `from_s < t`), its
+    /// outcome added to `validity` ([`convergence::judge`]).
+    pub fn check(
+        &self,
+        gs: &GearSet,
+        config: &RunConfig,
+        (duration_s, from_s): (f64, f64),
+        reference: &[f64],
+        validity: &mut gearscope::dynamics::Validity,
+    ) -> anyhow::Result<Option<Convergence>> {
+        if !self.check_convergence {
+            return Ok(None);
+        }
+        let samples = (duration_s * config.sample_rate_hz).round() as u64;
+        let bar = progress(samples, "convergence check at dt/2")?;
+        let mut tick = |k| {
+            bar.inc(k);
+            Ok(())
+        };
+        let outcome = convergence::check(gs, config, (duration_s, from_s), reference, &mut tick);
+        bar.finish_and_clear();
+        Ok(convergence::judge(outcome, validity))
+    }
 }
 
 impl VerdictArgs {

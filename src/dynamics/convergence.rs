@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use super::{RunConfig, Simulation};
+use super::{RunConfig, Simulation, Validity};
 use crate::gearset::GearSet;
 use crate::signal::{Analyzer, Window};
 
@@ -48,14 +48,46 @@ impl Convergence {
     }
 }
 
-/// The analysed signal (samples with `from_s < t`, the preset's analysed channel) of
-/// `config` at half its step over `duration_s`: the halved run. The error says why it
-/// could not run (a step that does not divide the sample period, a diverged run).
+/// Reports sample counts as a run goes; an `Err` stops the run with that reason (the
+/// explorer's cancel), `Ok` goes on.
+pub type Progress<'a> = &'a mut dyn FnMut(u64) -> Result<(), String>;
+
+/// The analysed signal (samples with `from_s < t`, the preset's analysed channel) of a
+/// run of `config` over `duration_s`. `progress` receives sample counts as they are
+/// simulated. The error says why it stopped (a diverged run, `progress`'s reason).
+pub fn analysed_run(
+    gs: &GearSet,
+    config: &RunConfig,
+    duration_s: f64,
+    from_s: f64,
+    progress: Progress,
+) -> Result<Vec<f64>, String> {
+    let samples = (duration_s * config.sample_rate_hz).round() as u64;
+    let mut sim = Simulation::new(gs, config);
+    let mut x = Vec::new();
+    for i in 0..samples {
+        let s = sim.next_sample().map_err(|e| e.to_string())?;
+        if s.time_s > from_s + 1e-12 {
+            x.push(s.analysed(gs.sensor.model));
+        }
+        if i % 4096 == 4095 {
+            progress(4096)?;
+        }
+    }
+    progress(samples % 4096)?;
+    Ok(x)
+}
+
+/// The analysed signal of `config` at half its step over `duration_s` ([`analysed_run`]):
+/// the halved run, with its step. `progress` receives sample counts (each costs two of
+/// the run's steps). The error says why it could not run (a step that does not divide
+/// the sample period, a diverged run).
 pub fn halved_run(
     gs: &GearSet,
     config: &RunConfig,
     duration_s: f64,
     from_s: f64,
+    progress: Progress,
 ) -> Result<(f64, Vec<f64>), String> {
     let halved = RunConfig {
         dt_s: config.dt_s / 2.0,
@@ -64,18 +96,59 @@ pub fn halved_run(
     halved
         .validate(gs)
         .map_err(|e| format!("the convergence check's halved step: {e}"))?;
-    let samples = (duration_s * config.sample_rate_hz).round() as u64;
-    let mut sim = Simulation::new(gs, &halved);
-    let mut x = Vec::new();
-    for _ in 0..samples {
-        let s = sim
-            .next_sample()
-            .map_err(|e| format!("the convergence check's run at dt/2: {e}"))?;
-        if s.time_s > from_s + 1e-12 {
-            x.push(s.analysed(gs.sensor.model));
+    let x = analysed_run(gs, &halved, duration_s, from_s, progress)
+        .map_err(|e| format!("the convergence check's run at dt/2: {e}"))?;
+    Ok((halved.dt_s, x))
+}
+
+/// The check of a run of `config` whose analysed window (samples with `from_s < t`) was
+/// `reference`: its [`halved_run`], compared ([`compare`]).
+pub fn check(
+    gs: &GearSet,
+    config: &RunConfig,
+    (duration_s, from_s): (f64, f64),
+    reference: &[f64],
+    progress: Progress,
+) -> Result<Convergence, String> {
+    let (dt_s, halved) = halved_run(gs, config, duration_s, from_s, progress)?;
+    Ok(compare(reference, &halved, config.sample_rate_hz, dt_s))
+}
+
+/// The whole check of a case that has not run yet (the explorer's, on demand): a noise
+/// level given as an SNR resolved ([`crate::dynamics::resolve_snr`], a clean pass), the
+/// run over `duration_s` and its halved run, compared over samples with `from_s < t`.
+/// `progress` receives sample counts, the halved run's counted twice (3 × the run's in
+/// all, besides an SNR's clean pass).
+pub fn check_case(
+    gs: &GearSet,
+    config: &RunConfig,
+    (duration_s, from_s): (f64, f64),
+    progress: Progress,
+) -> Result<Convergence, String> {
+    config.validate_parameters(gs).map_err(|e| e.to_string())?;
+    let (gs, _) = crate::dynamics::resolve_snr(gs, config, from_s, duration_s)?;
+    let reference = analysed_run(&gs, config, duration_s, from_s, progress)
+        .map_err(|e| format!("the convergence check's run: {e}"))?;
+    let mut twice = |k| progress(2 * k);
+    check(&gs, config, (duration_s, from_s), &reference, &mut twice)
+}
+
+/// A check's outcome into the run's verdict: a run that did not converge, or whose
+/// halved run could not run (or diverged), gets a warning (not an error: the run's own
+/// output stands). The convergence where it was measured.
+pub fn judge(outcome: Result<Convergence, String>, validity: &mut Validity) -> Option<Convergence> {
+    match outcome {
+        Ok(c) => {
+            if let Some(w) = c.warning() {
+                validity.add_warning(w);
+            }
+            Some(c)
+        }
+        Err(e) => {
+            validity.add_warning(format!("convergence not checked: {e}"));
+            None
         }
     }
-    Ok((halved.dt_s, x))
 }
 
 /// `reference` (the run) against `halved` (the same window at dt/2, `dt_s` its step),

@@ -8,6 +8,7 @@ mod table;
 
 use serde::Serialize;
 
+use crate::dynamics::convergence::{self, Convergence};
 use crate::dynamics::load_sharing::{LoadShare, LoadShareMeter};
 use crate::dynamics::{RunConfig, Simulation, SpeedProfile, Validity, Verdict};
 use crate::gearset::errors::ErrorSpecError;
@@ -223,6 +224,10 @@ pub struct SweepSettings {
     /// Add the condition indicators of the analysed window's TSA to every row (order
     /// tracked from the run's carrier speed, see [`crate::signal::diagnose`]).
     pub indicators: bool,
+    /// Check each point's convergence in the step: the same run at dt/2 (issue 42's
+    /// `--check-convergence`, [`crate::dynamics::convergence`]); a point that did not
+    /// converge gets the verdict's warning.
+    pub check_convergence: bool,
 }
 
 /// A template with its `{}` replaced by `size` (its shortest exact text).
@@ -250,6 +255,7 @@ impl SweepSettings {
             error_templates: Vec::new(),
             speed_profile: None,
             indicators: false,
+            check_convergence: false,
         }
     }
 
@@ -382,6 +388,11 @@ pub struct SweepRow {
     /// K_γ, the largest of `load_share` (None where it is empty).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub k_gamma: Option<f64>,
+    /// What halving the step changed, when the sweep checked convergence (None: not
+    /// checked, or the halved run could not run: a warning says why). Read back from a
+    /// CSV without `lines_hz`, which only the JSON has.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub convergence: Option<Convergence>,
 }
 
 /// A row and what it could not report (unresolved lines, the verdict's reasons).
@@ -416,6 +427,10 @@ pub struct SimulatedSignal {
     /// The planets' load shares of the mean mesh forces over the window, for a gear set
     /// with manufacturing errors or friction (None: a perfect one, whose shares are 1).
     pub load_share: Option<LoadShare>,
+    /// The gear set the run used: the given one, with a noise level given as an SNR
+    /// resolved (see [`crate::dynamics::resolve_snr`]); a second run of the same case
+    /// (the convergence check's) takes this one.
+    pub gear_set: GearSet,
 }
 
 /// Simulates one run and keeps the signal from `from_s` on.
@@ -465,15 +480,18 @@ pub fn simulate_signal(
         carrier_rpm_mean,
         validity: sim.validity(),
         load_share: meter.and_then(|m| m.shares()).map(|(mean, _)| mean),
+        gear_set: gs.clone(),
     })
 }
 
-/// Simulates and analyses one grid point.
+/// Simulates and analyses one grid point; `progress` receives sample counts (a
+/// convergence check's halved run counts each of its samples twice: it costs two steps
+/// for each of the run's).
 pub fn run_point(
     gs: &GearSet,
     settings: &SweepSettings,
     point: &GridPoint,
-    progress: impl FnMut(u64),
+    mut progress: impl FnMut(u64),
 ) -> Result<PointResult, String> {
     let config = settings.config(point).map_err(|e| e.to_string())?;
     let gs = &settings
@@ -483,15 +501,33 @@ pub fn run_point(
         signal: x,
         carrier_rpm,
         carrier_rpm_mean,
-        validity,
+        mut validity,
         load_share,
+        gear_set: run_gear_set,
     } = simulate_signal(
         gs,
         &config,
         settings.duration_s,
         settings.analyze_from_s,
-        progress,
+        &mut progress,
     )?;
+    let mut warnings = Vec::new();
+    let convergence = if settings.check_convergence {
+        let mut twice = |k| {
+            progress(2 * k);
+            Ok(())
+        };
+        let outcome = convergence::check(
+            &run_gear_set,
+            &config,
+            (settings.duration_s, settings.analyze_from_s),
+            &x,
+            &mut twice,
+        );
+        convergence::judge(outcome, &mut validity)
+    } else {
+        None
+    };
     let fs = settings.sample_rate_hz;
     let mut an = Analyzer::default();
     Analyzer::check(&x, fs).map_err(|e| e.to_string())?;
@@ -507,7 +543,6 @@ pub fn run_point(
     let fp = k.planet_hz;
     // Every cursor that could lie near the three lines (up to 4× the highest of them).
     let marks = cursors(&k, 4.0 * (fp + k.carrier_hz));
-    let mut warnings = Vec::new();
     let mut line = |hz: f64, label: &str| {
         let v = line_value(&env, hz, label, &marks);
         if let Some(w) = v.warning(label) {
@@ -573,6 +608,7 @@ pub fn run_point(
         },
         load_share: Vec::new(),
         k_gamma: None,
+        convergence,
     };
     // An invalid run's forces are not a load share (record and simulate say the same).
     if let Some(l) = load_share {

@@ -15,12 +15,14 @@ use std::path::Path;
 
 use super::{Failure, GridPoint, SweepRow};
 use crate::dynamics::Verdict;
+use crate::dynamics::convergence::Convergence;
 use crate::signal::indicators::Indicators;
 
 /// Version of the CSV layout; merge refuses files of another version (v2 added
 /// `verdict` and `contact_loss_max`, and NaN for unresolved envelope lines; v3 `size` and
 /// `fault`, the point's fault spec, quoted since it holds commas; it is the last column).
-/// The optional load-share columns came within v3: a file without them reads as before.
+/// The optional load-share and convergence columns came within v3: a file without them
+/// reads as before.
 pub const FORMAT_VERSION: u32 = 3;
 
 /// The column of the verdict (text); every other column is a number.
@@ -30,7 +32,8 @@ const VERDICT_COLUMN: usize = 11;
 /// then the fault spec. A sweep with indicators has the 11 columns `tsa_rms` … `tsa_slf`
 /// ([`Indicators::NAMES`]) before `fault`, and with separated planets 11 more per planet,
 /// `planet1_rms` … `planetN_slf`; a sweep of gear sets with errors or friction then has
-/// `load_share_planet1` … `load_share_planetN` and `k_gamma` (`columns`).
+/// `load_share_planet1` … `load_share_planetN` and `k_gamma`, and a sweep that checked
+/// convergence [`CONVERGENCE_COLUMNS`] (`columns`).
 pub const COLUMNS: [&str; 15] = [
     "index",
     "breakage",
@@ -49,6 +52,12 @@ pub const COLUMNS: [&str; 15] = [
     "fault",
 ];
 
+/// A convergence check's columns (see [`crate::dynamics::convergence::Convergence`]):
+/// the halved step, the RMS's relative change, the strongest lines' largest, and 1 or 0
+/// (NaN in all four where the point's check could not run).
+pub const CONVERGENCE_COLUMNS: [&str; 4] =
+    ["conv_dt_s", "rms_change", "lines_change_max", "converged"];
+
 /// Which optional columns a sweep file has.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Layout {
@@ -58,6 +67,8 @@ pub struct Layout {
     pub planets: usize,
     /// How many planets' load-share columns (then also `k_gamma`; 0: none).
     pub load_shares: usize,
+    /// The convergence check's columns.
+    pub convergence: bool,
 }
 
 impl Layout {
@@ -71,6 +82,7 @@ impl Layout {
                 .max()
                 .unwrap_or(0),
             load_shares: rows.iter().map(|r| r.load_share.len()).max().unwrap_or(0),
+            convergence: rows.iter().any(|r| r.convergence.is_some()),
         }
     }
 
@@ -88,6 +100,9 @@ impl Layout {
             c.extend((1..=self.load_shares).map(|p| format!("load_share_planet{p}")));
             c.push("k_gamma".into());
         }
+        if self.convergence {
+            c.extend(CONVERGENCE_COLUMNS.iter().map(|s| s.to_string()));
+        }
         c.push(COLUMNS[n - 1].to_string());
         c
     }
@@ -96,12 +111,14 @@ impl Layout {
     fn of_header(header: &str) -> Option<Self> {
         let planets = header.matches(",planet").count() / Indicators::NAMES.len();
         let load_shares = header.matches(",load_share_planet").count();
+        let convergence = header.contains(",conv_dt_s,");
         [false, true]
             .into_iter()
             .map(|indicators| Self {
                 indicators,
                 planets: if indicators { planets } else { 0 },
                 load_shares,
+                convergence,
             })
             .find(|l| header == l.columns().join(","))
     }
@@ -217,6 +234,7 @@ impl SweepRow {
             errors: String::new(),
             load_share: Vec::new(),
             k_gamma: None,
+            convergence: None,
         }
     }
 }
@@ -261,6 +279,13 @@ pub fn write_csv(path: &Path, file: &SweepFile) -> Result<(), TableError> {
                 .map(share)
                 .chain([r.k_gamma.unwrap_or(f64::NAN)]);
             cells.extend(values.map(|x| format!("{x:e}")));
+        }
+        if layout.convergence {
+            let values = r.convergence.as_ref().map_or([f64::NAN; 4], |c| {
+                let converged = if c.converged { 1.0 } else { 0.0 };
+                [c.dt_s, c.rms_change, c.lines_change_max, converged]
+            });
+            cells.extend(values.iter().map(|x| format!("{x:e}")));
         }
         cells.push(format!("\"{}\"", r.fault.replace('"', "")));
         out.push_str(&cells.join(","));
@@ -376,6 +401,16 @@ pub fn read_csv(path: &Path) -> Result<SweepFile, TableError> {
         if layout.load_shares > 0 {
             row.load_share = v[at..at + layout.load_shares].to_vec();
             row.k_gamma = Some(v[at + layout.load_shares]);
+            at += layout.load_shares + 1;
+        }
+        if layout.convergence && !v[at + 3].is_nan() {
+            row.convergence = Some(Convergence {
+                dt_s: v[at],
+                rms_change: v[at + 1],
+                lines_change_max: v[at + 2],
+                lines_hz: Vec::new(),
+                converged: v[at + 3] == 1.0,
+            });
         }
         rows.push(row);
     }
