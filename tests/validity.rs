@@ -160,7 +160,10 @@ fn separation_at_237_rpm_reports_its_contact_loss_and_rattles_with_the_papers_da
             assert_eq!(v.verdict, Verdict::Invalid, "{:?}", v.reasons);
             assert!(v.reasons.iter().any(|r| r.contains("carrier speed swings")));
         }
-        Err(e) => assert!(e.contains("diverged (NaN/Inf) at t = "), "{e}"),
+        Err(e) => assert!(
+            e.contains("diverged (NaN/Inf) at t = ") && e.contains("the gear set ran away"),
+            "{e}"
+        ),
     }
     // With realistic mesh damping (β = 2e-6 s: ζ ≈ 3 % at the mesh modes) the same run is
     // valid, in the reproduced Fig. 6's range (4.0–414 m/s², docs/reproduction/sweep.csv),
@@ -353,4 +356,31 @@ fn contact_laws_only_switch_the_stiffness_off_and_backlash_needs_a_width() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("backlash_um"), "{}", stderr(&o));
+}
+
+/// The issue's `separation` runs that end in NaN (p = 1, 237 rpm: at 0.91 s with dt =
+/// 0.25 µs, at 1.27 s with 2.5 µs) say why: the gear set ran away — every mesh open and
+/// the carrier thousands of rpm from its set speed (turned backwards, the load torque
+/// −T_s (θ̇_c/Ω)² keeps its sign and drives it on) — physics, not the step. The run is
+/// chaotic (the time it ends depends on the last bit of every step), so a build whose
+/// run stays finite over the window must at least be invalid; one that ends in NaN must
+/// name the run-away, never the step.
+#[test]
+fn a_separation_run_that_ends_in_nan_names_the_run_away() {
+    let mut gs = GearSet::load("yang2017").unwrap();
+    gs.mesh.contact.model = ContactModel::Separation;
+    for (dt_s, duration_s) in [(2.5e-7, 1.0), (2.5e-6, 1.4)] {
+        let config = RunConfig {
+            dt_s,
+            ..config(237.0, 1.0)
+        };
+        match simulate_signal(&gs, &config, duration_s, 0.2, |_| {}) {
+            Ok(r) => assert_eq!(r.validity.verdict, Verdict::Invalid, "dt {dt_s}"),
+            Err(e) => assert!(
+                e.contains("the gear set ran away (physics, not the step)")
+                    && e.contains("every mesh was open"),
+                "dt {dt_s}: {e}"
+            ),
+        }
+    }
 }

@@ -138,12 +138,14 @@ pub struct ConfigError {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
     /// The state became NaN or infinite.
-    #[error("the simulation diverged (NaN/Inf) at t = {time_s:.6} s, step {step}")]
+    #[error("the simulation diverged (NaN/Inf) at t = {time_s:.6} s, step {step}: {cause}")]
     Diverged {
         /// Simulated time of the failing step, s.
         time_s: f64,
         /// Its number.
         step: u64,
+        /// Why, from the samples before it.
+        cause: super::divergence::Divergence,
     },
     /// The Newmark matrix lost positive definiteness (non-physical parameters).
     #[error("the Newmark system became singular at t = {time_s:.6} s, step {step}")]

@@ -2,6 +2,7 @@
 
 mod config;
 pub mod convergence;
+pub mod divergence;
 pub mod floquet;
 mod kernel;
 pub mod load_sharing;

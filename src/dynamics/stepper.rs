@@ -2,6 +2,7 @@
 //! ([`super::kernel`]), streaming [`Sample`]s and exposing the state for animation.
 
 use super::config::{RunConfig, SimError};
+use super::divergence::DivergenceWatch;
 use super::kernel::{self, Kernel, StepParams};
 use super::model::{self, Model};
 use super::profile::SpeedProfile;
@@ -105,6 +106,8 @@ pub struct Simulation {
     chain: Option<SampleChain>,
     /// Whether the chain has an ADC.
     adc_on: bool,
+    /// What the samples showed, to tell why a run that diverges did.
+    watch: DivergenceWatch,
 }
 
 impl Simulation {
@@ -145,6 +148,7 @@ impl Simulation {
             ),
             profile: config.speed_profile.clone(),
             final_rpm: config.set_speed_rpm,
+            watch: DivergenceWatch::new(config.set_speed_rpm),
         }
     }
 
@@ -276,10 +280,21 @@ impl Simulation {
             return Err(SimError::Diverged {
                 time_s: self.time_s(),
                 step: self.kernel.step_count(),
+                cause: self.watch.cause(self.time_s()),
             });
         }
         let rpm = 60.0 / std::f64::consts::TAU;
         let k = self.kernel.mesh_stiffness();
+        let set_rpm = self
+            .profile
+            .as_ref()
+            .map_or(self.final_rpm, |p| p.rpm_at(self.time_s()));
+        self.watch.observe(
+            self.time_s(),
+            v[model::CARRIER + 2] * rpm,
+            set_rpm,
+            k.iter().all(|&k| k == 0.0),
+        );
         let mut mesh = [0.0; MAX_MESHES];
         mesh[..k.len()].copy_from_slice(k);
         let sample = Sample {
