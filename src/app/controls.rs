@@ -29,7 +29,8 @@ pub struct LiveOptions {
     pub spectrum_max_hz: f64,
     /// Envelope spectrum up to, Hz.
     pub envelope_max_hz: f64,
-    /// Show the frame-time overlay.
+    /// Show the frame-time overlay (off by default: it covers part of the envelope
+    /// spectrum; the controls' checkbox turns it on).
     pub debug_overlay: bool,
     /// Show the spectrogram panel (switched on by a run-up).
     pub spectrogram: bool,
@@ -49,7 +50,7 @@ impl Default for LiveOptions {
             time_span_s: 0.02,
             spectrum_max_hz: 5000.0,
             envelope_max_hz: 100.0,
-            debug_overlay: true,
+            debug_overlay: false,
             spectrogram: false,
             orders: false,
             tsa: false,

@@ -299,8 +299,11 @@ pub fn resolve_snr(
         gearscope::dynamics::resolve_snr(&gs, config, from_s, to_s).map_err(anyhow::Error::msg)?;
     if let Some(l) = level {
         eprintln!(
-            "measurement chain: snr {} dB: a clean pass measured the signal's RMS {:.6} m/s^2 from {from_s} s to {to_s} s, so the noise RMS is {:.6} m/s^2",
-            l.snr_db, l.signal_rms_m_per_s2, l.noise_rms_m_per_s2
+            "measurement chain: snr {} dB: a clean pass measured the signal's RMS {:.6} m/s^2 from {} s to {to_s} s, so the noise RMS is {:.6} m/s^2",
+            l.snr_db,
+            gearscope::io::text::seconds(from_s),
+            l.signal_rms_m_per_s2,
+            l.noise_rms_m_per_s2
         );
     }
     Ok(gs)

@@ -51,6 +51,7 @@ pub struct Args {
 }
 
 fn parameters(gs: &GearSet, a: &Args, config: &RunConfig, id: &str, from: f64) -> String {
+    let from = gearscope::io::text::seconds(from);
     let mut md = format!(
         "# gearscope run\n\n**{}** — {}\n\n| setting | value |\n|---|---|\n| recording id | {id} |\n| set speed | {} rpm |\n| speed profile | {} |\n| contact law | {} |\n| sensor | {} |\n| sampling | {} |\n| animation rate | {} Hz |\n| analysed from | {from} s |\n| band | {} |\n| faults | {} |\n| stiffness model | {} |\n| duration | {} s |\n| dt | {} s |\n| sample rate | {} Hz |\n| mode | {} |\n| mass matrix | {:?} |\n| Rayleigh α, β | {} 1/s, {} s |\n| flank sign σ | {} |\n| gearscope | {} |\n",
         gs.name,

@@ -139,8 +139,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             eprintln!("load sharing: not reported (the run is invalid, see below)");
         }
         Some((mean, peak)) => eprintln!(
-            "load sharing from {from} s: L = {:.4?} of the mean sun-mesh forces (K_gamma {:.4}), K_gamma of the peaks {:.4}",
-            mean.load_share, mean.k_gamma, peak.k_gamma
+            "load sharing from {} s: L = {:.4?} of the mean sun-mesh forces (K_gamma {:.4}), K_gamma of the peaks {:.4}",
+            gearscope::io::text::seconds(from),
+            mean.load_share,
+            mean.k_gamma,
+            peak.k_gamma
         ),
         None => {}
     }

@@ -150,8 +150,9 @@ pub fn analyze_from(given: Option<f64>, duration_s: f64) -> anyhow::Result<f64> 
         None => {
             let t = 0.2 * duration_s;
             eprintln!(
-                "analysing from {t} s: the run ({duration_s} s) is shorter than 2 s, so the \
-                 first 20 % is skipped (--analyze-from to choose)"
+                "analysing from {} s: the run ({duration_s} s) is shorter than 2 s, so the \
+                 first 20 % is skipped (--analyze-from to choose)",
+                gearscope::io::text::seconds(t)
             );
             Ok(t)
         }

@@ -100,13 +100,20 @@ pub struct Validity {
 impl Validity {
     /// The one-line summary printed after a run.
     pub fn summary(&self) -> String {
+        // A run that never settled has no mean speed to report (NaN): said in words.
+        let carrier = if self.carrier_rpm_mean.is_finite() {
+            format!(
+                "carrier {:.2} rpm = {:.4} x set, deviation {:.2} %",
+                self.carrier_rpm_mean,
+                self.speed_ratio,
+                100.0 * self.speed_deviation_max
+            )
+        } else {
+            "carrier not settled".to_string()
+        };
         let mut s = format!(
-            "validity: {} (carrier {:.2} rpm = {:.4} x set, deviation {:.2} %, growth {}, \
-             contact loss max {:.3} % [{}])",
+            "validity: {} ({carrier}, growth {}, contact loss max {:.3} % [{}])",
             self.verdict.name(),
-            self.carrier_rpm_mean,
-            self.speed_ratio,
-            100.0 * self.speed_deviation_max,
             if self.growth.is_finite() {
                 format!("{:.2}", self.growth)
             } else {

@@ -3,6 +3,7 @@
 
 mod angle_source;
 mod reader;
+pub mod text;
 mod writer;
 
 pub use angle_source::{AngleError, AngleSource};

@@ -133,7 +133,7 @@ impl Recorder {
         let mut md = format!(
             "## Analysis of {:.3} s (from {} s), mean carrier speed {rpm:.2} rpm\n\nRMS {:.4} m/s², peak {:.3}, crest factor {:.3}, kurtosis {:.3}; envelope band {:.0}–{:.0} Hz.\n\nCursors: f_c = {:.3} Hz, f_s = {:.3} Hz, f_p = {:.3} Hz, f_m = {:.2} Hz.\n\n### Spectrum peaks\n\n| Hz | amplitude | label |\n|---|---|---|\n",
             self.analysed.len() as f64 / self.fs_hz,
-            self.opts.analyze_from_s,
+            crate::io::text::seconds(self.opts.analyze_from_s),
             a.stats.rms,
             a.stats.peak,
             a.stats.crest_factor,

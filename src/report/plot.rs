@@ -176,9 +176,57 @@ pub fn draw(path: &Path, width: u32, panel_height: u32, panels: &[Panel]) -> Res
     root.present().map_err(|e| err(&e))
 }
 
+/// A row for each label so that no two labels in a row overlap: `spans` are the labels'
+/// (left, right) extents in pixels, in any order; taken by their left edges, each goes
+/// into the lowest row whose last label ends before it starts (1 px apart at least).
+/// Written here because plotters places text where it is told and no more.
+pub fn label_rows(spans: &[(f64, f64)]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..spans.len()).collect();
+    order.sort_by(|&i, &j| spans[i].0.total_cmp(&spans[j].0));
+    let mut row_ends: Vec<f64> = Vec::new();
+    let mut rows = vec![0; spans.len()];
+    for i in order {
+        let (left, right) = spans[i];
+        let row = match row_ends.iter().position(|&end| end + 1.0 <= left) {
+            Some(r) => r,
+            None => {
+                row_ends.push(f64::NEG_INFINITY);
+                row_ends.len() - 1
+            }
+        };
+        row_ends[row] = right;
+        rows[i] = row;
+    }
+    rows
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn labels_in_one_row_never_overlap() {
+        // Three labels at nearly one place, one apart from them, one after the first.
+        let spans = [
+            (100.0, 160.0),
+            (102.0, 150.0),
+            (300.0, 340.0),
+            (101.0, 170.0),
+            (161.0, 200.0),
+        ];
+        let rows = label_rows(&spans);
+        assert_eq!(rows, [0, 2, 0, 1, 0]);
+        for i in 0..spans.len() {
+            for j in 0..i {
+                let apart = spans[i].1 < spans[j].0 || spans[j].1 < spans[i].0;
+                assert!(
+                    rows[i] != rows[j] || apart,
+                    "{i} and {j} overlap in row {}",
+                    rows[i]
+                );
+            }
+        }
+    }
 
     #[test]
     fn decimation_keeps_extremes() {

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::plot::register_font;
+use super::plot::{label_rows, register_font};
 use crate::dynamics::floquet::UNSTABLE_ABOVE;
 use crate::dynamics::{Crossing, Stability};
 
@@ -79,29 +79,54 @@ pub fn draw_stability_map(
             )))
             .map_err(|e| err(&e))?;
     }
+    // The crossings' lines, then their labels in rows so that none is drawn over another
+    // (several harmonics meet modes at nearly one speed), each right of its line or, at
+    // the right edge, left of it; a label repeated at the same place is drawn once.
+    let font = ("sans-serif", 11).into_font();
+    let right_edge = chart.plotting_area().get_pixel_range().0.end;
+    let top_px = chart.backend_coord(&(x0, y_max)).1;
+    let mut labels = Vec::new();
     for c in crossings {
-        let (color, style) = if c.multiple == 1 {
-            (RGBColor(120, 120, 120), 1)
+        let color = if c.multiple == 1 {
+            RGBColor(120, 120, 120)
         } else {
-            (RGBColor(44, 160, 44), 1)
+            RGBColor(44, 160, 44)
         };
         chart
             .draw_series(LineSeries::new(
                 [(c.speed_rpm, y_min), (c.speed_rpm, y_max)],
-                color.stroke_width(style),
+                color.stroke_width(1),
             ))
             .map_err(|e| err(&e))?;
-        let label = if c.multiple == 1 {
+        let text = if c.multiple == 1 {
             format!("{}f_m={:.0}", c.harmonic, c.natural_hz)
         } else {
             format!("{}f_m=2x{:.0}", c.harmonic, c.natural_hz)
         };
-        chart
-            .draw_series(std::iter::once(Text::new(
-                label,
-                (c.speed_rpm, y_max - 0.03 * (y_max - y_min)),
-                ("sans-serif", 11).into_font().color(&color),
-            )))
+        let width = top
+            .estimate_text_size(&text, &font.clone().into())
+            .map_or(60, |s| s.0) as i32;
+        let px = chart.backend_coord(&(c.speed_rpm, y_max)).0;
+        let left = if px + 2 + width <= right_edge {
+            px + 2
+        } else {
+            px - 2 - width
+        };
+        // A degenerate mode pair gives the same crossing twice: one label.
+        let repeated = labels
+            .iter()
+            .any(|(t, _, l, _): &(String, RGBColor, i32, i32)| *t == text && (l - left).abs() <= 2);
+        if !repeated {
+            labels.push((text, color, left, width));
+        }
+    }
+    let spans: Vec<(f64, f64)> = labels
+        .iter()
+        .map(|&(_, _, left, width)| (f64::from(left), f64::from(left + width)))
+        .collect();
+    for ((text, color, left, _), row) in labels.into_iter().zip(label_rows(&spans)) {
+        let y = top_px + 4 + 13 * row as i32;
+        top.draw(&Text::new(text, (left, y), font.color(&color)))
             .map_err(|e| err(&e))?;
     }
     chart
@@ -119,7 +144,7 @@ pub fn draw_stability_map(
             blue.stroke_width(2),
         ))
         .map_err(|e| err(&e))?
-        .label("largest |multiplier| (rigid angle excluded); red: unstable")
+        .label("largest |multiplier| (rigid angle excluded); shaded red: unstable")
         .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], blue.stroke_width(2)));
     chart
         .draw_series(
@@ -173,8 +198,12 @@ fn growth_panel(
         [(x0, 0.0), (x1, 0.0)],
         BLACK.stroke_width(1),
     ))?;
-    let red = RGBColor(214, 39, 40);
-    chart.draw_series(LineSeries::new(rates.iter().copied(), red.stroke_width(2)))?;
-    chart.draw_series(rates.iter().map(|&p| Circle::new(p, 2, red.filled())))?;
+    // The map's colours: blue the stage's curve, red only where it grows (unstable).
+    let (blue, red) = (RGBColor(31, 119, 180), RGBColor(214, 39, 40));
+    chart.draw_series(LineSeries::new(rates.iter().copied(), blue.stroke_width(2)))?;
+    chart.draw_series(rates.iter().map(|&p| {
+        let c = if p.1 > 0.0 { red } else { blue };
+        Circle::new(p, if p.1 > 0.0 { 4 } else { 2 }, c.filled())
+    }))?;
     Ok(())
 }
