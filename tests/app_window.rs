@@ -94,6 +94,8 @@ fn bad_settings_are_refused_before_a_window_opens() {
     assert!(stderr(&o).contains("200..=8000"), "{}", stderr(&o));
     let o = gearscope(&["app", "--screenshot", "x.png"]);
     assert_eq!(o.status.code(), Some(2), "--screenshot needs --exit-after");
+    let o = gearscope(&["app", "--run", "--paused"]);
+    assert_eq!(o.status.code(), Some(2), "--run and --paused conflict");
     // Sensor settings the explorer has no control for name the preset key instead.
     for (option, value, key) in [
         ("--sensor-width", "30", "[sensor] width_deg"),

@@ -15,6 +15,7 @@ pub mod failure;
 pub mod gear_view;
 pub mod heap;
 pub mod history;
+pub mod keys;
 pub mod measured;
 pub mod pace;
 pub mod playback;
@@ -141,6 +142,8 @@ pub struct Explorer {
     load_share: Option<crate::dynamics::load_sharing::LoadShare>,
     /// The applied run's convergence check, once asked for (a new run drops it).
     convergence: Option<convergence_check::Check>,
+    /// The Help window (first steps and keys) is open.
+    help_open: bool,
     playback: Playback,
     hover_s: Option<f64>,
     view: GearViewOptions,
@@ -207,6 +210,7 @@ impl Explorer {
             max_multiplier: None,
             load_share: None,
             convergence: None,
+            help_open: false,
             playback: Playback::default(),
             hover_s: None,
             view: GearViewOptions::default(),
@@ -323,12 +327,24 @@ impl Explorer {
         ))
     }
 
-    fn mesh_period_s(&self) -> f64 {
+    /// One mesh period at the run's mean carrier speed (the set speed before there is
+    /// one), s: what ← and → step the animation by.
+    pub fn mesh_period_s(&self) -> f64 {
         let rpm = self
             .history
             .mean_carrier_rpm(4000)
             .unwrap_or(self.applied.set_speed_rpm);
         1.0 / self.loaded.kinematics(rpm.max(1e-3)).model_mesh_hz
+    }
+
+    /// The animation's playhead, s.
+    pub fn playhead_s(&self) -> f64 {
+        self.playback.time_s
+    }
+
+    /// Whether the user wants the simulation running.
+    pub fn is_running(&self) -> bool {
+        self.running
     }
 
     /// Runs or pauses the simulation (the toolbar's button).
@@ -462,6 +478,9 @@ impl Explorer {
             self.open_dropped(path);
         }
         let span = self.history.pose_span_s();
+        for s in keys::pressed(ui.ctx()) {
+            self.shortcut(s, span);
+        }
         self.playback.advance(wall_dt, span);
         self.toolbar(ui, span);
         if !self.failures.is_empty() {
@@ -477,6 +496,7 @@ impl Explorer {
                 egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
             });
         egui::CentralPanel::default().show(ui, |ui| self.central(ui, span));
+        keys::help_window(ui.ctx(), &mut self.help_open);
         // Only a playhead that moves by itself needs the next frame at once; new batches
         // and analyses (and the threads' failures) ask for one through `notify`, input
         // through egui: live and paused, or following the newest sample, nothing is drawn
@@ -560,6 +580,29 @@ impl Explorer {
         }
     }
 
+    /// Does what a key asked for (`span`: the history's poses, s).
+    pub fn shortcut(&mut self, s: keys::Shortcut, span: (f64, f64)) {
+        use keys::Shortcut;
+        match s {
+            Shortcut::RunPause => self.set_running(!self.running),
+            Shortcut::MeshBack => self.playback.step(self.mesh_period_s(), -1.0, span),
+            Shortcut::MeshForward => self.playback.step(self.mesh_period_s(), 1.0, span),
+            Shortcut::Start => self.playback.seek(span.0, span),
+            Shortcut::Fit => self.view.view = None,
+            Shortcut::Help => self.help_open = !self.help_open,
+        }
+    }
+
+    /// Opens (or closes) the Help window: the first steps and the keys.
+    pub fn set_help(&mut self, open: bool) {
+        self.help_open = open;
+    }
+
+    /// Whether the Help window is open.
+    pub fn help_is_open(&self) -> bool {
+        self.help_open
+    }
+
     /// The convergence check's status (None: not asked for since the run was applied).
     pub fn convergence_status(&mut self) -> Option<convergence_check::Status> {
         self.convergence
@@ -589,6 +632,13 @@ impl Explorer {
                     .clicked()
                 {
                     self.apply();
+                }
+                if ui
+                    .button("Help")
+                    .on_hover_text("The first steps and the keys (H).")
+                    .clicked()
+                {
+                    self.help_open = !self.help_open;
                 }
                 ui.separator();
                 let tm = self.mesh_period_s();
@@ -710,9 +760,12 @@ impl Explorer {
         let (t0, t1) = span;
         let mut scrub = self.playback.time_s;
         let r = ui.add(
+            // Shown in 5 decimals by a formatter: `fixed_decimals` rounds the value itself
+            // every frame, which moved a playhead stepped by a mesh period to the
+            // nearest 10 µs.
             egui::Slider::new(&mut scrub, t0..=t1.max(t0 + 1e-9))
                 .text("t (s)")
-                .fixed_decimals(5),
+                .custom_formatter(|v, _| format!("{v:.5}")),
         );
         if r.changed() {
             self.playback.seek(scrub, span);

@@ -18,6 +18,8 @@ pub struct AppOptions {
     pub settings: Settings,
     /// Start the simulation at once.
     pub run: bool,
+    /// Open the Help window (first steps, keys) at the start.
+    pub help: bool,
     /// Close the window after this many seconds (wall time).
     pub exit_after_s: Option<f64>,
     /// Save a PNG of the window just before closing (needs `exit_after_s`).
@@ -259,6 +261,7 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
                 ctx.request_repaint()
             })?;
             explorer.set_measured(options.measured.clone());
+            explorer.set_help(options.help);
             let live = explorer.live_options_mut();
             live.pace_x = pace_x;
             live.orders = options.orders;

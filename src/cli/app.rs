@@ -88,9 +88,16 @@ pub struct Args {
     /// Sliding analysis window, s.
     #[arg(long, default_value_t = 0.5, value_parser = positive, allow_negative_numbers = true)]
     pub window: f64,
-    /// Start the simulation at once (otherwise press "Run simulation").
-    #[arg(long)]
+    /// Start the simulation at once: the default (kept for scripts that give it).
+    #[arg(long, conflicts_with = "paused")]
     pub run: bool,
+    /// Start with the simulation paused (press "Run simulation" or Space).
+    #[arg(long)]
+    pub paused: bool,
+    /// Do not open the Help window (first steps and keys) at the start (nor does a run
+    /// with --exit-after); H or the toolbar's Help opens it.
+    #[arg(long)]
+    pub no_help: bool,
     /// Close the window after this many seconds of wall time.
     #[arg(long, value_parser = positive, allow_negative_numbers = true)]
     pub exit_after: Option<f64>,
@@ -300,7 +307,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     let options = AppOptions {
         settings,
-        run: a.run,
+        run: !a.paused,
+        // A scripted run (closed after a time, e.g. for a screenshot) shows the data only.
+        help: !a.no_help && a.exit_after.is_none(),
         exit_after_s: a.exit_after,
         screenshot: a.screenshot,
         stats_out: a.stats_out,
