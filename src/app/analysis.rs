@@ -30,6 +30,8 @@ pub struct Request {
     pub run: Trace,
     /// The healthy twin's signal, when it is compared.
     pub healthy: Option<Trace>,
+    /// The run minus the healthy twin, when the residual view is on.
+    pub residual: Option<Trace>,
     /// The measured record's window, when one is open.
     pub measured: Option<Trace>,
     /// The window, band and spectrum settings of the analysis.
@@ -56,6 +58,8 @@ pub struct Outcome {
     pub run: TraceOutcome,
     /// What the healthy twin's trace gave, when it was sent.
     pub healthy: Option<TraceOutcome>,
+    /// What the residual's trace gave, when it was sent.
+    pub residual: Option<TraceOutcome>,
     /// What the measured record's trace gave, when it was sent.
     pub measured: Option<TraceOutcome>,
     /// The spectrogram panel's frames, when asked for.
@@ -95,6 +99,7 @@ impl Tools {
         let start = std::time::Instant::now();
         let run = self.trace(&r.run, r);
         let healthy = r.healthy.as_ref().map(|t| self.trace(t, r));
+        let residual = r.residual.as_ref().map(|t| self.trace(t, r));
         let measured = r.measured.as_ref().map(|t| self.trace(t, r));
         let frames = r
             .spectrogram
@@ -103,6 +108,7 @@ impl Tools {
         Outcome {
             run,
             healthy,
+            residual,
             measured,
             spectrogram: frames,
             took_s: start.elapsed().as_secs_f64(),

@@ -18,11 +18,12 @@ pub(super) fn spec_list(
     hint: &str,
     specs: &mut Vec<String>,
 ) {
-    ui.label(label).on_hover_text(help);
+    let name = ui.label(label).on_hover_text(help).id;
     let mut remove = None;
     for (i, spec) in specs.iter_mut().enumerate() {
         ui.horizontal(|ui| {
-            ui.text_edit_singleline(spec);
+            // Named by the list's label (screen readers; kittest's accessibility check).
+            ui.text_edit_singleline(spec).labelled_by(name);
             if ui
                 .small_button("remove")
                 .on_hover_text("Remove this one")

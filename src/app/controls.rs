@@ -40,6 +40,9 @@ pub struct LiveOptions {
     pub tsa: bool,
     /// Carrier revolutions the orders and TSA views take, newest first.
     pub revolutions: f64,
+    /// With the healthy twin compared: the waveform and the Hz spectra show the residual
+    /// (the run minus the twin), the fault's signature alone.
+    pub residual: bool,
     /// The simulation held to at most this many × real time (None: as fast as it goes).
     pub pace_x: Option<f64>,
 }
@@ -55,6 +58,7 @@ impl Default for LiveOptions {
             orders: false,
             tsa: false,
             revolutions: super::diagnostics::DEFAULT_REVOLUTIONS,
+            residual: false,
             pace_x: None,
         }
     }
@@ -322,6 +326,8 @@ fn sensor_controls(ui: &mut egui::Ui, s: &mut Settings) {
 
 /// The orders and TSA views and the revolutions they take.
 fn angle_controls(ui: &mut egui::Ui, live: &mut LiveOptions) {
+    ui.checkbox(&mut live.residual, "residual (faulty − healthy)")
+        .on_hover_text("With compare with healthy: the waveform and the spectra show the run minus its healthy twin at the same instants, the fault's signature alone — a crack's change is visible there even where it is 0.1 % of the RMS.");
     ui.checkbox(&mut live.orders, "orders")
         .on_hover_text("The spectrum and envelope spectrum in carrier orders: the newest revolutions resampled at constant carrier angle (order tracking, as analyze --orders), so that a speed change does not smear the lines. Cursors in orders.");
     ui.checkbox(&mut live.tsa, "TSA")

@@ -37,6 +37,10 @@ pub struct History {
     pub healthy_signal_m_per_s2: VecDeque<f32>,
     /// The healthy twin's mesh stiffnesses, as `stiffness_n_per_m` (empty when not compared).
     pub healthy_stiffness_n_per_m: Vec<VecDeque<f32>>,
+    /// The residual: the run's signal minus the healthy twin's at the same sample, the
+    /// fault's signature alone (differenced in f64 before it is stored; empty when not
+    /// compared).
+    pub residual_m_per_s2: VecDeque<f32>,
     /// The bodies' poses, every few samples (the gear view's frames).
     pub poses: VecDeque<Pose>,
     /// Changes whenever the series do (a new history, each [`Self::extend`]); unique
@@ -78,6 +82,7 @@ impl History {
             carrier_revs: VecDeque::with_capacity(sample_capacity),
             last_carrier: None,
             healthy_signal_m_per_s2: VecDeque::new(),
+            residual_m_per_s2: VecDeque::new(),
             signal_sensor: SensorModel::Paper,
             healthy_stiffness_n_per_m: vec![VecDeque::new(); meshes],
             poses: VecDeque::with_capacity(pose_capacity),
@@ -141,6 +146,11 @@ impl History {
                     h.analysed(sensor) as f32,
                     cap,
                 );
+                push(
+                    &mut self.residual_m_per_s2,
+                    (s.analysed(sensor) - h.analysed(sensor)) as f32,
+                    cap,
+                );
                 for (q, &k) in self
                     .healthy_stiffness_n_per_m
                     .iter_mut()
@@ -189,20 +199,17 @@ impl History {
 
     /// The newest `n` signal samples (fewer if the history is shorter), oldest first.
     pub fn last_signal(&self, n: usize) -> Vec<f64> {
-        let len = self.signal_m_per_s2.len();
-        self.signal_m_per_s2
-            .range(len.saturating_sub(n)..)
-            .map(|&v| f64::from(v))
-            .collect()
+        newest(&self.signal_m_per_s2, n)
     }
 
     /// The newest `n` healthy-twin samples.
     pub fn last_healthy_signal(&self, n: usize) -> Vec<f64> {
-        let len = self.healthy_signal_m_per_s2.len();
-        self.healthy_signal_m_per_s2
-            .range(len.saturating_sub(n)..)
-            .map(|&v| f64::from(v))
-            .collect()
+        newest(&self.healthy_signal_m_per_s2, n)
+    }
+
+    /// The newest `n` samples of the residual (run − healthy twin).
+    pub fn last_residual(&self, n: usize) -> Vec<f64> {
+        newest(&self.residual_m_per_s2, n)
     }
 
     /// Mean carrier speed of the newest `n` samples, rpm.
@@ -273,6 +280,13 @@ pub fn decimate_series(
         |i| times_s[i],
         |i| f64::from(values[i]),
     )
+}
+
+/// The newest `n` values of `q`, in f64.
+fn newest(q: &VecDeque<f32>, n: usize) -> Vec<f64> {
+    q.range(q.len().saturating_sub(n)..)
+        .map(|&v| f64::from(v))
+        .collect()
 }
 
 #[cfg(test)]

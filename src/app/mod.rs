@@ -337,6 +337,11 @@ impl Explorer {
         1.0 / self.loaded.kinematics(rpm.max(1e-3)).model_mesh_hz
     }
 
+    /// The run's recorded history (tests and scripts).
+    pub fn history(&self) -> &History {
+        &self.history
+    }
+
     /// The animation's playhead, s.
     pub fn playhead_s(&self) -> f64 {
         self.playback.time_s

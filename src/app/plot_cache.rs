@@ -24,6 +24,8 @@ pub enum Series {
     Signal,
     /// The healthy twin's signal.
     HealthySignal,
+    /// The run's signal minus the healthy twin's.
+    Residual,
     /// A mesh's stiffness (sun–planet 1..N, ring–planet 1..N).
     Stiffness(usize),
     /// The healthy twin's stiffness of a mesh.
@@ -35,6 +37,7 @@ impl Series {
         match self {
             Self::Signal => Some(&h.signal_m_per_s2),
             Self::HealthySignal => Some(&h.healthy_signal_m_per_s2),
+            Self::Residual => Some(&h.residual_m_per_s2),
             Self::Stiffness(m) => h.stiffness_n_per_m.get(m),
             Self::HealthyStiffness(m) => h.healthy_stiffness_n_per_m.get(m),
         }

@@ -63,19 +63,18 @@ impl Explorer {
             &affected,
             h,
         );
-        ui.label(
-            if self.loaded.gs().sensor.model == crate::gearset::SensorModel::TransferPath {
-                "Housing sensor (transfer path)"
-            } else {
-                "Ring sensor (Fig. 7)"
-            },
-        );
+        let residual = compare && self.live.residual;
+        ui.label(match (residual, self.loaded.gs().sensor.model) {
+            (true, _) => "Residual: the run minus its healthy twin (the fault's signature)",
+            (_, crate::gearset::SensorModel::TransferPath) => "Housing sensor (transfer path)",
+            _ => "Ring sensor (Fig. 7)",
+        });
         let b = plots::waveform(
             ui,
             (&self.history, &mut self.plot_cache),
             window,
             shown,
-            compare,
+            (compare, residual),
             self.measured.as_ref(),
             h,
         );
@@ -119,24 +118,48 @@ impl Explorer {
         if self.live.orders {
             return self.order_spectra(ui, o, measured_name, h);
         }
-        let an = match &o.run.analysis {
-            Ok(an) => an,
+        // The residual view: the residual's spectra alone (the twin's and a record's are
+        // not comparable with it).
+        let residual = o.residual.as_ref().filter(|_| self.live.residual);
+        let (an, run_label) = match residual.map_or(&o.run.analysis, |r| &r.analysis) {
+            Ok(an) if residual.is_some() => (an, "faulty − healthy"),
+            Ok(an) => (an, self.run_label()),
             Err(e) => {
                 ui.colored_label(ERROR, format!("analysis: {e}"));
                 return;
             }
         };
-        let healthy = o.healthy.as_ref().and_then(|t| t.analysis.as_ref().ok());
-        let measured = o.measured.as_ref().and_then(|t| t.analysis.as_ref().ok());
+        let others = residual.is_none();
+        let healthy = o
+            .healthy
+            .as_ref()
+            .filter(|_| others)
+            .and_then(|t| t.analysis.as_ref().ok());
+        let measured = o
+            .measured
+            .as_ref()
+            .filter(|_| others)
+            .and_then(|t| t.analysis.as_ref().ok());
         if let Some(Err(e)) = o.measured.as_ref().map(|t| &t.analysis) {
             ui.colored_label(ERROR, format!("measured record: {e}"));
         }
-        ui.label(format!(
-            "Spectrum (Fig. 8) of the newest {:.2} s · RMS {:.3} m/s²{}",
-            an.n_samples as f64 / an.fs_hz,
-            an.stats.rms,
-            measured.map_or_else(String::new, |m| format!(" (measured {:.3})", m.stats.rms))
-        ));
+        let of_run = o.run.analysis.as_ref().map_or(f64::NAN, |a| a.stats.rms);
+        ui.label(if residual.is_some() {
+            format!(
+                "Spectrum of the residual (run − healthy twin), newest {:.2} s · RMS {:.4} m/s² ({:.2} % of the run's {:.3})",
+                an.n_samples as f64 / an.fs_hz,
+                an.stats.rms,
+                100.0 * an.stats.rms / of_run,
+                of_run
+            )
+        } else {
+            format!(
+                "Spectrum (Fig. 8) of the newest {:.2} s · RMS {:.3} m/s²{}",
+                an.n_samples as f64 / an.fs_hz,
+                an.stats.rms,
+                measured.map_or_else(String::new, |m| format!(" (measured {:.3})", m.stats.rms))
+            )
+        });
         let plot =
             |ui: &mut egui::Ui, id, pick: fn(&Analysis) -> &Spectrum, peaks, max_x, y_label| {
                 plots::SpectrumPlot {
@@ -149,7 +172,7 @@ impl Explorer {
                     max_x,
                     x_label: "f (Hz)",
                     y_label,
-                    run_label: self.run_label(),
+                    run_label,
                 }
                 .show(ui, h);
             };

@@ -182,19 +182,32 @@ pub fn stiffness(
 }
 
 /// The sensor signal (Eq. 18) over `window`, with the healthy twin's in grey and a
-/// measured record's (at its own sample times) in white.
+/// measured record's (at its own sample times) in white; with `residual` (and the twin
+/// compared), the run minus the twin alone.
 pub fn waveform(
     ui: &mut egui::Ui,
     (h, cache): (&History, &mut PlotCache),
     window: (f64, f64),
     playhead_s: f64,
-    compare: bool,
+    (compare, residual): (bool, bool),
     measured: Option<&Measured>,
     height: f32,
 ) -> TimePointer {
     let range = h.range(window.0, window.1);
     let b = buckets(ui);
     let twin = compare && !h.healthy_signal_m_per_s2.is_empty();
+    if twin && residual {
+        cache.prepare(h, Series::Residual, range, b, 1.0);
+        let cache = &*cache;
+        let r = time_plot(ui, "waveform", height)
+            .y_axis_label("s − s_healthy (m/s²)")
+            .show(ui, |plot| {
+                let pts = PlotPoints::Borrowed(cache.points(Series::Residual));
+                plot.line(Line::new("faulty − healthy", pts).color(PLANET_COLORS[0]));
+                time_axis(plot, window, playhead_s)
+            });
+        return pointer(&r);
+    }
     if twin {
         cache.prepare(h, Series::HealthySignal, range.clone(), b, 1.0);
     }

@@ -67,6 +67,12 @@ impl Explorer {
                 .then(|| diagnostics::last_revolutions(h, n_revs, true))
                 .flatten(),
         });
+        // The residual's spectra (the Hz spectra; the orders view keeps the run's).
+        let residual = (self.live.residual && !h.residual_m_per_s2.is_empty()).then(|| Trace {
+            signal_m_per_s2: h.last_residual(n),
+            fs_hz: fs,
+            revolutions: None,
+        });
         let t_end = self.simulated_s();
         let measured = self.measured.as_ref().map(|m| Trace {
             signal_m_per_s2: m.window(t_end, window_s),
@@ -89,6 +95,7 @@ impl Explorer {
         let request = Request {
             run,
             healthy,
+            residual,
             measured,
             options,
             diagnostics,
