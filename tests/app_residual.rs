@@ -54,13 +54,13 @@ fn the_residual_is_the_run_minus_its_twin_and_its_spectra_are_shown() {
     let an = res.analysis.as_ref().unwrap();
     let window = e.history().last_residual(an.n_samples);
     assert_eq!(an.stats.rms, Stats::of(&window).rms);
-    // A crack changes the signal by a small part of its RMS: well below it, not zero.
+    // A crack changes the signal by a small part of its RMS.
     let run_rms = o.run.analysis.as_ref().unwrap().stats.rms;
-    assert!(
-        an.stats.rms > 0.0 && an.stats.rms < 0.5 * run_rms,
-        "{} vs {run_rms}",
-        an.stats.rms
-    );
+    // Measured: 1.08 % (0.0437 of 4.043 m/s², the newest 0.1 s of a 0.2-s run); the
+    // band allows for the start-up the window holds, and fails a residual that is the
+    // run itself (100 %) or nothing.
+    let share = an.stats.rms / run_rms;
+    assert!((0.003..0.03).contains(&share), "{share}");
     // The window says what it shows.
     let mut h = Harness::builder()
         .with_size([1280.0, 800.0])
