@@ -82,8 +82,8 @@ impl std::fmt::Display for Divergence {
 pub struct DivergenceWatch {
     /// The run's final set speed, rpm.
     final_rpm: f64,
-    /// (time s, carrier rpm, set rpm) of the last finite sample.
-    last: Option<(f64, f64, f64)>,
+    /// (time s, carrier rpm) of the last finite sample.
+    last: Option<(f64, f64)>,
     /// (time s, carrier rpm, set rpm) of the last sample with every mesh open and the
     /// carrier far from its set speed.
     ran_away: Option<(f64, f64, f64)>,
@@ -99,21 +99,32 @@ impl DivergenceWatch {
         }
     }
 
-    /// Notes a finite sample: its time, carrier and set speeds, and whether every mesh
-    /// was open in its step.
+    /// Notes a finite sample: its time, carrier speed, whether every mesh was open in its
+    /// step, and the set speed then (asked only where every mesh was open: each sample
+    /// pays two stores and the test, ≈ 0.1 instructions a step).
     #[inline]
-    pub fn observe(&mut self, time_s: f64, carrier_rpm: f64, set_rpm: f64, all_open: bool) {
-        self.last = Some((time_s, carrier_rpm, set_rpm));
-        if all_open && self.far(carrier_rpm, set_rpm) {
-            self.ran_away = Some((time_s, carrier_rpm, set_rpm));
+    pub fn observe(
+        &mut self,
+        time_s: f64,
+        carrier_rpm: f64,
+        all_open: bool,
+        set_rpm: impl Fn(f64) -> f64,
+    ) {
+        self.last = Some((time_s, carrier_rpm));
+        if all_open {
+            let set = set_rpm(time_s);
+            if self.far(carrier_rpm, set) {
+                self.ran_away = Some((time_s, carrier_rpm, set));
+            }
         }
     }
 
-    /// Why a run that diverged at `time_s` did.
-    pub fn cause(&self, time_s: f64) -> Divergence {
-        let Some((at_s, carrier_rpm, set_rpm)) = self.last else {
+    /// Why a run that diverged at `time_s` did; `set_rpm` the set speed at a time.
+    pub fn cause(&self, time_s: f64, set_rpm: impl Fn(f64) -> f64) -> Divergence {
+        let Some((at_s, carrier_rpm)) = self.last else {
             return Divergence::AtOnce;
         };
+        let set_rpm = set_rpm(at_s);
         match self.ran_away {
             Some((at_s, carrier_rpm, set_rpm)) if time_s - at_s <= RECENT_S => {
                 Divergence::RanAway {
@@ -143,27 +154,28 @@ mod tests {
 
     #[test]
     fn the_lead_up_names_the_cause() {
+        let set = |_| 237.0;
         let mut w = DivergenceWatch::new(237.0);
-        assert_eq!(w.cause(0.0), Divergence::AtOnce);
+        assert_eq!(w.cause(0.0, set), Divergence::AtOnce);
         // Near the set speed, teeth in contact: the step.
-        w.observe(0.5, 236.0, 237.0, false);
-        assert!(matches!(w.cause(0.5001), Divergence::Step { .. }));
+        w.observe(0.5, 236.0, false, set);
+        assert!(matches!(w.cause(0.5001, set), Divergence::Step { .. }));
         // Every mesh open but the carrier near its speed: not a run-away (rattle).
-        w.observe(0.6, 300.0, 237.0, true);
-        assert!(matches!(w.cause(0.6001), Divergence::Step { .. }));
+        w.observe(0.6, 300.0, true, set);
+        assert!(matches!(w.cause(0.6001, set), Divergence::Step { .. }));
         // Every mesh open, the carrier at −4000 rpm: a run-away, for 0.2 s after it.
-        w.observe(0.7, -4000.0, 237.0, true);
-        w.observe(0.8, 200.0, 237.0, false);
-        let c = w.cause(0.85);
+        w.observe(0.7, -4000.0, true, set);
+        w.observe(0.8, 200.0, false, set);
+        let c = w.cause(0.85, set);
         assert!(matches!(c, Divergence::RanAway { at_s: 0.7, .. }), "{c:?}");
         assert!(c.to_string().contains("-4000 rpm"), "{c}");
-        assert!(matches!(w.cause(0.95), Divergence::Step { .. }));
+        assert!(matches!(w.cause(0.95, set), Divergence::Step { .. }));
         // Far from the set speed with teeth in contact: grew.
-        w.observe(1.0, 900.0, 237.0, false);
-        assert!(matches!(w.cause(1.0001), Divergence::Grew { .. }));
+        w.observe(1.0, 900.0, false, set);
+        assert!(matches!(w.cause(1.0001, set), Divergence::Grew { .. }));
         // A run-up from rest: at 0 rpm set, 100 rpm is not far from the final 237.
         let mut up = DivergenceWatch::new(237.0);
-        up.observe(0.1, 100.0, 0.0, true);
-        assert!(matches!(up.cause(0.11), Divergence::Step { .. }));
+        up.observe(0.1, 100.0, true, |_| 0.0);
+        assert!(matches!(up.cause(0.11, |_| 0.0), Divergence::Step { .. }));
     }
 }

@@ -241,6 +241,13 @@ impl Simulation {
         self.sensors.delay_s(self.dt)
     }
 
+    /// The set speed at `t`, rpm (the profile's, else the constant one).
+    fn set_rpm_at(&self, t: f64) -> f64 {
+        self.profile
+            .as_ref()
+            .map_or(self.final_rpm, |p| p.rpm_at(t))
+    }
+
     /// Advances one time step.
     pub fn step(&mut self) -> Result<(), SimError> {
         self.kernel.advance(&self.mesh_model, 1, false)
@@ -280,21 +287,11 @@ impl Simulation {
             return Err(SimError::Diverged {
                 time_s: self.time_s(),
                 step: self.kernel.step_count(),
-                cause: self.watch.cause(self.time_s()),
+                cause: self.watch.cause(self.time_s(), |t| self.set_rpm_at(t)),
             });
         }
         let rpm = 60.0 / std::f64::consts::TAU;
         let k = self.kernel.mesh_stiffness();
-        let set_rpm = self
-            .profile
-            .as_ref()
-            .map_or(self.final_rpm, |p| p.rpm_at(self.time_s()));
-        self.watch.observe(
-            self.time_s(),
-            v[model::CARRIER + 2] * rpm,
-            set_rpm,
-            k.iter().all(|&k| k == 0.0),
-        );
         let mut mesh = [0.0; MAX_MESHES];
         mesh[..k.len()].copy_from_slice(k);
         let sample = Sample {
@@ -306,6 +303,13 @@ impl Simulation {
             mesh,
             meshes: k.len(),
         };
+        let (profile, final_rpm) = (&self.profile, self.final_rpm);
+        self.watch.observe(
+            sample.time_s,
+            sample.carrier_speed_rpm,
+            k.iter().all(|&k| k == 0.0),
+            |t| profile.as_ref().map_or(final_rpm, |p| p.rpm_at(t)),
+        );
         let (counted, lost) = self.kernel.contact_loss();
         // With a profile the monitor judges the speed relative to the set speed reached.
         let mut judged = sample;
