@@ -21,7 +21,8 @@ use crate::signal::orders::{OrderResampler, default_samples_per_rev};
 use crate::signal::{Analyzer, BandChoice, Stats, Window, cursors, line_value};
 
 pub use table::{
-    COLUMNS, FORMAT_VERSION, Layout, SweepFile, TableError, merge, read_csv, write_csv, write_json,
+    COLUMNS, CONVERGENCE_COLUMNS, FORMAT_VERSION, Layout, SweepFile, TableError, merge, read_csv,
+    write_csv, write_json,
 };
 
 /// The paper's breakage sizes.
