@@ -48,7 +48,7 @@ impl Check {
         let done = Arc::new(AtomicU64::new(0));
         let cancel = Arc::new(AtomicBool::new(false));
         let window = JUDGE_WINDOW;
-        let total = 3 * (window.0 * setup.config.sample_rate_hz).round() as u64;
+        let total = 3 * setup.config.samples_over(window.0);
         let (gs, config) = (setup.gear_set.clone(), setup.config.clone());
         let (counter, stop) = (done.clone(), cancel.clone());
         let handle = thread::Builder::new()

@@ -125,7 +125,7 @@ fn simulated(
     gs.sensor.sampling = Sampling::Point;
     let config = RunConfig::paper(speed_rpm);
     config.validate(&gs).map_err(usage)?;
-    let samples = (duration_s * config.sample_rate_hz).round() as u64;
+    let samples = config.samples_over(duration_s);
     if samples < 2 {
         return Err(usage(format!(
             "invalid value {duration_s} for --duration: allowed at least two samples ({} s)",

@@ -316,7 +316,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 if let (true, Source::Run(sim)) = (realistic && s.time_s >= from, &source) {
                     shares.add(sim.mesh_forces_n());
                 }
-                if a.convergence.check_convergence && s.time_s > from + 1e-12 {
+                if a.convergence.check_convergence && s.is_after(from) {
                     // The halved run keeps the samples with the same test.
                     analysed.push(s.analysed(gs.sensor.model));
                 }

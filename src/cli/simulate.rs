@@ -67,7 +67,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 if s.time_s >= from {
                     shares.add(sim.mesh_forces_n());
                 }
-                if args.convergence.check_convergence && s.time_s > from + 1e-12 {
+                if args.convergence.check_convergence && s.is_after(from) {
                     // The halved run keeps the samples with the same test.
                     analysed.push(s.analysed(gs.sensor.model));
                 }

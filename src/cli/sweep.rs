@@ -207,9 +207,10 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
         return Err(usage("invalid value 0 for --jobs: allowed 1 or more"));
     }
     let points = grid.points().iter().filter(|p| shard.contains(p)).count();
-    // A convergence check's halved run counts twice (two steps for each of the run's).
-    let per_point = (settings.duration_s * settings.sample_rate_hz).round() as u64
-        * if settings.check_convergence { 3 } else { 1 };
+    // Runs' worth of steps a point costs: a convergence check's halved run counts twice
+    // (two steps for each of the run's).
+    let runs_per_point: u64 = if settings.check_convergence { 3 } else { 1 };
+    let per_point = (settings.duration_s * settings.sample_rate_hz).round() as u64 * runs_per_point;
     let bar = indicatif::ProgressBar::new(points as u64 * per_point);
     bar.set_style(
         indicatif::ProgressStyle::with_template(&format!(
@@ -222,8 +223,7 @@ fn run_grid(a: RunSweep) -> anyhow::Result<()> {
     bar.finish_and_clear();
     print_warnings(&outcome.warnings);
     let secs = start.elapsed().as_secs_f64();
-    let steps = points as f64 * settings.duration_s / settings.dt_s
-        * if settings.check_convergence { 3.0 } else { 1.0 };
+    let steps = points as f64 * settings.duration_s / settings.dt_s * runs_per_point as f64;
     eprintln!(
         "{points} points in {secs:.1} s ({:.2} M steps/s per thread)",
         steps / secs / jobs.min(points.max(1)) as f64 / 1e6

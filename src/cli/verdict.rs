@@ -61,7 +61,7 @@ impl ConvergenceArgs {
         if !self.check_convergence {
             return Ok(None);
         }
-        let samples = (duration_s * config.sample_rate_hz).round() as u64;
+        let samples = config.samples_over(duration_s);
         let bar = progress(samples, "convergence check at dt/2")?;
         let mut tick = |k| {
             bar.inc(k);

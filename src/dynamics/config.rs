@@ -114,6 +114,11 @@ impl RunConfig {
         Ok(())
     }
 
+    /// The sensor samples a run of `duration_s` makes (rounded to the nearest).
+    pub fn samples_over(&self, duration_s: f64) -> u64 {
+        (duration_s * self.sample_rate_hz).round() as u64
+    }
+
     /// Time steps per sensor sample, if 1/rate is a whole multiple of dt.
     pub fn steps_per_sample(&self) -> Option<u64> {
         let ratio = 1.0 / (self.sample_rate_hz * self.dt_s);

@@ -62,12 +62,12 @@ pub fn analysed_run(
     from_s: f64,
     progress: Progress,
 ) -> Result<Vec<f64>, String> {
-    let samples = (duration_s * config.sample_rate_hz).round() as u64;
+    let samples = config.samples_over(duration_s);
     let mut sim = Simulation::new(gs, config);
     let mut x = Vec::new();
     for i in 0..samples {
         let s = sim.next_sample().map_err(|e| e.to_string())?;
-        if s.time_s > from_s + 1e-12 {
+        if s.is_after(from_s) {
             x.push(s.analysed(gs.sensor.model));
         }
         if i % 4096 == 4095 {

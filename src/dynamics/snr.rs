@@ -39,13 +39,13 @@ pub fn resolve_snr(
     };
     config.validate(&clean).map_err(|e| e.to_string())?;
     let mut sim = Simulation::new(&clean, config);
-    let samples = (to_s * config.sample_rate_hz).round() as u64;
+    let samples = config.samples_over(to_s);
     let (mut sum_sq, mut n) = (0.0, 0u64);
     for _ in 0..samples {
         let s = sim
             .next_sample()
             .map_err(|e| format!("snr_db: the clean pass that measures the signal failed: {e}"))?;
-        if s.time_s > from_s + 1e-12 {
+        if s.is_after(from_s) {
             let x = s.analysed(gs.sensor.model);
             sum_sq += x * x;
             n += 1;
@@ -97,7 +97,7 @@ mod tests {
             let mut x = Vec::new();
             while sim.time_s() < to - 1e-9 {
                 let s = sim.next_sample().unwrap();
-                if s.time_s > from + 1e-12 {
+                if s.is_after(from) {
                     x.push(s.analysed(g.sensor.model));
                 }
             }

@@ -62,6 +62,13 @@ impl Sample {
         &self.mesh[..self.meshes]
     }
 
+    /// Whether the sample lies in an analysed window that starts at `from_s`: strictly
+    /// after it, 1e-12 s allowed for the sample clock's rounding (every analysed window
+    /// takes its samples with this test, so that two runs of a case keep the same ones).
+    pub fn is_after(&self, from_s: f64) -> bool {
+        self.time_s > from_s + 1e-12
+    }
+
     /// The signal of the sensor `model` analyses: the transfer path's for
     /// `transfer-path`, else the paper's.
     pub fn analysed(&self, model: SensorModel) -> f64 {
@@ -241,13 +248,6 @@ impl Simulation {
         self.sensors.delay_s(self.dt)
     }
 
-    /// The set speed at `t`, rpm (the profile's, else the constant one).
-    fn set_rpm_at(&self, t: f64) -> f64 {
-        self.profile
-            .as_ref()
-            .map_or(self.final_rpm, |p| p.rpm_at(t))
-    }
-
     /// Advances one time step.
     pub fn step(&mut self) -> Result<(), SimError> {
         self.kernel.advance(&self.mesh_model, 1, false)
@@ -287,7 +287,9 @@ impl Simulation {
             return Err(SimError::Diverged {
                 time_s: self.time_s(),
                 step: self.kernel.step_count(),
-                cause: self.watch.cause(self.time_s(), |t| self.set_rpm_at(t)),
+                cause: self.watch.cause(self.time_s(), |t| {
+                    set_rpm_at(&self.profile, self.final_rpm, t)
+                }),
             });
         }
         let rpm = 60.0 / std::f64::consts::TAU;
@@ -308,7 +310,7 @@ impl Simulation {
             sample.time_s,
             sample.carrier_speed_rpm,
             k.iter().all(|&k| k == 0.0),
-            |t| profile.as_ref().map_or(final_rpm, |p| p.rpm_at(t)),
+            |t| set_rpm_at(profile, final_rpm, t),
         );
         let (counted, lost) = self.kernel.contact_loss();
         // With a profile the monitor judges the speed relative to the set speed reached.
@@ -324,4 +326,10 @@ impl Simulation {
         );
         Ok(sample)
     }
+}
+
+/// The set speed at `t`, rpm: the profile's, else the constant `final_rpm` (a free
+/// function: the divergence watch asks for it while the simulation's watch is borrowed).
+fn set_rpm_at(profile: &Option<SpeedProfile>, final_rpm: f64, t: f64) -> f64 {
+    profile.as_ref().map_or(final_rpm, |p| p.rpm_at(t))
 }

@@ -242,7 +242,7 @@ impl ValidityMonitor {
     pub fn observe(&mut self, s: &Sample, lost: &[u64], counted: u64, load_on: bool) {
         self.energy.push(s.signal_m_per_s2);
         self.last_time_s = s.time_s;
-        if !(load_on && s.time_s > self.analyze_from_s + 1e-12) {
+        if !(load_on && s.is_after(self.analyze_from_s)) {
             return;
         }
         if self.window_start.is_none() {

@@ -177,7 +177,7 @@ fn detail_run(gs: &GearSet, study: &Study, breakage: f64) -> Result<DetailRun, S
     let (mut signal, mut rpm) = (Vec::new(), 0.0);
     for _ in 0..samples {
         let s = sim.next_sample().map_err(|e| e.to_string())?;
-        if s.time_s > study.detail_from_s + 1e-12 {
+        if s.is_after(study.detail_from_s) {
             signal.push(s.signal_m_per_s2);
             rpm += s.carrier_speed_rpm;
         }

@@ -446,7 +446,7 @@ pub fn simulate_signal(
     // A noise level given as an SNR is each run's own (a clean pass of it first).
     let (gs, _) = crate::dynamics::resolve_snr(gs, config, from_s, duration_s)?;
     let gs = &gs;
-    let samples = (duration_s * config.sample_rate_hz).round() as u64;
+    let samples = config.samples_over(duration_s);
     let mut sim = Simulation::new(gs, config);
     sim.judge_from(from_s);
     let mut meter = gs.has_realism().then(|| {
@@ -457,7 +457,7 @@ pub fn simulate_signal(
     let mut carrier_rpm = Vec::new();
     for i in 0..samples {
         let s = sim.next_sample().map_err(|e| e.to_string())?;
-        if s.time_s > from_s + 1e-12 {
+        if s.is_after(from_s) {
             signal.push(s.analysed(gs.sensor.model));
             carrier_rpm.push(s.carrier_speed_rpm);
             if let Some(m) = &mut meter {
