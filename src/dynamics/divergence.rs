@@ -36,8 +36,9 @@ pub enum Divergence {
         /// The set speed there, rpm.
         set_rpm: f64,
     },
-    /// Numerics: until the last finite sample the carrier stayed near its set speed and
-    /// no run-away was seen; the step size is the suspect.
+    /// Likely numerics: until the last finite sample the carrier stayed near its set speed
+    /// and no run-away was seen; the step size is the suspect (not a proof: the samples
+    /// only rule out the two physical causes this watch knows).
     Step {
         /// The last finite sample, s.
         at_s: f64,
@@ -71,7 +72,7 @@ impl std::fmt::Display for Divergence {
             ),
             Self::Step { at_s, carrier_rpm } => write!(
                 f,
-                "numerics (the step size): until t = {at_s:.4} s the carrier ran at {carrier_rpm:.0} rpm, near its set speed, and no mesh set had parted; a smaller --dt may keep the run finite"
+                "likely numerics (the step size): the samples showed no run-away and no growth; until t = {at_s:.4} s the carrier ran at {carrier_rpm:.0} rpm, near its set speed; a smaller --dt may keep the run finite"
             ),
         }
     }
