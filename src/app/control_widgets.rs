@@ -4,6 +4,8 @@
 
 use egui::DragValue;
 
+use crate::gearset::ContactModel;
+
 use super::settings::{
     DEFAULT_ACCEL_DAMPING_RATIO, DEFAULT_ACCEL_RESONANCE_HZ, DEFAULT_ADC_BITS,
     DEFAULT_ADC_RANGE_M_PER_S2, Settings,
@@ -75,6 +77,44 @@ pub(super) fn optional<T: egui::emath::Numeric>(
         }
     });
 }
+
+/// The contact law and, under `backlash`, the two widths (the guide's "Validity" page:
+/// the verdict recommends a law when linear teeth pull).
+pub(super) fn contact_controls(ui: &mut egui::Ui, s: &mut Settings) {
+    egui::ComboBox::from_label("contact law")
+        .selected_text(s.contact.map_or("preset's", ContactModel::name))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut s.contact, None, "preset's");
+            for c in [
+                ContactModel::Linear,
+                ContactModel::Separation,
+                ContactModel::Backlash,
+            ] {
+                ui.selectable_value(&mut s.contact, Some(c), c.name());
+            }
+        })
+        .response
+        .on_hover_text("linear: the paper's springs, which also pull; separation: no force while the teeth are apart; backlash: a dead zone of the backlash width, then back-flank contact. The validity verdict says when linear teeth pull.");
+    if s.contact == Some(ContactModel::Backlash) {
+        let [sun, ring] = s.backlash_um.get_or_insert([DEFAULT_BACKLASH_UM; 2]);
+        ui.horizontal(|ui| {
+            let name = ui.label("backlash (µm) sun").id;
+            ui.add(DragValue::new(sun).range(0.1..=1000.0).speed(0.5))
+                .labelled_by(name);
+            let name = ui.label("ring").id;
+            ui.add(DragValue::new(ring).range(0.1..=1000.0).speed(0.5))
+                .labelled_by(name);
+        })
+        .response
+        .on_hover_text("Backlash along the line of action of the sun and the ring meshes, (0, 1000] µm; set here over the preset's widths, starting at 50 µm.");
+    } else {
+        s.backlash_um = None;
+    }
+}
+
+/// The backlash a `backlash` law starts from in the controls, µm (the width of the
+/// guide's convergence example).
+const DEFAULT_BACKLASH_UM: f64 = 50.0;
 
 /// Manufacturing errors, tooth friction and the sensor's noise (the guide's
 /// "Manufacturing errors", "Tooth friction" and "Sensors and sampling" pages).

@@ -4,7 +4,7 @@
 
 use egui::{DragValue, RichText, Slider};
 
-use super::control_widgets::{optional, realism_controls, spec_list};
+use super::control_widgets::{contact_controls, optional, realism_controls, spec_list};
 use super::gear_view::GearViewOptions;
 use super::settings::{PAPER_SPEEDS_RPM, Settings};
 use crate::gearset::{BUILTIN, MassMatrixVariant, Sampling, SensorModel, StiffnessModel};
@@ -25,6 +25,8 @@ pub struct ControlAction {
 pub struct LiveOptions {
     /// Time plots' span, s.
     pub time_span_s: f64,
+    /// Spectrum shown from, Hz (a zoom onto the mesh lines' sidebands).
+    pub spectrum_min_hz: f64,
     /// Spectrum shown up to, Hz.
     pub spectrum_max_hz: f64,
     /// Envelope spectrum up to, Hz.
@@ -51,6 +53,7 @@ impl Default for LiveOptions {
     fn default() -> Self {
         Self {
             time_span_s: 0.02,
+            spectrum_min_hz: 0.0,
             spectrum_max_hz: 5000.0,
             envelope_max_hz: 100.0,
             debug_overlay: false,
@@ -154,6 +157,7 @@ pub fn show(
     .on_hover_text("The paper's seven speeds.");
     ui.checkbox(&mut s.run_up, "run-up 77 to 317 rpm in 20 s")
         .on_hover_text("The paper's speed range as one run-up (set speed 0:77,20:317, held at 317 rpm after 20 s): the loads of Eqs. 15–16 follow it; the spectrogram shows the mesh orders crossing the modes.");
+    contact_controls(ui, s);
     sensor_controls(ui, s);
     optional(
         ui,
@@ -249,6 +253,10 @@ pub fn show(
             .logarithmic(true)
             .text("spectrum to (Hz)"),
     );
+    let below = live.spectrum_max_hz * 0.99;
+    live.spectrum_min_hz = live.spectrum_min_hz.min(below);
+    ui.add(Slider::new(&mut live.spectrum_min_hz, 0.0..=below).text("spectrum from (Hz)"))
+        .on_hover_text("The spectrum's left end: zoom onto a mesh line and its sidebands.");
     ui.add(
         Slider::new(&mut live.envelope_max_hz, 10.0..=1000.0)
             .logarithmic(true)

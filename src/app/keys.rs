@@ -19,11 +19,13 @@ pub enum Shortcut {
     Fit,
     /// Open or close the Help window.
     Help,
+    /// The open lesson's next step.
+    NextStep,
 }
 
 /// The keys, as the Help window lists them (in words: egui's default fonts have no
 /// arrow glyphs).
-pub const KEYS: [(Key, Shortcut, &str, &str); 6] = [
+pub const KEYS: [(Key, Shortcut, &str, &str); 7] = [
     (
         Key::Space,
         Shortcut::RunPause,
@@ -54,6 +56,12 @@ pub const KEYS: [(Key, Shortcut, &str, &str); 6] = [
         "F",
         "fit the gear view (as a double-click)",
     ),
+    (
+        Key::L,
+        Shortcut::NextStep,
+        "L",
+        "the lesson's next step (Lessons, in the toolbar)",
+    ),
     (Key::H, Shortcut::Help, "H", "this help"),
 ];
 
@@ -81,7 +89,9 @@ of teeth enter and leave contact as the stiffness plot steps.\n\
 3. In the controls, change the broken tooth's size p and press Apply & reset: compare \
 the impulse in the waveform and the sidebands in the spectrum with the healthy twin \
 (\"compare with healthy\").\n\
-4. Hover any name for what it means; the guide's Explorer page has the rest.";
+4. Lessons (in the toolbar) lead through the model one step at a time, each step one \
+change and what to notice in it; L goes to the next step.\n\
+5. Hover any name for what it means; the guide's Explorer page has the rest.";
 
 /// The Help window: the first steps and the keys; `open` is cleared by its close button.
 pub fn help_window(ctx: &egui::Context, open: &mut bool) {

@@ -10,16 +10,21 @@ mod control_widgets;
 pub mod controls;
 pub mod convergence_check;
 pub mod diagnostics;
+pub mod export;
+mod export_preset;
 mod facts;
 pub mod failure;
 pub mod gear_view;
 pub mod heap;
 pub mod history;
 pub mod keys;
+pub mod lesson;
+mod lesson_panel;
 pub mod measured;
 pub mod pace;
 pub mod playback;
 pub mod plot_cache;
+pub mod plot_data;
 mod plot_panel;
 pub mod plots;
 pub mod settings;
@@ -50,6 +55,10 @@ use crate::render::{Frame, Scene};
 use crate::signal::diagnose::DiagnosticsOptions;
 
 pub use window::{AppError, AppOptions, flatten, run};
+
+/// Where the *Export* menu writes unless told otherwise (`--export-dir`), relative to the
+/// working directory.
+pub const DEFAULT_EXPORT_DIR: &str = "gearscope-exports";
 
 /// Wall seconds between sliding-window analyses.
 const ANALYSIS_EVERY_S: f64 = 0.25;
@@ -109,9 +118,7 @@ impl Loaded {
 /// Kinematics of `gs` at `rpm` with the model's mesh rate and the central gears' faults of
 /// `mesh`.
 fn model_kinematics(gs: &GearSet, mesh: &MeshModel, rpm: f64) -> Kinematics {
-    Kinematics::new(gs, rpm)
-        .at_model_mesh_rate(gs)
-        .with_faulty_central(crate::mesh::faults::faulty_central(&mesh.faults))
+    crate::mesh::faults::model_kinematics(gs, &mesh.faults, rpm)
 }
 
 /// The explorer's state; [`Explorer::ui`] draws one frame.
@@ -144,6 +151,16 @@ pub struct Explorer {
     convergence: Option<convergence_check::Check>,
     /// The Help window (first steps and keys) is open.
     help_open: bool,
+    /// The lesson open and its step shown.
+    lesson: Option<lesson::Progress>,
+    /// Where the lesson's step puts the playhead once the run has reached it, s.
+    pending_playhead_s: Option<f64>,
+    /// The characteristic frequency the lesson's step highlights in the Hz spectra.
+    highlight: Option<crate::signal::Cursor>,
+    /// Where the *Export* menu writes, and its newest outcome.
+    exports: export::Exports,
+    /// Where each exportable plot was drawn last frame (points), in [`export::PlotId::ALL`]'s order.
+    plot_rects: [Option<egui::Rect>; 4],
     playback: Playback,
     hover_s: Option<f64>,
     view: GearViewOptions,
@@ -211,6 +228,11 @@ impl Explorer {
             load_share: None,
             convergence: None,
             help_open: false,
+            lesson: None,
+            pending_playhead_s: None,
+            highlight: None,
+            exports: export::Exports::new(DEFAULT_EXPORT_DIR.into()),
+            plot_rects: [None; 4],
             playback: Playback::default(),
             hover_s: None,
             view: GearViewOptions::default(),
@@ -226,13 +248,14 @@ impl Explorer {
     }
 
     /// Applies the panel's settings: a new run from t = 0 (running if it was). Nothing
-    /// changes if the simulation thread cannot take the reset now.
-    fn apply(&mut self) {
+    /// changes if the simulation thread cannot take the reset now; false then, or when
+    /// the settings do not make a run (the error shown).
+    fn apply(&mut self) -> bool {
         let setup = match self.settings.setup() {
             Ok(setup) => setup,
             Err(e) => {
                 self.error = Some(e.to_string());
-                return;
+                return false;
             }
         };
         self.restart_failed_threads(&setup);
@@ -242,7 +265,7 @@ impl Explorer {
         };
         if !self.worker.send(reset) {
             self.error = Some("the simulation thread is busy: press Apply & reset again".into());
-            return;
+            return false;
         }
         self.error = None;
         self.run += 1;
@@ -258,8 +281,192 @@ impl Explorer {
         self.load_share = None;
         self.convergence = None;
         self.playback.time_s = 0.0;
+        self.pending_playhead_s = None;
+        self.highlight = None;
         if self.running {
             self.worker.send(Command::Run);
+        }
+        true
+    }
+
+    /// Opens `lesson` at `step` (0-based, clamped to its steps) and applies that step.
+    pub fn open_lesson(&mut self, lesson: lesson::Lesson, step: usize) {
+        let step = step.min(lesson.steps.len() - 1);
+        self.lesson = Some(lesson::Progress { lesson, step: 0 });
+        self.go_to_step(step);
+    }
+
+    /// Applies the open lesson's step `k` (0-based): its settings as a new run (running),
+    /// its views, its playhead once reached and its highlight. False, with the error
+    /// shown, when there is no such step or the run could not be reset now.
+    pub fn go_to_step(&mut self, k: usize) -> bool {
+        let Some(step) = self
+            .lesson
+            .as_ref()
+            .and_then(|p| p.lesson.steps.get(k))
+            .cloned()
+        else {
+            return false;
+        };
+        let before = (
+            std::mem::replace(&mut self.settings, step.settings.clone()),
+            self.running,
+        );
+        self.running = true;
+        if !self.apply() {
+            (self.settings, self.running) = before;
+            return false;
+        }
+        self.live = step.view.live(self.live);
+        self.live.spectrogram |= self.applied.run_up;
+        self.playback = Playback {
+            speed: self.playback.speed,
+            ..Playback::default()
+        };
+        self.pending_playhead_s = step.view.playhead_s;
+        self.highlight = step.highlight;
+        if let Some(p) = self.lesson.as_mut() {
+            p.step = k;
+        }
+        true
+    }
+
+    /// The lesson open and its step (tests and the panel).
+    pub fn lesson(&self) -> Option<&lesson::Progress> {
+        self.lesson.as_ref()
+    }
+
+    /// Closes the lesson (the run and the views stay as they are).
+    pub fn close_lesson(&mut self) {
+        self.lesson = None;
+        self.highlight = None;
+        self.pending_playhead_s = None;
+    }
+
+    /// The highlighted frequency of the lesson's step, when it has one.
+    pub fn highlight(&self) -> Option<&crate::signal::Cursor> {
+        self.highlight.as_ref()
+    }
+
+    /// Does what the lesson panel or the toolbar's menu asked for.
+    fn lesson_action(&mut self, a: lesson_panel::Action) {
+        let step = self.lesson.as_ref().map_or(0, |p| p.step);
+        match a {
+            lesson_panel::Action::Previous => {
+                self.go_to_step(step.saturating_sub(1));
+            }
+            lesson_panel::Action::Next => {
+                self.next_step();
+            }
+            lesson_panel::Action::Restart => {
+                self.go_to_step(0);
+            }
+            lesson_panel::Action::Close => self.close_lesson(),
+            lesson_panel::Action::Open(name) => match lesson::Lesson::load(&name) {
+                Ok(l) => self.open_lesson(l, 0),
+                Err(e) => self.error = Some(e.to_string()),
+            },
+        }
+    }
+
+    /// Writes the *Export* menu's files into `dir` from now on.
+    pub fn set_export_dir(&mut self, dir: std::path::PathBuf) {
+        self.exports = export::Exports::new(dir);
+    }
+
+    /// The newest export's outcome: the path written, or why nothing was.
+    pub fn export_outcome(&mut self) -> Option<export::Outcome> {
+        self.exports.last().cloned()
+    }
+
+    /// Does what the *Export* menu asked for (a PNG is written once the renderer has
+    /// taken the window's screenshot, a frame later).
+    pub fn export(&mut self, ctx: &egui::Context, r: export::Request) {
+        use export::Request;
+        match r {
+            Request::WindowPng => self.exports.png(ctx, "window", None),
+            Request::PlotPng(p) => match self.plot_rects[p as usize] {
+                Some(rect) => self.exports.png(ctx, p.name(), Some(rect)),
+                None => self
+                    .exports
+                    .failed(format!("the {} plot is not shown", p.name())),
+            },
+            Request::PlotCsv(p) => match self.plot_table(p) {
+                Ok((t, note)) => self.exports.csv(p.name(), &t, note),
+                Err(e) => self.exports.failed(e),
+            },
+            Request::Preset => match export_preset::preset_toml(&self.applied) {
+                Ok((name, text)) => self.exports.text(&name, "toml", &text),
+                Err(e) => self.exports.failed(e),
+            },
+        }
+    }
+
+    /// The time plots' window, s: the newest span while live, else centred on the playhead.
+    fn time_window(&self) -> (f64, f64) {
+        let span = self.live.time_span_s;
+        if self.playback.live {
+            let newest = self.simulated_s();
+            (newest - span, newest)
+        } else {
+            let centre = self.playback.time_s;
+            (centre - span / 2.0, centre + span / 2.0)
+        }
+    }
+
+    /// What plot `p` shows, as a table, and what it leaves out.
+    fn plot_table(&self, p: export::PlotId) -> Result<(export::Table, Option<String>), String> {
+        use export::PlotId;
+        let window = self.time_window();
+        let (pick, span): (fn(&crate::signal::Analysis) -> &crate::signal::Spectrum, _) = match p {
+            PlotId::Stiffness => return Ok((plot_data::stiffness(&self.history, window), None)),
+            PlotId::Waveform => return Ok((plot_data::waveform(&self.history, window), None)),
+            PlotId::Spectrum => (
+                |a| &a.spectrum,
+                (self.live.spectrum_min_hz, self.live.spectrum_max_hz),
+            ),
+            PlotId::Envelope => (|a| &a.envelope, (0.0, self.live.envelope_max_hz)),
+        };
+        let o = self.latest_analysis.as_ref().ok_or(
+            "no spectrum yet: the analysis starts once a tenth of its window is simulated",
+        )?;
+        fn ok(t: Option<&analysis::TraceOutcome>) -> Option<&crate::signal::Analysis> {
+            t.and_then(|t| t.analysis.as_ref().ok())
+        }
+        let residual = self
+            .live
+            .residual
+            .then(|| ok(o.residual.as_ref()))
+            .flatten();
+        let mut traces = vec![];
+        if let Some(r) = residual {
+            traces.push(("residual_amplitude_m_per_s2", pick(r)));
+        } else {
+            let run = o
+                .run
+                .analysis
+                .as_ref()
+                .map_err(|e| format!("analysis: {e}"))?;
+            traces.push(("amplitude_m_per_s2", pick(run)));
+            traces.extend(ok(o.healthy.as_ref()).map(|a| ("healthy_amplitude_m_per_s2", pick(a))));
+            traces
+                .extend(ok(o.measured.as_ref()).map(|a| ("measured_amplitude_m_per_s2", pick(a))));
+        }
+        let (table, left) = plot_data::spectra(&traces, span);
+        let note = (!left.is_empty()).then(|| {
+            format!(
+                "{} left out: its bins differ from the run's (another rate or window)",
+                left.join(", ")
+            )
+        });
+        Ok((table, note))
+    }
+
+    /// The open lesson's next step (the L key, the panel's Next); false at the last.
+    pub fn next_step(&mut self) -> bool {
+        match &self.lesson {
+            Some(p) if p.has_next() => self.go_to_step(p.step + 1),
+            _ => false,
         }
     }
 
@@ -295,6 +502,12 @@ impl Explorer {
             } else if !b.samples.is_empty() {
                 self.halt = None;
             }
+        }
+        if let Some(t) = self.pending_playhead_s
+            && self.simulated_s() >= t
+        {
+            self.seek(t);
+            self.pending_playhead_s = None;
         }
         if let Some(o) = self.analysis.poll() {
             self.spectrogram_stale = o.spectrogram.is_some();
@@ -396,6 +609,22 @@ impl Explorer {
         self.measured.as_ref().map(|m| m.name.as_str())
     }
 
+    /// The settings of the run shown (applied), as the panel last applied them.
+    pub fn applied_settings(&self) -> &Settings {
+        &self.applied
+    }
+
+    /// The error the control panel shows, if any (bad settings, a lesson that did not
+    /// load, a busy simulation thread).
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// The options that apply at once (views, spans), as they are now.
+    pub fn live_options(&self) -> LiveOptions {
+        self.live
+    }
+
     /// The applied set speed of the carrier, rpm.
     pub fn set_speed_rpm(&self) -> f64 {
         self.applied.set_speed_rpm
@@ -488,6 +717,11 @@ impl Explorer {
         }
         self.playback.advance(wall_dt, span);
         self.toolbar(ui, span);
+        if let Some(p) = &self.lesson
+            && let Some(a) = lesson_panel::show(ui, p)
+        {
+            self.lesson_action(a);
+        }
         if !self.failures.is_empty() {
             egui::Panel::top("thread failures").show(ui, |ui| {
                 failure::banners(ui, &self.failures);
@@ -595,6 +829,9 @@ impl Explorer {
             Shortcut::Start => self.playback.seek(span.0, span),
             Shortcut::Fit => self.view.view = None,
             Shortcut::Help => self.help_open = !self.help_open,
+            Shortcut::NextStep => {
+                self.next_step();
+            }
         }
     }
 
@@ -645,6 +882,12 @@ impl Explorer {
                 {
                     self.help_open = !self.help_open;
                 }
+                if let Some(a) = lesson_panel::menu(ui) {
+                    self.lesson_action(a);
+                }
+                if let Some(r) = export::menu(ui, self.exports.dir()) {
+                    self.export(ui.ctx(), r);
+                }
                 ui.separator();
                 let tm = self.mesh_period_s();
                 if ui
@@ -693,6 +936,19 @@ impl Explorer {
                     "shown t = {:.6} s · simulated {sim:.3} s · {status}",
                     self.shown_time_s()
                 ));
+                match self.exports.last() {
+                    Some(Ok(s)) => {
+                        let note = s.note.as_ref().map_or(String::new(), |n| format!(" ({n})"));
+                        ui.label(format!("saved {}{note}", s.path.display()));
+                    }
+                    Some(Err(e)) => {
+                        ui.colored_label(
+                            egui::Color32::from_rgb(255, 110, 110),
+                            format!("export: {e}"),
+                        );
+                    }
+                    None => {}
+                }
             });
         });
     }

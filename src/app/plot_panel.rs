@@ -3,12 +3,19 @@
 //! orders with the *orders* view), and the TSA views.
 
 use super::analysis::TraceOutcome;
+use super::export::PlotId;
 use super::{Explorer, plots, tsa_plot};
 use crate::mesh::MeshKind;
 use crate::signal::diagnose::Diagnostics;
 use crate::signal::{Analysis, Spectrum};
 
 const ERROR: egui::Color32 = egui::Color32::from_rgb(255, 110, 110);
+
+/// Where a plot was drawn: from `top` (the cursor's y before it) to the cursor's y after
+/// it, across the column (the *Export* menu's PNG of a plot).
+fn drawn(ui: &egui::Ui, top: f32) -> egui::Rect {
+    egui::Rect::from_x_y_ranges(ui.max_rect().x_range(), top..=ui.cursor().min.y)
+}
 
 /// The diagnostics of a trace, when they were computed and succeeded.
 fn diag(t: Option<&TraceOutcome>) -> Option<&Diagnostics> {
@@ -30,14 +37,7 @@ impl Explorer {
         // With the TSA views the column scrolls (see `central`): plots stay readable.
         let min_h = if self.live.tsa { 130.0 } else { 80.0 };
         let h = ((height - plots * 22.0 - 24.0) / plots).max(min_h);
-        let span = self.live.time_span_s;
-        let newest = self.simulated_s();
-        let centre = self.playback.time_s;
-        let window = if self.playback.live {
-            (newest - span, newest)
-        } else {
-            (centre - span / 2.0, centre + span / 2.0)
-        };
+        let window = self.time_window();
         let compare = self.applied.compare_healthy && !self.loaded.mesh.faults.is_empty();
         // The healthy twin is drawn over the first planet whose meshes a fault changes.
         let faulty = (0..self.loaded.gs().planet_count()).find(|&p| {
@@ -54,6 +54,7 @@ impl Explorer {
             .flat_map(|k| (0..n).map(move |p| (k, p)))
             .map(|(k, p)| self.loaded.mesh.is_faulted(k, p))
             .collect();
+        let top = ui.cursor().min.y;
         let a = plots::stiffness(
             ui,
             (&self.history, &mut self.plot_cache),
@@ -63,12 +64,14 @@ impl Explorer {
             &affected,
             h,
         );
+        self.plot_rects[PlotId::Stiffness as usize] = Some(drawn(ui, top));
         let residual = compare && self.live.residual;
         ui.label(match (residual, self.loaded.gs().sensor.model) {
             (true, _) => "Residual: the run minus its healthy twin (the fault's signature)",
             (_, crate::gearset::SensorModel::TransferPath) => "Housing sensor (transfer path)",
             _ => "Ring sensor (Fig. 7)",
         });
+        let top = ui.cursor().min.y;
         let b = plots::waveform(
             ui,
             (&self.history, &mut self.plot_cache),
@@ -78,6 +81,7 @@ impl Explorer {
             self.measured.as_ref(),
             h,
         );
+        self.plot_rects[PlotId::Waveform as usize] = Some(drawn(ui, top));
         self.hover_s = a.hover_s.or(b.hover_s);
         if let Some(t) = a.clicked_s.or(b.clicked_s) {
             let pose_span = self.history.pose_span_s();
@@ -109,7 +113,10 @@ impl Explorer {
 
     /// The spectrum and envelope spectrum of the newest window, in Hz or (with the
     /// orders view) in carrier orders.
-    fn spectra(&self, ui: &mut egui::Ui, h: f32) {
+    fn spectra(&mut self, ui: &mut egui::Ui, h: f32) {
+        // Not drawn in Hz (no analysis yet, the orders view): nothing to take a PNG of.
+        self.plot_rects[PlotId::Spectrum as usize] = None;
+        self.plot_rects[PlotId::Envelope as usize] = None;
         let Some(o) = self.latest_analysis.as_ref() else {
             ui.label("Spectra appear once a tenth of the analysis window has been simulated.");
             return;
@@ -160,44 +167,54 @@ impl Explorer {
                 measured.map_or_else(String::new, |m| format!(" (measured {:.3})", m.stats.rms))
             )
         });
-        let plot =
-            |ui: &mut egui::Ui, id, pick: fn(&Analysis) -> &Spectrum, peaks, max_x, y_label| {
-                plots::SpectrumPlot {
+        let plot = |ui: &mut egui::Ui,
                     id,
-                    spectrum: pick(an),
-                    healthy: healthy.map(pick),
-                    measured: measured.map(|x| (measured_name, pick(x))),
-                    cursors: &an.cursors,
-                    marked: plots::labelled(peaks),
-                    max_x,
-                    x_label: "f (Hz)",
-                    y_label,
-                    run_label,
-                }
-                .show(ui, h);
-            };
+                    pick: fn(&Analysis) -> &Spectrum,
+                    peaks,
+                    [min_x, max_x]: [f64; 2],
+                    y_label| {
+            let top = ui.cursor().min.y;
+            plots::SpectrumPlot {
+                id,
+                spectrum: pick(an),
+                healthy: healthy.map(pick),
+                measured: measured.map(|x| (measured_name, pick(x))),
+                cursors: &an.cursors,
+                marked: plots::labelled(peaks),
+                min_x,
+                max_x,
+                x_label: "f (Hz)",
+                y_label,
+                run_label,
+                highlight: self.highlight.as_ref(),
+            }
+            .show(ui, h);
+            drawn(ui, top)
+        };
         let spectrum: fn(&Analysis) -> &Spectrum = |a| &a.spectrum;
         let envelope: fn(&Analysis) -> &Spectrum = |a| &a.envelope;
-        plot(
+        let at_spectrum = plot(
             ui,
             "spectrum",
             spectrum,
             &an.spectrum_peaks,
-            self.live.spectrum_max_hz,
+            [self.live.spectrum_min_hz, self.live.spectrum_max_hz],
             "|S| (m/s²)",
         );
         ui.label(format!(
             "Envelope spectrum (Fig. 9), band {:.0}–{:.0} Hz",
             an.band_hz[0], an.band_hz[1]
         ));
-        plot(
+        let at_envelope = plot(
             ui,
             "envelope",
             envelope,
             &an.envelope_peaks,
-            self.live.envelope_max_hz,
+            [0.0, self.live.envelope_max_hz],
             "|E| (m/s²)",
         );
+        self.plot_rects[PlotId::Spectrum as usize] = Some(at_spectrum);
+        self.plot_rects[PlotId::Envelope as usize] = Some(at_envelope);
     }
 
     /// The run's name in the spectra's legends.
@@ -257,10 +274,12 @@ impl Explorer {
             marked: marked(&d.order_spectrum_peaks),
             // At most 0.8 × the Nyquist order: above it the resampler's transition band
             // may fold aliases in (as analyze and the recorder, which stop there too).
+            min_x: 0.0,
             max_x: (self.live.spectrum_max_hz / (rpm / 60.0)).min(clean),
             x_label: "carrier order",
             y_label: "|S| (m/s²)",
             run_label: self.run_label(),
+            highlight: None,
         }
         .show(ui, h);
         let [lo, hi] = d.order_band.unwrap_or([0.0, 0.0]);
@@ -274,10 +293,12 @@ impl Explorer {
             measured: measured.and_then(|x| Some((name, x.order_envelope.as_ref()?))),
             cursors,
             marked: marked(&d.order_envelope_peaks),
+            min_x: 0.0,
             max_x: envelope.resolution_hz * envelope.amplitude.len().saturating_sub(1) as f64,
             x_label: "carrier order",
             y_label: "|E| (m/s²)",
             run_label: self.run_label(),
+            highlight: None,
         }
         .show(ui, h);
     }

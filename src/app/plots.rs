@@ -27,6 +27,8 @@ const PLAYHEAD: Color32 = Color32::from_rgb(255, 80, 80);
 /// A measured record opened beside the run.
 pub(super) const MEASURED: Color32 = Color32::from_rgb(235, 235, 235);
 const CURSOR: Color32 = Color32::from_rgba_premultiplied(140, 120, 40, 120);
+/// A lesson's highlighted frequency (no other trace of the spectra is green).
+pub(super) const HIGHLIGHT: Color32 = Color32::from_rgb(70, 230, 120);
 
 /// Where the pointer is in a time plot.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -262,6 +264,8 @@ pub struct SpectrumPlot<'a> {
     pub cursors: &'a [Cursor],
     /// The labelled peaks of the run, [x, amplitude].
     pub marked: Vec<[f64; 2]>,
+    /// Left end of the x axis, in the spectrum's unit.
+    pub min_x: f64,
     /// Right end of the x axis, in the spectrum's unit.
     pub max_x: f64,
     /// The x axis's label.
@@ -270,6 +274,8 @@ pub struct SpectrumPlot<'a> {
     pub y_label: &'a str,
     /// The run's legend name.
     pub run_label: &'a str,
+    /// A lesson's highlighted frequency (drawn bold, in the spectrum's unit).
+    pub highlight: Option<&'a Cursor>,
 }
 
 /// The labelled ones of `peaks`, as points.
@@ -290,8 +296,9 @@ impl SpectrumPlot<'_> {
         let b = buckets(ui);
         let line = |s: &Spectrum| {
             let last = ((self.max_x / s.resolution_hz).ceil() as usize + 1).min(s.amplitude.len());
+            let first = ((self.min_x / s.resolution_hz).floor() as usize).min(last);
             PlotPoints::new(decimate(
-                0..last,
+                first..last,
                 b,
                 |k| s.frequency_hz(k),
                 |k| s.amplitude[k],
@@ -299,7 +306,7 @@ impl SpectrumPlot<'_> {
         };
         plot(ui, self.id, height)
             .legend(Legend::default())
-            .default_x_bounds(0.0, self.max_x)
+            .default_x_bounds(self.min_x, self.max_x)
             .include_y(0.0)
             .x_axis_label(self.x_label.to_owned())
             .y_axis_label(self.y_label.to_owned())
@@ -375,7 +382,32 @@ impl SpectrumPlot<'_> {
                         .anchor(egui::Align2::CENTER_TOP),
                     );
                 }
-                let marked = self.marked.clone();
+                if let Some(c) = self.highlight.filter(|c| c.hz >= lo && c.hz <= hi) {
+                    plot.add(
+                        VLine::new(format!("lesson: {}", c.label), c.hz)
+                            .color(HIGHLIGHT)
+                            .width(2.5),
+                    );
+                    plot.text(
+                        Text::new(
+                            "",
+                            [c.hz, top * 1.08].into(),
+                            egui::RichText::new(&c.label)
+                                .size(14.0)
+                                .strong()
+                                .color(HIGHLIGHT),
+                        )
+                        .anchor(egui::Align2::LEFT_TOP),
+                    );
+                }
+                // Only the peaks in view: one outside it (a 9-kHz line of a spectrum shown
+                // to 400 Hz) would stretch the auto-scaled y range over it.
+                let marked: Vec<[f64; 2]> = self
+                    .marked
+                    .iter()
+                    .copied()
+                    .filter(|p| p[0] >= lo && p[0] <= hi)
+                    .collect();
                 plot.add(
                     Points::new("labelled peaks", PlotPoints::new(marked))
                         .radius(3.0)

@@ -3,9 +3,12 @@
 
 use crate::app::worker::RunSetup;
 use crate::dynamics::{PAPER_RUN_UP, RunConfig, SpeedProfile};
-use crate::gearset::{GearSet, MassMatrixVariant, Sampling, SensorModel, StiffnessModel};
+use crate::gearset::{
+    ContactModel, GearSet, MassMatrixVariant, Sampling, SensorModel, StiffnessModel,
+};
 use crate::mesh::{Fault, faults};
 use crate::signal::BandChoice;
+use serde::Deserialize;
 
 /// The paper's seven set speeds, rpm (quick picks).
 pub use crate::sweep::PAPER_SPEEDS_RPM;
@@ -20,8 +23,12 @@ pub const DEFAULT_ADC_BITS: u32 = 16;
 /// See [`DEFAULT_ACCEL_RESONANCE_HZ`].
 pub const DEFAULT_ADC_RANGE_M_PER_S2: f64 = 1000.0;
 
-/// Control-panel values (SI except where a name says otherwise).
-#[derive(Debug, Clone, PartialEq)]
+/// Control-panel values (SI except where a name says otherwise). A lesson step's
+/// `[settings]` table names these fields (`set_speed_rpm = 237`, `band_hz = "auto"`);
+/// a field it does not name keeps [`Settings::default`]'s value, an unknown one is an
+/// error that lists the fields.
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Settings {
     /// Built-in preset name or TOML path.
     pub preset: String,
@@ -52,6 +59,11 @@ pub struct Settings {
     pub adc_range_m_per_s2: Option<f64>,
     /// Mesh-stiffness model; None keeps the preset's.
     pub stiffness_model: Option<StiffnessModel>,
+    /// Mesh contact law; None keeps the preset's `[mesh] contact`.
+    pub contact: Option<ContactModel>,
+    /// Backlash of the sun and the ring meshes along the line of action, µm (the
+    /// `backlash` law); None keeps the preset's widths.
+    pub backlash_um: Option<[f64; 2]>,
     /// Set carrier speed, rpm.
     pub set_speed_rpm: f64,
     /// Run the paper's run-up ([`crate::dynamics::PAPER_RUN_UP`]) instead of the constant
@@ -73,7 +85,9 @@ pub struct Settings {
     pub sample_rate_hz: f64,
     /// Mass matrix; None keeps the preset's.
     pub mass_matrix: Option<MassMatrixVariant>,
-    /// Demodulation band: None = automatic (kurtogram).
+    /// Demodulation band: None = automatic (kurtogram); in a lesson `[lo, hi]` or
+    /// `"auto"`.
+    #[serde(deserialize_with = "band_or_auto")]
     pub band_hz: Option<[f64; 2]>,
     /// Simulate a healthy (p = 0) twin beside the run.
     pub compare_healthy: bool,
@@ -104,6 +118,8 @@ impl Default for Settings {
             adc_bits: None,
             adc_range_m_per_s2: None,
             stiffness_model: None,
+            contact: None,
+            backlash_um: None,
             set_speed_rpm: 237.0,
             run_up: false,
             sensor: None,
@@ -121,6 +137,23 @@ impl Default for Settings {
             analysis_window_s: 0.5,
             pose_rate_hz: 10_000.0,
         }
+    }
+}
+
+/// `band_hz` in a lesson file: `[lo, hi]` Hz or `"auto"` (the kurtogram).
+fn band_or_auto<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, D::Error> {
+    #[derive(serde::Deserialize)]
+    #[serde(untagged)]
+    enum Band {
+        Fixed([f64; 2]),
+        Named(String),
+    }
+    match Band::deserialize(d)? {
+        Band::Fixed(b) => Ok(Some(b)),
+        Band::Named(s) if s == "auto" => Ok(None),
+        Band::Named(s) => Err(serde::de::Error::custom(format!(
+            "band_hz = \"{s}\": allowed [lo, hi] in Hz or \"auto\""
+        ))),
     }
 }
 
@@ -198,6 +231,20 @@ impl Settings {
             }
             gs.mesh.stiffness_model = m;
         }
+        let contact = &mut gs.mesh.contact;
+        if let Some(c) = self.contact {
+            contact.model = c;
+        }
+        if let Some([sun, ring]) = self.backlash_um {
+            contact.sun_backlash_m = sun * 1e-6;
+            contact.ring_backlash_m = ring * 1e-6;
+        }
+        contact.check().map_err(|(field, why)| {
+            SettingsError::Config(format!(
+                "contact {}: {field} {why} (backlash in µm, sun and ring)",
+                contact.model.name()
+            ))
+        })?;
         crate::gearset::errors::add_specs(&mut gs, &self.errors)
             .map_err(|e| SettingsError::GearSet(format!("manufacturing error: {e}")))?;
         gs.set_friction_coeff(self.friction_coeff)

@@ -44,6 +44,11 @@ pub struct AppOptions {
     pub tsa: bool,
     /// Carrier revolutions the orders and TSA views take.
     pub revolutions: f64,
+    /// A lesson to open and its step (0-based): the step's run and views replace the
+    /// settings and views above.
+    pub lesson: Option<(super::lesson::Lesson, usize)>,
+    /// Where the *Export* menu writes.
+    pub export_dir: PathBuf,
 }
 
 /// Why the window, or what it was asked to write, failed.
@@ -116,7 +121,7 @@ impl eframe::App for Window {
                 self.screenshot_requested = true;
                 let (path, outcomes) = (path.clone(), Arc::clone(&self.outcomes));
                 ui.ctx().request_screenshot(move |image| {
-                    push(&outcomes, save_png(&path, &image));
+                    push(&outcomes, super::export::save_png(&path, &image));
                 });
             }
             // Waiting for the screenshot.
@@ -197,19 +202,6 @@ pub fn flatten(style: &mut egui::Style) {
     }
 }
 
-fn save_png(path: &std::path::Path, image: &egui::ColorImage) -> Result<(), String> {
-    let [w, h] = image.size;
-    let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
-    image::save_buffer(
-        path,
-        &bytes,
-        w as u32,
-        h as u32,
-        image::ExtendedColorType::Rgba8,
-    )
-    .map_err(|e| format!("{}: {e}", path.display()))
-}
-
 /// Opens the explorer window and runs it until closed; fails if the window could not
 /// start or a requested screenshot or statistics file was not written.
 pub fn run(options: AppOptions) -> Result<(), AppError> {
@@ -267,6 +259,10 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
             live.orders = options.orders;
             live.tsa = options.tsa;
             live.revolutions = options.revolutions;
+            explorer.set_export_dir(options.export_dir.clone());
+            if let Some((lesson, step)) = options.lesson.clone() {
+                explorer.open_lesson(lesson, step);
+            }
             Ok(Box::new(Window {
                 explorer,
                 options,

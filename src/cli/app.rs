@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use gearscope::app::lesson::Lesson;
 use gearscope::app::measured::{Measured, MeasuredSpec};
 use gearscope::app::pace::PaceChoice;
 use gearscope::app::settings::Settings;
@@ -98,6 +99,17 @@ pub struct Args {
     /// with --exit-after); H or the toolbar's Help opens it.
     #[arg(long)]
     pub no_help: bool,
+    /// Open a guided lesson (`gearscope lessons` lists them; or a lesson .toml file): its
+    /// step applies the run and the views, replacing the run options given here.
+    #[arg(long, value_name = "NAME")]
+    pub lesson: Option<String>,
+    /// The lesson's step to open, 1-based.
+    #[arg(long, requires = "lesson", default_value_t = 1, value_name = "K")]
+    pub step: usize,
+    /// Where the Export menu writes its PNG, CSV and preset files (made when the first is
+    /// written; files are numbered, none overwritten).
+    #[arg(long, value_name = "DIR", default_value = gearscope::app::DEFAULT_EXPORT_DIR)]
+    pub export_dir: PathBuf,
     /// Close the window after this many seconds of wall time.
     #[arg(long, value_parser = positive, allow_negative_numbers = true)]
     pub exit_after: Option<f64>,
@@ -235,6 +247,19 @@ fn measured(a: &Args, path: &std::path::Path) -> anyhow::Result<Measured> {
     Measured::open(&spec).map_err(|e| usage(format!("--input: {e}")))
 }
 
+/// The lesson `name` and its step `k` (1-based) as an index; an unknown name or step is a
+/// usage error (exit 2) that lists what there is.
+fn lesson(name: &str, k: usize) -> anyhow::Result<(Lesson, usize)> {
+    let l = Lesson::load(name).map_err(|e| usage(format!("--lesson: {e}")))?;
+    let n = l.steps.len();
+    if !(1..=n).contains(&k) {
+        return Err(usage(format!(
+            "--step {k}: lesson `{name}` has {n} steps (1..={n})"
+        )));
+    }
+    Ok((l, k - 1))
+}
+
 /// Opens the window; settings are checked before it opens.
 pub fn run(a: Args) -> anyhow::Result<()> {
     let settings = Settings {
@@ -251,6 +276,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         adc_bits: a.adc_bits,
         adc_range_m_per_s2: a.adc_range,
         stiffness_model: a.preset.stiffness_model,
+        contact: a.preset.contact,
+        backlash_um: a.preset.backlash_pair_um()?,
         set_speed_rpm: a.speed.unwrap_or(DEFAULT_SPEED_RPM),
         alpha_per_s: a.preset.alpha,
         beta_s: a.preset.beta,
@@ -302,12 +329,22 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         m.fit(&mut settings);
     }
     settings.setup().map_err(usage)?;
+    let lesson = a
+        .lesson
+        .as_deref()
+        .map(|name| lesson(name, a.step))
+        .transpose()?;
+    if let Some((l, k)) = &lesson {
+        // The window starts with the step's run (no second start when it opens).
+        settings = l.steps[*k].settings.clone();
+    }
     for p in [&a.screenshot, &a.stats_out].into_iter().flatten() {
         check_output_dir(p)?;
     }
     let options = AppOptions {
         settings,
-        run: !a.paused,
+        // A lesson's step starts its own run when it opens.
+        run: !a.paused && lesson.is_none(),
         // A scripted run (closed after a time, e.g. for a screenshot) shows the data only.
         help: !a.no_help && a.exit_after.is_none(),
         exit_after_s: a.exit_after,
@@ -322,6 +359,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         orders: a.orders,
         tsa: a.tsa,
         revolutions: a.revolutions,
+        lesson,
+        export_dir: a.export_dir,
     };
     run_window(options).map_err(|e| match e {
         AppError::Window(_) => anyhow::anyhow!(

@@ -133,6 +133,20 @@ pub struct PresetArgs {
 }
 
 impl PresetArgs {
+    /// `--backlash-um` as (sun, ring) µm: one width for both mesh types, or SUN,RING.
+    pub fn backlash_pair_um(&self) -> anyhow::Result<Option<[f64; 2]>> {
+        let Some(list) = &self.backlash_um else {
+            return Ok(None);
+        };
+        match super::parse::float_list(list, "backlash-um")?[..] {
+            [b] => Ok(Some([b, b])),
+            [s, r] => Ok(Some([s, r])),
+            _ => Err(usage(format!(
+                "invalid value `{list}` for --backlash-um: give one width in µm or SUN,RING"
+            ))),
+        }
+    }
+
     /// Loads the preset and applies the overrides; a bad preset is a usage error.
     pub fn load(&self) -> anyhow::Result<GearSet> {
         let mut gs = GearSet::load(&self.preset).map_err(usage)?;
@@ -181,17 +195,7 @@ impl PresetArgs {
         if let Some(c) = self.contact {
             contact.model = c;
         }
-        if let Some(list) = &self.backlash_um {
-            let v = super::parse::float_list(list, "backlash-um")?;
-            let (sun, ring) = match v[..] {
-                [b] => (b, b),
-                [s, r] => (s, r),
-                _ => {
-                    return Err(usage(format!(
-                        "invalid value `{list}` for --backlash-um: give one width in µm or SUN,RING"
-                    )));
-                }
-            };
+        if let Some([sun, ring]) = self.backlash_pair_um()? {
             contact.sun_backlash_m = sun * 1e-6;
             contact.ring_backlash_m = ring * 1e-6;
         }

@@ -13,6 +13,8 @@ mod diagnostics;
 mod frequencies;
 mod gallery;
 mod interrupt;
+#[cfg(feature = "gui")]
+mod lessons;
 mod load_sharing;
 mod modes;
 mod parse;
@@ -84,6 +86,9 @@ enum Command {
     Gallery(gallery::Args),
     /// List the built-in presets, or print one (with its errata).
     Presets(presets::Args),
+    /// List the explorer's guided lessons, or print one lesson's steps.
+    #[cfg(feature = "gui")]
+    Lessons(lessons::Args),
 }
 
 /// Runs the parsed command.
@@ -108,6 +113,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Stability(a) => stability::run(a),
         Command::Reproduce(a) => reproduce::run(a),
         Command::Gallery(a) => gallery::run(a),
+        #[cfg(feature = "gui")]
+        Command::Lessons(a) => lessons::run(a),
         Command::Presets(a) => presets::run(a),
     }
 }

@@ -23,7 +23,7 @@ pub use contact::{Contact, ContactModel, MAX_BACKLASH_UM};
 pub use daq::{Accelerometer, Adc, Daq};
 pub use friction::{DEFAULT_SMOOTHING_PITCH, Friction, MAX_FRICTION_COEFF};
 pub use kinematics::{FaultyCentral, Kinematics};
-pub use preset::BUILTIN;
+pub use preset::{BUILTIN, spec_table};
 pub use sensor::{MeshForce, Sampling, Sensor, SensorModel};
 #[cfg(test)]
 pub(crate) use tooth::notes_tooth;

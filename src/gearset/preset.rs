@@ -568,6 +568,77 @@ impl PresetFile {
     }
 }
 
+/// A spec `KIND@GEAR[#TOOTH],key=value,...` as the `[[faults]]` (`tooth` = true) or
+/// `[[errors]]` table that a preset reads back as the same spec: `kind`, `gear`,
+/// `tooth` (an integer), every parameter a number where it reads as one (a list
+/// `[a,b,...]` of numbers as an array), else a string. For saving a gear set with its
+/// faults and errors as a preset (the explorer's *Save preset*); the spec is checked
+/// when the preset is loaded.
+pub fn spec_table(spec: &str, tooth: bool) -> Result<toml::Table, String> {
+    let mut parts = spec.trim().split(',');
+    let head = parts.next().unwrap_or_default();
+    let (kind, at) = head
+        .split_once('@')
+        .ok_or_else(|| format!("`{spec}`: expected KIND@GEAR…"))?;
+    let (gear, tooth_number) = if tooth {
+        let (gear, k) = at
+            .split_once('#')
+            .ok_or_else(|| format!("`{spec}`: expected KIND@GEAR#TOOTH"))?;
+        let k: i64 = k
+            .trim()
+            .parse()
+            .map_err(|_| format!("`{spec}`: tooth `{k}` is not an integer"))?;
+        (gear, Some(k))
+    } else {
+        (at, None)
+    };
+    let mut t = toml::Table::new();
+    t.insert("kind".into(), kind.trim().into());
+    t.insert("gear".into(), gear.trim().into());
+    if let Some(k) = tooth_number {
+        t.insert("tooth".into(), k.into());
+    }
+    params(parts, t, spec)
+}
+
+/// The `key=value` parameters of a spec into `t` (see [`spec_table`]).
+fn params<'a>(
+    parts: impl Iterator<Item = &'a str>,
+    mut t: toml::Table,
+    spec: &str,
+) -> Result<toml::Table, String> {
+    let value = |v: &str| -> toml::Value {
+        v.parse::<f64>()
+            .map_or_else(|_| v.into(), toml::Value::Float)
+    };
+    let mut parts = parts.peekable();
+    while let Some(p) = parts.next() {
+        let (k, v) = p
+            .split_once('=')
+            .ok_or_else(|| format!("`{spec}`: `{p}` is not key=value"))?;
+        let v = v.trim();
+        let v = if let Some(first) = v.strip_prefix('[') {
+            // A list runs over the commas that follow, to its `]`.
+            let mut items = vec![first.to_string()];
+            while !items.last().is_some_and(|x| x.ends_with(']')) {
+                items.push(
+                    parts
+                        .next()
+                        .ok_or_else(|| format!("`{spec}`: the list of `{k}` has no `]`"))?
+                        .to_string(),
+                );
+            }
+            let last = items.pop().unwrap_or_default();
+            items.push(last.trim_end_matches(']').to_string());
+            toml::Value::Array(items.iter().map(|x| value(x.trim())).collect())
+        } else {
+            value(v)
+        };
+        t.insert(k.trim().into(), v);
+    }
+    Ok(t)
+}
+
 /// A `[[faults]]` table as a fault spec: `kind`, `gear` and `tooth`, every other key a
 /// parameter (`kind = "crack"`, `gear = "planet1"`, `tooth = 1`, `depth = 0.5` is
 /// `crack@planet1#1,depth=0.5`). The mesh module checks the spec.
@@ -611,4 +682,39 @@ fn table_spec(t: &toml::Table, head: &[&str], skip: &[&str]) -> Result<String, S
         spec.push_str(&format!(",{k}={v}"));
     }
     Ok(spec)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_spec_becomes_the_table_that_reads_back_as_it() {
+        // Parameters come back in key order (the table's): the specs below are written so.
+        for (spec, tooth) in [
+            ("crack@planet1#3,depth=0.5", true),
+            ("spall@sun#2,length=0.2,start=0.3,width=0.5", true),
+            ("pin@planet1,radial_um=-3,tangential_um=8", false),
+            ("pitch@ring,errors_um=[1,-2.5,3]", false),
+            ("profile@sun,amplitude_um=2,harmonics=[1,2]", false),
+        ] {
+            let t = spec_table(spec, tooth).unwrap();
+            let head: &[&str] = if tooth {
+                &["kind", "gear", "tooth"]
+            } else {
+                &["kind", "gear"]
+            };
+            assert_eq!(table_spec(&t, head, head).unwrap(), spec, "{t:?}");
+        }
+        assert!(
+            spec_table("crack@planet1", true)
+                .unwrap_err()
+                .contains("#TOOTH")
+        );
+        assert!(
+            spec_table("pitch@sun,errors_um=[1,2", false)
+                .unwrap_err()
+                .contains("`]`")
+        );
+    }
 }

@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 
 use super::plot::{Panel, Series, decimate, draw};
 use crate::dynamics::{RunConfig, Verdict};
-use crate::gearset::{GearSet, Kinematics};
-use crate::mesh::faults::faulty_central;
+use crate::gearset::GearSet;
+use crate::mesh::faults::model_kinematics;
 use crate::mesh::{Fault, Gear, MeshKind, MeshModel};
 use crate::signal::{Analyzer, BandChoice, Stats, Window, cursors, find_peaks};
 use crate::sweep::simulate_signal;
@@ -198,9 +198,7 @@ pub fn run_case(
         .map(|i| (sp.frequency_hz(i), sp.amplitude[i]))
         .take_while(|p| p.0 <= SPECTRA_MAX_HZ)
         .collect();
-    let k = Kinematics::new(&gs, run.carrier_rpm_mean)
-        .at_model_mesh_rate(&gs)
-        .with_faulty_central(faulty_central(&faults));
+    let k = model_kinematics(&gs, &faults, run.carrier_rpm_mean);
     let marks = cursors(&k, ENVELOPE_MAX_HZ);
     let line = find_peaks(&env, 0.5, ENVELOPE_MAX_HZ, 1, &marks)
         .first()

@@ -538,9 +538,7 @@ pub fn run_point(
     let env = an
         .envelope_spectrum(&x, fs, band, 4, Window::Hann, 0)
         .map_err(|e| e.to_string())?;
-    let k = Kinematics::new(gs, carrier_rpm_mean)
-        .at_model_mesh_rate(gs)
-        .with_faulty_central(crate::mesh::faults::faulty_central(&config.faults));
+    let k = crate::mesh::faults::model_kinematics(gs, &config.faults, carrier_rpm_mean);
     let fp = k.planet_hz;
     // Every cursor that could lie near the three lines (up to 4× the highest of them).
     let marks = cursors(&k, 4.0 * (fp + k.carrier_hz));

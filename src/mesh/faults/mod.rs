@@ -319,6 +319,19 @@ pub fn describe(faults: &[Fault]) -> String {
     }
 }
 
+/// The kinematics of `gs` at `rpm` as a simulated run is labelled: the model's mesh rate
+/// ([`crate::gearset::Kinematics::at_model_mesh_rate`]) and the central gears that
+/// `faults` touch (their f_sf / f_rf cursors).
+pub fn model_kinematics(
+    gs: &crate::gearset::GearSet,
+    faults: &[Fault],
+    rpm: f64,
+) -> crate::gearset::Kinematics {
+    crate::gearset::Kinematics::new(gs, rpm)
+        .at_model_mesh_rate(gs)
+        .with_faulty_central(faulty_central(faults))
+}
+
 /// Which central gears carry a fault (the analysis draws their f_sf / f_rf cursors).
 pub fn faulty_central(faults: &[Fault]) -> crate::gearset::FaultyCentral {
     let on = |g: Gear| faults.iter().any(|f| f.at.gear == g && !f.is_noop());
