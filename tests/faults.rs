@@ -175,7 +175,23 @@ fn gallery_quick_writes_every_case() {
         );
     }
     let md = std::fs::read_to_string(dir.path().join("gallery.md")).unwrap();
-    assert_eq!(md.lines().filter(|l| l.starts_with("| [")).count(), 12);
+    let rows: Vec<&str> = md.lines().filter(|l| l.starts_with("| [")).collect();
+    assert_eq!(rows.len(), 12);
+    // Issue 40: each envelope band lies above the mesh frequency (f_m = 387.1 Hz at
+    // 237 rpm: below it the kurtogram picked the planets' passing, 1-312 Hz), and the
+    // table says where each fault shows; a broken planet tooth's f_p line stands out of
+    // the healthy twin's.
+    for r in &rows {
+        let band = r.split(" | ").nth(4).unwrap();
+        let lo: f64 = band.split('–').next().unwrap().parse().unwrap();
+        assert!(lo >= 387.0, "{band}: {r}");
+    }
+    let broken = rows.iter().find(|r| r.contains("(break100.png)")).unwrap();
+    assert!(
+        broken.contains("| the envelope spectrum: f_p ×"),
+        "{broken}"
+    );
+    assert!(md.contains("| where the fault shows |"));
     // The realistic cases' spectra beside energy-demo's.
     let spectra = dir.path().join("realistic_spectra.png");
     assert!(std::fs::metadata(&spectra).is_ok_and(|m| m.len() > 10_000));

@@ -186,6 +186,39 @@ fn kurtogram_stays_inside_a_pass_band() {
     assert_eq!(BandChoice::Auto.within(f64::INFINITY), BandChoice::Auto);
 }
 
+/// Limited to bands above a frequency (the gallery's: above the mesh frequency), the
+/// kurtogram passes over impulses ringing low for those ringing high: impulses at 800 Hz
+/// and, weaker, at 6 kHz; free, it picks the 800-Hz band; above 2 kHz, the 6-kHz one.
+#[test]
+fn kurtogram_stays_above_a_lower_limit() {
+    let (fs, n) = (20_000.0, 40_000);
+    let mut x = noise(n, 0.2, 11);
+    let period = (fs / 23.0) as usize;
+    for start in (100..n).step_by(period) {
+        for j in 0..400.min(n - start) {
+            let t = j as f64 / fs;
+            x[start + j] += (-t * 600.0).exp()
+                * (8.0 * (TAU * 800.0 * t).sin() + 0.6 * (TAU * 6000.0 * t).sin());
+        }
+    }
+    let mut an = Analyzer::default();
+    let (free, _) = an.band(&x, fs, BandChoice::Auto).unwrap();
+    assert!(free[0] < 800.0 && free[1] > 800.0, "{free:?}");
+    let (band, _) = an.band(&x, fs, BandChoice::Auto.above(2000.0)).unwrap();
+    assert!(
+        band[0] >= 2000.0 && band[0] < 6000.0 && band[1] > 6000.0,
+        "{band:?}"
+    );
+    // Both limits at once, and a fixed band left as it is.
+    let both = BandChoice::Auto.within(8000.0).above(2000.0);
+    assert_eq!(both, BandChoice::AutoIn(2000.0, 8000.0));
+    assert_eq!(both.within(7000.0), BandChoice::AutoIn(2000.0, 7000.0));
+    assert_eq!(
+        BandChoice::Fixed(1.0, 2.0).above(5.0),
+        BandChoice::Fixed(1.0, 2.0)
+    );
+}
+
 /// Peaks are labelled with the nearest characteristic frequency.
 #[test]
 fn cursors_label_peaks() {

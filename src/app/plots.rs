@@ -349,10 +349,12 @@ impl SpectrumPlot<'_> {
                         _ => 3,
                     }
                 };
+                // The highlighted cursor is drawn once, bold (below), not also dotted.
+                let highlighted = |c: &Cursor| self.highlight.is_some_and(|h| h.label == c.label);
                 let mut shown: Vec<&Cursor> = self
                     .cursors
                     .iter()
-                    .filter(|c| c.hz >= lo && c.hz <= hi)
+                    .filter(|c| c.hz >= lo && c.hz <= hi && !highlighted(c))
                     .collect();
                 shown.sort_by(|a, b| terms(a).cmp(&terms(b)).then(a.hz.total_cmp(&b.hz)));
                 let gap = (hi - lo) / 10.0;

@@ -286,7 +286,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         mass_matrix: a.preset.mass_matrix,
         band_hz: match band_choice(&a.band)? {
             BandChoice::Fixed(lo, hi) => Some([lo, hi]),
-            BandChoice::Auto | BandChoice::AutoBelow(_) => None,
+            BandChoice::Auto | BandChoice::AutoBelow(_) | BandChoice::AutoIn(..) => None,
         },
         compare_healthy: a.compare_healthy,
         history_s: a.history,

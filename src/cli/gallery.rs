@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use gearscope::report::gallery::{
-    CASES, GalleryLine, durations, markdown, run_case, spectra_figure,
+    CASES, CaseRun, GalleryLine, analyse_case, durations, healthy_case, markdown, simulate_case,
+    spectra_figure,
 };
 
 use super::args::{jobs, out_folder};
@@ -41,13 +42,28 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .num_threads(jobs)
         .thread_name(|i| format!("gearscope-gallery-{i}"))
         .build()?;
-    let results: Vec<Result<GalleryLine, String>> = pool.install(|| {
+    // First every run; then each case's analysis, which takes its preset's healthy run.
+    let runs: Vec<Result<CaseRun, String>> = pool.install(|| {
         CASES
             .par_iter()
-            .map(|&c| run_case(&args.out, c, args.quick, |k| bar.inc(k)))
+            .map(|&c| simulate_case(c, args.quick, |k| bar.inc(k)))
             .collect()
     });
     bar.finish_and_clear();
+    let mut done = Vec::with_capacity(runs.len());
+    for (r, c) in runs.into_iter().zip(CASES) {
+        done.push(r.map_err(|e| anyhow::anyhow!("gallery case `{}`: {e}", c.0))?);
+    }
+    let results: Vec<Result<GalleryLine, String>> = pool.install(|| {
+        CASES
+            .par_iter()
+            .zip(&done)
+            .map(|(&c, r)| {
+                let healthy = healthy_case(c.2).map(|i| &done[i]);
+                analyse_case(&args.out, c, r, healthy)
+            })
+            .collect()
+    });
     let mut lines = Vec::new();
     for (r, c) in results.into_iter().zip(CASES) {
         lines.push(r.map_err(|e| anyhow::anyhow!("gallery case `{}`: {e}", c.0))?);

@@ -131,8 +131,7 @@ pub fn figure(dir: &Path, r: &PlanetDiagnostics) -> Result<PathBuf, String> {
             y_label: "dB re 1 m/s²".into(),
             series: vec![Series {
                 label: "order spectrum".into(),
-                points: r.spectrum.clone(),
-            }],
+                points: r.spectrum.clone(), grey: false, }],
             markers,
             x_range: Some((0.0, max_order)),
         },
@@ -145,8 +144,7 @@ pub fn figure(dir: &Path, r: &PlanetDiagnostics) -> Result<PathBuf, String> {
                 .iter()
                 .map(|(p, points, ind)| Series {
                     label: format!("planet {p} (FM4 {:.2}, NA4 {:.2})", ind.fm4, ind.na4),
-                    points: points.clone(),
-                })
+                    points: points.clone(), grey: false, })
                 .collect(),
             markers: Vec::new(),
             x_range: None,

@@ -55,6 +55,7 @@ fn one(label: &str, points: Vec<(f64, f64)>) -> Vec<Series> {
     vec![Series {
         label: label.into(),
         points,
+        grey: false,
     }]
 }
 
@@ -135,6 +136,7 @@ fn fig6(dir: &Path, r: &Results) -> Result<Vec<PathBuf>, String> {
                         super::row(rows, p, s).map(|row| (x, row.rms))
                     })
                     .collect(),
+                grey: false,
             })
             .collect();
         draw(

@@ -12,6 +12,10 @@ pub struct Series {
     pub label: String,
     /// Its points (x, y).
     pub points: Vec<(f64, f64)>,
+    /// Drawn grey, whatever its place among the panel's series: a reference such as the
+    /// healthy twin (grey in every figure, as in the explorer); put first, it lies under
+    /// the others.
+    pub grey: bool,
 }
 
 /// One chart (a panel of a figure).
@@ -128,10 +132,26 @@ pub fn draw(path: &Path, width: u32, panel_height: u32, panels: &[Panel]) -> Res
             .label_style(("sans-serif", 13))
             .draw()
             .map_err(|e| err(&e))?;
-        for (x, label) in &panel.markers {
-            if *x < x0 || *x > x1 {
-                continue;
-            }
+        // Marker labels that would overlap go one row lower each (the gallery's
+        // f_p - f_c, f_p, f_p + f_c sat on one another).
+        let font = ("sans-serif", 13).into_font().color(&BLACK);
+        let shown: Vec<&(f64, String)> = panel
+            .markers
+            .iter()
+            .filter(|(x, _)| *x >= x0 && *x <= x1)
+            .collect();
+        let spans: Vec<(f64, f64)> = shown
+            .iter()
+            .map(|(x, label)| {
+                let left = f64::from(chart.backend_coord(&(*x, y1)).0);
+                let w = area.estimate_text_size(label, &font).map_or(0, |s| s.0);
+                (left, left + f64::from(w))
+            })
+            .collect();
+        let rows = label_rows(&spans);
+        let plot_px = f64::from(chart.plotting_area().dim_in_pixel().1.max(1));
+        let row_dy = 15.0 * (y1 - y0 + 2.0 * pad) / plot_px;
+        for ((x, label), row) in shown.into_iter().zip(rows) {
             let c = RGBColor(120, 120, 120);
             chart
                 .draw_series(LineSeries::new(
@@ -142,13 +162,20 @@ pub fn draw(path: &Path, width: u32, panel_height: u32, panels: &[Panel]) -> Res
             chart
                 .draw_series(std::iter::once(Text::new(
                     label.clone(),
-                    (*x, y1 + pad * 0.2),
-                    ("sans-serif", 13).into_font().color(&BLACK),
+                    (*x, y1 + pad * 0.2 - row as f64 * row_dy),
+                    font.clone(),
                 )))
                 .map_err(|e| err(&e))?;
         }
-        for (i, s) in panel.series.iter().enumerate() {
-            let color = COLORS[i % COLORS.len()];
+        // The palette's colours go to the coloured series in order; a grey one takes none.
+        let mut next = 0;
+        for s in &panel.series {
+            let color = if s.grey {
+                RGBColor(150, 150, 150)
+            } else {
+                next += 1;
+                COLORS[(next - 1) % COLORS.len()]
+            };
             let pts: Vec<(f64, f64)> = s
                 .points
                 .iter()

@@ -120,8 +120,7 @@ pub fn figure(dir: &Path, s: &Symmetry) -> Result<PathBuf, String> {
             y_label: "dB re 1 m/s²".into(),
             series: vec![Series {
                 label: (*name).into(),
-                points: points.clone(),
-            }],
+                points: points.clone(), grey: false, }],
             markers: markers.clone(),
             x_range: None,
         })

@@ -29,14 +29,14 @@ pub struct KurtogramPick {
 const MIN_BAND_SAMPLES: usize = 32;
 
 /// Picks the band of largest spectral kurtosis, levels up to `max_level` (clipped so every
-/// band keeps at least 32 envelope samples), among the bands whose upper edge is at most
-/// `max_hz` (infinite: all).
+/// band keeps at least 32 envelope samples), among the bands inside `[min_hz, max_hz]`
+/// (0 and infinite: all).
 pub fn kurtogram(
     fft: &mut FftCache,
     x: &[f64],
     fs_hz: f64,
     max_level: u32,
-    max_hz: f64,
+    [min_hz, max_hz]: [f64; 2],
 ) -> Option<KurtogramPick> {
     let n = x.len();
     if n < 4 * MIN_BAND_SAMPLES {
@@ -63,7 +63,7 @@ pub fn kurtogram(
             }
             for b in 0..bands {
                 let (lo, hi) = (b * width, (b + 1) * width);
-                if hi as f64 * bin_hz > max_hz {
+                if hi as f64 * bin_hz > max_hz || (lo as f64) * bin_hz < min_hz {
                     continue;
                 }
                 buf.clear();

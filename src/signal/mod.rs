@@ -134,6 +134,10 @@ pub enum BandChoice {
     /// anti-alias filtered signal: above it lies filter residue, whose kurtosis means
     /// nothing).
     AutoBelow(f64),
+    /// By the kurtogram among the bands inside [lo, hi] Hz (e.g. above the mesh
+    /// frequency: below it lie the shaft and planet-pass modulations, not the resonances
+    /// a fault's impulses ring).
+    AutoIn(f64, f64),
 }
 
 impl BandChoice {
@@ -142,7 +146,18 @@ impl BandChoice {
     pub fn within(self, max_hz: f64) -> Self {
         match self {
             Self::Auto if max_hz.is_finite() => Self::AutoBelow(max_hz),
+            Self::AutoIn(lo, hi) if max_hz.is_finite() => Self::AutoIn(lo, hi.min(max_hz)),
             other => other,
+        }
+    }
+
+    /// An automatic choice limited to bands whose lower edge is at least `min_hz` (a
+    /// fixed band stays as it is).
+    pub fn above(self, min_hz: f64) -> Self {
+        match self {
+            Self::Auto => Self::AutoIn(min_hz, f64::INFINITY),
+            Self::AutoBelow(hi) | Self::AutoIn(_, hi) => Self::AutoIn(min_hz, hi),
+            fixed @ Self::Fixed(..) => fixed,
         }
     }
 }
@@ -259,13 +274,14 @@ impl Analyzer {
     ) -> Result<([f64; 2], Option<KurtogramPick>), SignalError> {
         match choice {
             BandChoice::Fixed(lo, hi) => Ok(([lo, hi], None)),
-            BandChoice::Auto | BandChoice::AutoBelow(_) => {
-                let max_hz = match choice {
-                    BandChoice::AutoBelow(f) => f,
-                    _ => f64::INFINITY,
+            BandChoice::Auto | BandChoice::AutoBelow(_) | BandChoice::AutoIn(..) => {
+                let range = match choice {
+                    BandChoice::AutoBelow(f) => [0.0, f],
+                    BandChoice::AutoIn(lo, hi) => [lo, hi],
+                    _ => [0.0, f64::INFINITY],
                 };
                 let max_level = ((x.len() as f64 / 64.0).log2().floor() as u32).min(8);
-                let pick = kurtogram(&mut self.fft, x, fs_hz, max_level, max_hz).ok_or(
+                let pick = kurtogram(&mut self.fft, x, fs_hz, max_level, range).ok_or(
                     SignalError::TooShort {
                         got: x.len(),
                         need: 128,
