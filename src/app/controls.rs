@@ -34,6 +34,9 @@ pub struct LiveOptions {
     /// Show the frame-time overlay (off by default: it covers part of the envelope
     /// spectrum; the controls' checkbox turns it on).
     pub debug_overlay: bool,
+    /// Draw the plots' legends (off by default: egui_plot draws them over the curves;
+    /// the captions name the colours).
+    pub legends: bool,
     /// Show the spectrogram panel (switched on by a run-up).
     pub spectrogram: bool,
     /// The spectra in carrier orders (order-tracked).
@@ -57,6 +60,7 @@ impl Default for LiveOptions {
             spectrum_max_hz: 5000.0,
             envelope_max_hz: 100.0,
             debug_overlay: false,
+            legends: false,
             spectrogram: false,
             orders: false,
             tsa: false,
@@ -293,6 +297,8 @@ pub fn show(
         view.view = None;
     }
     pace_control(ui, &mut live.pace_x);
+    ui.checkbox(&mut live.legends, "legends in the plots")
+        .on_hover_text("Drawn inside the plots, over the right of the curves; the captions above the plots name the colours either way.");
     ui.checkbox(&mut live.debug_overlay, "frame-time overlay");
     action
 }

@@ -24,6 +24,7 @@ fn diag(t: Option<&TraceOutcome>) -> Option<&Diagnostics> {
 
 impl Explorer {
     pub(super) fn plots(&mut self, ui: &mut egui::Ui, height: f32) {
+        plots::set_legends(ui.ctx(), self.live.legends);
         // Four plots (five with the spectrogram, one or two more with the TSA views) and
         // their captions (about 22 points each) share the height.
         let tsa_plots = if !self.live.tsa {
@@ -45,9 +46,14 @@ impl Explorer {
                 || self.loaded.mesh.is_faulted(MeshKind::Ring, p)
         });
         let shown = self.shown_time_s();
-        ui.label(
-            "Mesh stiffness (Fig. 3): sun–planet solid, ring–planet dashed, faulted meshes thick",
-        );
+        let colours: Vec<String> = (0..self.loaded.gs().planet_count())
+            .map(|p| format!("{} {}", p + 1, plots::PLANET_COLOR_NAMES[p % 6]))
+            .collect();
+        ui.label(format!(
+            "Mesh stiffness (Fig. 3) of planet {}: sun–planet solid, ring–planet dashed, faulted meshes thick{}",
+            colours.join(", "),
+            if compare { ", healthy twin grey" } else { "" }
+        ));
         let n = self.loaded.gs().planet_count();
         let affected: Vec<bool> = [MeshKind::Sun, MeshKind::Ring]
             .into_iter()
@@ -66,11 +72,19 @@ impl Explorer {
         );
         self.plot_rects[PlotId::Stiffness as usize] = Some(drawn(ui, top));
         let residual = compare && self.live.residual;
-        ui.label(match (residual, self.loaded.gs().sensor.model) {
+        let sensor = match (residual, self.loaded.gs().sensor.model) {
             (true, _) => "Residual: the run minus its healthy twin (the fault's signature)",
             (_, crate::gearset::SensorModel::TransferPath) => "Housing sensor (transfer path)",
             _ => "Ring sensor (Fig. 7)",
-        });
+        };
+        let key = match (residual, compare, self.measured.is_some()) {
+            (true, ..) => "",
+            (_, true, true) => ": blue, healthy twin grey, measured record white",
+            (_, true, false) => ": blue, healthy twin grey",
+            (_, false, true) => ": blue, measured record white",
+            _ => "",
+        };
+        ui.label(format!("{sensor}{key}; the playhead red"));
         let top = ui.cursor().min.y;
         let b = plots::waveform(
             ui,
@@ -167,6 +181,17 @@ impl Explorer {
                 measured.map_or_else(String::new, |m| format!(" (measured {:.3})", m.stats.rms))
             )
         });
+        // The colours, as the legends (off by default) would name them.
+        let mut key = vec![format!("{run_label} blue")];
+        key.extend(healthy.map(|_| "healthy twin grey".to_string()));
+        key.extend(measured.map(|_| "measured white".to_string()));
+        key.push("labelled peaks red".into());
+        key.extend(
+            self.highlight
+                .as_ref()
+                .map(|c| format!("lesson's {} green", c.label)),
+        );
+        ui.label(egui::RichText::new(key.join(", ")).small());
         let plot = |ui: &mut egui::Ui,
                     id,
                     pick: fn(&Analysis) -> &Spectrum,

@@ -68,9 +68,32 @@ pub fn set_backgrounds(ctx: &egui::Context, on: bool) {
     ctx.data_mut(|d| d.insert_temp(backgrounds_id(), on));
 }
 
+/// Where the explorer records whether the plots draw their legends.
+fn legends_id() -> egui::Id {
+    egui::Id::unique("gearscope plot legends")
+}
+
+/// Sets whether the plots of `ctx` draw their legends (egui_plot draws them inside the
+/// data area, over the curves: off by default, the captions name the colours).
+pub fn set_legends(ctx: &egui::Context, on: bool) {
+    ctx.data_mut(|d| d.insert_temp(legends_id(), on));
+}
+
+/// `p` with its legend when [`set_legends`] said so.
+pub fn with_legend<'a>(ui: &egui::Ui, p: Plot<'a>) -> Plot<'a> {
+    if ui.ctx().data(|d| d.get_temp(legends_id())).unwrap_or(false) {
+        p.legend(Legend::default())
+    } else {
+        p
+    }
+}
+
+/// The names of [`PLANET_COLORS`], for captions.
+pub(super) const PLANET_COLOR_NAMES: [&str; 6] =
+    ["blue", "orange", "green", "magenta", "yellow", "cyan"];
+
 fn time_plot<'a>(ui: &egui::Ui, id: &str, height: f32) -> Plot<'a> {
-    plot(ui, id, height)
-        .legend(Legend::default())
+    with_legend(ui, plot(ui, id, height))
         .allow_drag(false)
         .allow_zoom(false)
         .allow_scroll(false)
@@ -304,8 +327,7 @@ impl SpectrumPlot<'_> {
                 |k| s.amplitude[k],
             ))
         };
-        plot(ui, self.id, height)
-            .legend(Legend::default())
+        with_legend(ui, plot(ui, self.id, height))
             .default_x_bounds(self.min_x, self.max_x)
             .include_y(0.0)
             .x_axis_label(self.x_label.to_owned())

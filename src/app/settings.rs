@@ -411,6 +411,46 @@ mod tests {
     }
 
     #[test]
+    fn the_contact_law_reaches_the_gear_set_and_a_bad_backlash_is_named() {
+        use crate::gearset::ContactModel;
+        let gs = Settings {
+            contact: Some(ContactModel::Backlash),
+            backlash_um: Some([50.0, 40.0]),
+            ..Settings::default()
+        }
+        .gear_set()
+        .unwrap();
+        let c = gs.mesh.contact;
+        assert_eq!(c.model, ContactModel::Backlash);
+        // µm to m: 50 µm and 40 µm, to the last bit of the product.
+        assert_eq!(
+            (c.sun_backlash_m, c.ring_backlash_m),
+            (50.0 * 1e-6, 40.0 * 1e-6)
+        );
+        // yang2017 has no widths: the backlash law without them is refused, by name.
+        let e = Settings {
+            contact: Some(ContactModel::Backlash),
+            ..Settings::default()
+        }
+        .gear_set()
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("sun_backlash_um") && e.contains("> 0 µm"), "{e}");
+        let e = Settings {
+            contact: Some(ContactModel::Backlash),
+            backlash_um: Some([50.0, 2000.0]),
+            ..Settings::default()
+        }
+        .gear_set()
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("ring_backlash_um") && e.contains("[0, 1000]"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn defaults_make_the_papers_run() {
         let s = Settings::default().setup().unwrap();
         assert_eq!(s.config.set_speed_rpm, 237.0);

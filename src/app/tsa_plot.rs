@@ -3,7 +3,7 @@
 //! separated — each planet's averaged tooth-mesh signal over one planet revolution, with
 //! the condition indicators in the captions.
 
-use egui_plot::{Legend, Line, LineStyle, PlotPoints};
+use egui_plot::{Line, LineStyle, PlotPoints};
 
 use super::plots::{HEALTHY, MEASURED, PLANET_COLORS};
 use crate::signal::diagnose::Diagnostics;
@@ -52,13 +52,18 @@ pub fn carrier(ui: &mut egui::Ui, t: TsaTraces<'_>, height: f32) {
         .run
         .tsa_indicators
         .as_ref()
-        .map_or_else(String::new, |i| format!(" · run: {}", summary(i)));
+        .map_or_else(String::new, |i| format!(" · run (blue): {}", summary(i)));
+    let twin = t
+        .healthy
+        .and_then(|d| d.tsa_indicators.as_ref())
+        .map_or_else(String::new, |i| {
+            format!(" · healthy twin (grey): {}", summary(i))
+        });
     ui.label(format!(
-        "TSA of the newest {} whole carrier revolutions ({} samples/rev){caption}",
+        "TSA of the newest {} whole carrier revolutions ({} samples/rev){caption}{twin}",
         t.run.revolutions, t.run.samples_per_rev
     ));
-    super::plots::plot(ui, "tsa", height)
-        .legend(Legend::default())
+    super::plots::with_legend(ui, super::plots::plot(ui, "tsa", height))
         .x_axis_label("carrier angle (deg)")
         .y_axis_label("TSA (m/s²)")
         .show(ui, |plot| {
@@ -82,8 +87,21 @@ pub fn planets(ui: &mut egui::Ui, t: TsaTraces<'_>, height: f32) {
         return;
     }
     ui.label(
-        "Planet separation (McFadden): each planet's average over its own teeth, its passes and indicators in the legend",
+        "Planet separation (McFadden): each planet's average over its own teeth (a measured record's dashed)",
     );
+    for p in &t.run.planets {
+        let colour = super::plots::PLANET_COLOR_NAMES[(p.planet - 1) % PLANET_COLORS.len()];
+        let i = p.indicators.as_ref().map_or_else(String::new, summary);
+        let twin = t
+            .healthy
+            .and_then(|h| h.planets.iter().find(|q| q.planet == p.planet))
+            .and_then(|q| q.indicators.as_ref())
+            .map_or_else(String::new, |q| format!(" (healthy twin: {})", summary(q)));
+        ui.label(format!(
+            "planet {} ({colour}, {} passes): {i}{twin}",
+            p.planet, p.passes
+        ));
+    }
     let teeth = |d: &Diagnostics, v: &[f64]| {
         let m = d.samples_per_mesh.max(1) as f64;
         PlotPoints::new(
@@ -93,8 +111,7 @@ pub fn planets(ui: &mut egui::Ui, t: TsaTraces<'_>, height: f32) {
                 .collect(),
         )
     };
-    super::plots::plot(ui, "planets", height)
-        .legend(Legend::default())
+    super::plots::with_legend(ui, super::plots::plot(ui, "planets", height))
         .x_axis_label("planet tooth")
         .y_axis_label("average (m/s²)")
         .show(ui, |plot| {
@@ -113,8 +130,7 @@ pub fn planets(ui: &mut egui::Ui, t: TsaTraces<'_>, height: f32) {
             }
             for p in &t.run.planets {
                 let c = PLANET_COLORS[(p.planet - 1) % PLANET_COLORS.len()];
-                let i = p.indicators.as_ref().map_or_else(String::new, summary);
-                let name = format!("planet {} ({} passes) {i}", p.planet, p.passes);
+                let name = format!("planet {}", p.planet);
                 plot.line(Line::new(name, teeth(t.run, &p.parts.tsa)).color(c));
             }
         });
