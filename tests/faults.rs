@@ -179,22 +179,49 @@ fn gallery_quick_writes_every_case() {
     assert_eq!(rows.len(), 12);
     // Issue 40: each envelope band lies above the mesh frequency (f_m = 387.1 Hz at
     // 237 rpm: below it the kurtogram picked the planets' passing, 1-312 Hz), and the
-    // table says where each fault shows; a broken planet tooth's f_p line stands out of
-    // the healthy twin's.
+    // table says where each fault shows. The quick runs' 0.8-s window (1.25 Hz) does not
+    // resolve f_p = 11.04 Hz from 3 f_c = 11.85 Hz: no value is claimed, the note says
+    // what window would (the full runs' is `gallery_shows_a_broken_tooth_in_the_envelope`).
     for r in &rows {
         let band = r.split(" | ").nth(4).unwrap();
         let lo: f64 = band.split('–').next().unwrap().parse().unwrap();
         assert!(lo >= 387.0, "{band}: {r}");
     }
     let broken = rows.iter().find(|r| r.contains("(break100.png)")).unwrap();
+    assert!(broken.contains("| unresolved: f_p too near"), "{broken}");
     assert!(
-        broken.contains("| the envelope spectrum: f_p ×"),
-        "{broken}"
+        md.contains("f_p is not resolved from 2f_p-3f_c and 3f_c")
+            && md.contains("an analysed window of at least 2.54 s"),
+        "{md}"
     );
     assert!(md.contains("| where the fault shows |"));
     // The realistic cases' spectra beside energy-demo's.
     let spectra = dir.path().join("realistic_spectra.png");
     assert!(std::fs::metadata(&spectra).is_ok_and(|m| m.len() > 10_000));
+}
+
+/// With the full runs (4 s analysed: 0.25 Hz, which resolves f_p from 3 f_c), a broken
+/// planet tooth's f_p line stands out of the healthy twin's in the envelope spectrum
+/// (measured ×709 in docs/gallery; at least the table's 2× here), and the table says so.
+#[test]
+fn gallery_shows_a_broken_tooth_in_the_envelope() {
+    use gearscope::report::gallery::{
+        CASES, VISIBLE_RATIO, analyse_case, healthy_case, markdown, simulate_case,
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let case = *CASES.iter().find(|c| c.0 == "break100").unwrap();
+    let twin = CASES[healthy_case(case.2).unwrap()];
+    let run = simulate_case(case, false, |_| ()).unwrap();
+    let healthy = simulate_case(twin, false, |_| ()).unwrap();
+    let line = analyse_case(dir.path(), case, &run, Some(&healthy)).unwrap();
+    let f = line
+        .fault_line
+        .as_ref()
+        .expect("a planet fault has its f_p line");
+    let ratio = f.ratio().expect("resolved at 0.25 Hz");
+    assert!(ratio >= VISIBLE_RATIO, "{ratio}");
+    let md = markdown(std::slice::from_ref(&line), false);
+    assert!(md.contains("| the envelope spectrum: f_p ×"), "{md}");
 }
 
 fn energy_demo_text() -> String {

@@ -2,7 +2,7 @@
 //! controls: a lesson's steps (each a new run with its views) and the *Export* menu's
 //! files. Methods of [`Explorer`], which owns the state they change.
 
-use super::{Explorer, Playback, analysis, export, export_preset, lesson, lesson_panel, plot_data};
+use super::{Explorer, Playback, export, export_preset, lesson, lesson_panel, plot_data};
 
 impl Explorer {
     /// Opens `lesson` at `step` (0-based, clamped to its steps) and applies that step.
@@ -146,28 +146,25 @@ impl Explorer {
         let o = self.latest_analysis.as_ref().ok_or(
             "no spectrum yet: the analysis starts once a tenth of its window is simulated",
         )?;
-        fn ok(t: Option<&analysis::TraceOutcome>) -> Option<&crate::signal::Analysis> {
-            t.and_then(|t| t.analysis.as_ref().ok())
-        }
-        let residual = self
-            .live
-            .residual
-            .then(|| ok(o.residual.as_ref()))
-            .flatten();
-        let mut traces = vec![];
-        if let Some(r) = residual {
-            traces.push(("residual_amplitude_m_per_s2", pick(r)));
+        let shown = o
+            .hz_traces(self.live.residual)
+            .map_err(|e| format!("analysis: {e}"))?;
+        let main = if shown.residual {
+            "residual_amplitude_m_per_s2"
         } else {
-            let run = o
-                .run
-                .analysis
-                .as_ref()
-                .map_err(|e| format!("analysis: {e}"))?;
-            traces.push(("amplitude_m_per_s2", pick(run)));
-            traces.extend(ok(o.healthy.as_ref()).map(|a| ("healthy_amplitude_m_per_s2", pick(a))));
-            traces
-                .extend(ok(o.measured.as_ref()).map(|a| ("measured_amplitude_m_per_s2", pick(a))));
-        }
+            "amplitude_m_per_s2"
+        };
+        let mut traces = vec![(main, pick(shown.main))];
+        traces.extend(
+            shown
+                .healthy
+                .map(|a| ("healthy_amplitude_m_per_s2", pick(a))),
+        );
+        traces.extend(
+            shown
+                .measured
+                .map(|a| ("measured_amplitude_m_per_s2", pick(a))),
+        );
         let (table, left) = plot_data::spectra(&traces, span);
         let note = (!left.is_empty()).then(|| {
             format!(

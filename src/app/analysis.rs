@@ -68,6 +68,43 @@ pub struct Outcome {
     pub took_s: f64,
 }
 
+/// What the Hz spectra show of an [`Outcome`]: in the residual view the residual's
+/// analysis alone (the twin's and a record's are not comparable with it), else the run's
+/// with the twin's and the record's beside it where theirs succeeded. The plots draw it
+/// and the *Export* menu writes it.
+pub struct HzTraces<'a> {
+    /// The run's analysis, or the residual's.
+    pub main: &'a Analysis,
+    /// Whether `main` is the residual's.
+    pub residual: bool,
+    /// The healthy twin's (not in the residual view).
+    pub healthy: Option<&'a Analysis>,
+    /// The measured record's (not in the residual view).
+    pub measured: Option<&'a Analysis>,
+}
+
+impl Outcome {
+    /// The traces the Hz spectra show (`residual_view`: the residual view is on), or the
+    /// main trace's analysis error.
+    pub fn hz_traces(&self, residual_view: bool) -> Result<HzTraces<'_>, &str> {
+        let residual = self.residual.as_ref().filter(|_| residual_view);
+        let main = residual
+            .map_or(&self.run.analysis, |r| &r.analysis)
+            .as_ref()
+            .map_err(String::as_str)?;
+        fn ok(t: Option<&TraceOutcome>) -> Option<&Analysis> {
+            t.and_then(|t| t.analysis.as_ref().ok())
+        }
+        let alone = residual.is_some();
+        Ok(HzTraces {
+            main,
+            residual: alone,
+            healthy: ok(self.healthy.as_ref()).filter(|_| !alone),
+            measured: ok(self.measured.as_ref()).filter(|_| !alone),
+        })
+    }
+}
+
 /// The analysis thread's tools, kept between requests (FFT plans, the sinc table).
 #[derive(Default)]
 struct Tools {

@@ -99,6 +99,9 @@ pub struct Exports {
     dir: PathBuf,
     /// Outcomes of screenshots, pushed by their callbacks (the renderer's thread).
     pending: Arc<Mutex<Vec<Outcome>>>,
+    /// The paths of screenshots asked for: not on disk until the renderer has taken
+    /// them, so not free for the next file either.
+    reserved: Vec<PathBuf>,
     last: Option<Outcome>,
 }
 
@@ -108,6 +111,7 @@ impl Exports {
         Self {
             dir,
             pending: Arc::default(),
+            reserved: Vec::new(),
             last: None,
         }
     }
@@ -119,7 +123,12 @@ impl Exports {
 
     /// The newest outcome: the path written, or why nothing was.
     pub fn last(&mut self) -> Option<&Outcome> {
-        let done = self.pending.lock().unwrap_or_else(|e| e.into_inner()).pop();
+        let done = self
+            .pending
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .drain(..)
+            .next_back();
         if done.is_some() {
             self.last = done;
         }
@@ -128,7 +137,7 @@ impl Exports {
 
     /// Writes `text` as `STEM-N.EXT`.
     pub fn text(&mut self, stem: &str, ext: &str, text: &str) {
-        self.last = Some(fresh(&self.dir, stem, ext).and_then(|p| {
+        self.last = Some(fresh(&self.dir, stem, ext, &self.reserved).and_then(|p| {
             std::fs::write(&p, text)
                 .map(|()| saved(p.clone()))
                 .map_err(|e| format!("cannot write {}: {e}", p.display()))
@@ -151,13 +160,14 @@ impl Exports {
     /// Asks `ctx` for a screenshot of the window and writes it (cropped to `rect`, in
     /// points, when given) as `STEM-N.png` once the renderer has taken it.
     pub fn png(&mut self, ctx: &egui::Context, stem: &str, rect: Option<egui::Rect>) {
-        let path = match fresh(&self.dir, stem, "png") {
+        let path = match fresh(&self.dir, stem, "png", &self.reserved) {
             Ok(p) => p,
             Err(e) => {
                 self.last = Some(Err(e));
                 return;
             }
         };
+        self.reserved.push(path.clone());
         let pending = Arc::clone(&self.pending);
         let ppp = ctx.pixels_per_point();
         ctx.request_screenshot(move |image| {
@@ -171,12 +181,13 @@ impl Exports {
     }
 }
 
-/// `dir/STEM-N.EXT` for the first N from 1 that names no file (`dir` made if need be).
-fn fresh(dir: &Path, stem: &str, ext: &str) -> Result<PathBuf, String> {
+/// `dir/STEM-N.EXT` for the first N from 1 that names no file and is not `reserved`
+/// (`dir` made if need be).
+fn fresh(dir: &Path, stem: &str, ext: &str, reserved: &[PathBuf]) -> Result<PathBuf, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot make {}: {e}", dir.display()))?;
     (1..100_000)
         .map(|n| dir.join(format!("{stem}-{n}.{ext}")))
-        .find(|p| !p.exists())
+        .find(|p| !p.exists() && !reserved.contains(p))
         .ok_or_else(|| format!("{}: 99 999 {stem} files already", dir.display()))
 }
 
@@ -249,6 +260,15 @@ mod tests {
             .parse()
             .unwrap();
         assert_eq!(back, 1.0 / 3.0);
+        // Two screenshots asked for in one frame (neither taken yet) get two names.
+        let ctx = egui::Context::default();
+        x.png(&ctx, "window", None);
+        x.png(&ctx, "window", None);
+        let out = dir.path().join("out");
+        assert_eq!(
+            x.reserved,
+            [out.join("window-1.png"), out.join("window-2.png")]
+        );
         // A folder that cannot be made is said, with its path.
         std::fs::write(dir.path().join("file"), "").unwrap();
         let mut y = Exports::new(dir.path().join("file/sub"));

@@ -305,13 +305,9 @@ impl Lesson {
     }
 }
 
-/// Range checks of one value: `ok`, else "`key` = value: allowed …".
-fn need(ok: bool, key: &str, value: f64, allowed: &str) -> Result<(), String> {
-    if ok {
-        Ok(())
-    } else {
-        Err(format!("[view] {key} = {value}: allowed {allowed}"))
-    }
+/// A `[view]` key's range check: `ok`, else "[view] KEY = VALUE is out of range: allowed …".
+fn need(ok: bool, key: &'static str, value: f64, allowed: &'static str) -> Result<(), String> {
+    super::settings::check(ok, key, value, allowed).map_err(|e| format!("[view] {e}"))
 }
 
 /// One step of `lesson`, checked.

@@ -11,17 +11,7 @@ use crate::signal::Spectrum;
 /// then the healthy twin's as `healthy_k_…` when it runs.
 pub fn stiffness(h: &History, window: (f64, f64)) -> Table {
     let range = h.range(window.0, window.1);
-    let n = h.stiffness_n_per_m.len() / 2;
-    let names: Vec<String> = (0..2 * n)
-        .map(|m| {
-            let (kind, p) = if m < n {
-                ("sp", m + 1)
-            } else {
-                ("rp", m - n + 1)
-            };
-            format!("k_{kind}{p}_n_per_m")
-        })
-        .collect();
+    let names = crate::io::mesh_column_names(h.stiffness_n_per_m.len() / 2);
     let twin = h.healthy_stiffness_n_per_m.iter().any(|s| !s.is_empty());
     let mut header = vec!["time_s".to_string()];
     header.extend(names.iter().cloned());

@@ -47,7 +47,10 @@ impl Explorer {
         });
         let shown = self.shown_time_s();
         let colours: Vec<String> = (0..self.loaded.gs().planet_count())
-            .map(|p| format!("{} {}", p + 1, plots::PLANET_COLOR_NAMES[p % 6]))
+            .map(|p| {
+                let names = plots::PLANET_COLOR_NAMES;
+                format!("{} {}", p + 1, names[p % names.len()])
+            })
             .collect();
         ui.label(format!(
             "Mesh stiffness (Fig. 3) of planet {}: sun–planet solid, ring–planet dashed, faulted meshes thick{}",
@@ -139,33 +142,25 @@ impl Explorer {
         if self.live.orders {
             return self.order_spectra(ui, o, measured_name, h);
         }
-        // The residual view: the residual's spectra alone (the twin's and a record's are
-        // not comparable with it).
-        let residual = o.residual.as_ref().filter(|_| self.live.residual);
-        let (an, run_label) = match residual.map_or(&o.run.analysis, |r| &r.analysis) {
-            Ok(an) if residual.is_some() => (an, "faulty − healthy"),
-            Ok(an) => (an, self.run_label()),
+        let shown = match o.hz_traces(self.live.residual) {
+            Ok(t) => t,
             Err(e) => {
                 ui.colored_label(ERROR, format!("analysis: {e}"));
                 return;
             }
         };
-        let others = residual.is_none();
-        let healthy = o
-            .healthy
-            .as_ref()
-            .filter(|_| others)
-            .and_then(|t| t.analysis.as_ref().ok());
-        let measured = o
-            .measured
-            .as_ref()
-            .filter(|_| others)
-            .and_then(|t| t.analysis.as_ref().ok());
+        let (an, healthy, measured) = (shown.main, shown.healthy, shown.measured);
+        let residual = shown.residual;
+        let run_label = if residual {
+            "faulty − healthy"
+        } else {
+            self.run_label()
+        };
         if let Some(Err(e)) = o.measured.as_ref().map(|t| &t.analysis) {
             ui.colored_label(ERROR, format!("measured record: {e}"));
         }
         let of_run = o.run.analysis.as_ref().map_or(f64::NAN, |a| a.stats.rms);
-        ui.label(if residual.is_some() {
+        ui.label(if residual {
             format!(
                 "Spectrum of the residual (run − healthy twin), newest {:.2} s · RMS {:.4} m/s² ({:.2} % of the run's {:.3})",
                 an.n_samples as f64 / an.fs_hz,

@@ -178,7 +178,9 @@ pub enum SettingsError {
     },
 }
 
-fn check(
+/// `ok`, else the range error naming `option`, `value` and what is `allowed` (the
+/// controls' checks and a lesson's view keys).
+pub(super) fn check(
     ok: bool,
     option: &'static str,
     value: f64,
@@ -232,19 +234,14 @@ impl Settings {
             gs.mesh.stiffness_model = m;
         }
         let contact = &mut gs.mesh.contact;
-        if let Some(c) = self.contact {
-            contact.model = c;
-        }
-        if let Some([sun, ring]) = self.backlash_um {
-            contact.sun_backlash_m = sun * 1e-6;
-            contact.ring_backlash_m = ring * 1e-6;
-        }
-        contact.check().map_err(|(field, why)| {
-            SettingsError::Config(format!(
-                "contact {}: {field} {why} (backlash in µm, sun and ring)",
-                contact.model.name()
-            ))
-        })?;
+        contact
+            .set_overrides(self.contact, self.backlash_um)
+            .map_err(|(field, why)| {
+                SettingsError::Config(format!(
+                    "contact {}: {field} {why} (backlash in µm, sun and ring)",
+                    contact.model.name()
+                ))
+            })?;
         crate::gearset::errors::add_specs(&mut gs, &self.errors)
             .map_err(|e| SettingsError::GearSet(format!("manufacturing error: {e}")))?;
         gs.set_friction_coeff(self.friction_coeff)

@@ -192,14 +192,7 @@ impl PresetArgs {
             }
         }
         let contact = &mut gs.mesh.contact;
-        if let Some(c) = self.contact {
-            contact.model = c;
-        }
-        if let Some([sun, ring]) = self.backlash_pair_um()? {
-            contact.sun_backlash_m = sun * 1e-6;
-            contact.ring_backlash_m = ring * 1e-6;
-        }
-        if let Err((field, why)) = contact.check() {
+        if let Err((field, why)) = contact.set_overrides(self.contact, self.backlash_pair_um()?) {
             let option = if self.backlash_um.is_some() || self.contact.is_some() {
                 "--backlash-um"
             } else {

@@ -59,6 +59,24 @@ pub struct Contact {
 pub const MAX_BACKLASH_UM: f64 = 1000.0;
 
 impl Contact {
+    /// Puts a contact law and backlash widths (sun, ring, µm along the line of action)
+    /// over these where given (the CLI's `--contact`/`--backlash-um`, the explorer's
+    /// controls), then [`Contact::check`]s the result.
+    pub fn set_overrides(
+        &mut self,
+        model: Option<ContactModel>,
+        backlash_um: Option<[f64; 2]>,
+    ) -> Result<(), (&'static str, String)> {
+        if let Some(m) = model {
+            self.model = m;
+        }
+        if let Some([sun, ring]) = backlash_um {
+            self.sun_backlash_m = sun * 1e-6;
+            self.ring_backlash_m = ring * 1e-6;
+        }
+        self.check()
+    }
+
     /// Checks that a `backlash` model has a width > 0 on both mesh types (0 would be the
     /// linear law) and that the widths are in [0, 1000] µm; the error names the field.
     pub fn check(&self) -> Result<(), (&'static str, String)> {

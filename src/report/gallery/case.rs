@@ -9,7 +9,7 @@ use crate::dynamics::{RunConfig, Verdict};
 use crate::mesh::faults::model_kinematics;
 use crate::mesh::{Fault, Gear, MeshKind, MeshModel};
 use crate::report::plot::{Panel, Series, decimate, draw};
-use crate::signal::{Analyzer, BandChoice, Stats, Window, cursors, find_peaks};
+use crate::signal::{Analyzer, BandChoice, Stats, Window, cursors, find_peaks, line_value};
 
 /// The meshes a fault list changes, for the stiffness panel: a planet fault's meshes of
 /// that planet, a central-gear fault's meshes of planets 1 and 2 (planet 1's sun mesh
@@ -46,15 +46,6 @@ fn fault_label(faults: &[Fault]) -> Option<&'static str> {
         Gear::Sun => "f_sf",
         Gear::Ring => "f_rf",
     })
-}
-
-/// The largest amplitude of `s` within the label tolerance of `hz`.
-fn line_at(s: &crate::signal::Spectrum, hz: f64) -> f64 {
-    let tol = crate::signal::label_tolerance_hz(hz, s.window_resolution_hz);
-    (0..s.amplitude.len())
-        .filter(|&k| (s.frequency_hz(k) - hz).abs() <= tol)
-        .map(|k| s.amplitude[k])
-        .fold(0.0, f64::max)
 }
 
 /// Analyses case `case` (simulated as `r`) against `healthy`, its preset's healthy run
@@ -106,8 +97,8 @@ pub fn analyse_case(
         (Some(label), Some(t)) => marks.iter().find(|c| c.label == label).map(|c| FaultLine {
             label: label.to_string(),
             hz: c.hz,
-            amplitude: line_at(&env, c.hz),
-            healthy_amplitude: line_at(t, c.hz),
+            amplitude: line_value(&env, c.hz, label, &marks),
+            healthy_amplitude: line_value(t, c.hz, label, &marks),
         }),
         _ => None,
     };

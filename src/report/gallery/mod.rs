@@ -13,6 +13,7 @@ use std::path::PathBuf;
 use crate::dynamics::{RunConfig, Verdict};
 use crate::gearset::GearSet;
 use crate::mesh::{Fault, MeshModel};
+use crate::signal::LineValue;
 use crate::sweep::simulate_signal;
 
 pub use case::analyse_case;
@@ -146,16 +147,22 @@ pub struct FaultLine {
     pub label: String,
     /// Its frequency at the run's mean speed, Hz.
     pub hz: f64,
-    /// The envelope's largest amplitude within the label tolerance of it, m/s².
-    pub amplitude: f64,
-    /// The healthy twin's there, in the same band, m/s².
-    pub healthy_amplitude: f64,
+    /// The envelope's value of the line (`signal::line_value`: unresolved where another
+    /// cursor lies closer than the analysis resolves), m/s².
+    pub amplitude: LineValue,
+    /// The healthy twin's there, in the same band (the same window: resolved alike).
+    pub healthy_amplitude: LineValue,
 }
 
 impl FaultLine {
-    /// How many times the healthy twin's line the fault's is.
-    pub fn ratio(&self) -> f64 {
-        self.amplitude / self.healthy_amplitude
+    /// How many times the healthy twin's line the fault's is (None: unresolved).
+    pub fn ratio(&self) -> Option<f64> {
+        match (&self.amplitude, &self.healthy_amplitude) {
+            (LineValue::Resolved { amplitude: a }, LineValue::Resolved { amplitude: b }) => {
+                Some(a / b)
+            }
+            _ => None,
+        }
     }
 }
 

@@ -3,6 +3,7 @@
 //! not there, the residual against the twin.
 
 use super::{GALLERY_PRESET, GALLERY_RPM, GalleryLine, REALISTIC_PRESET, VISIBLE_RATIO, durations};
+use crate::signal::LineValue;
 
 /// An amplitude, m/s², to four decimals, or in exponent form below 1e-3.
 fn amp(v: f64) -> String {
@@ -27,20 +28,32 @@ fn times(r: f64) -> String {
 /// Where the fault of `l` shows: in the envelope spectrum (its line at least
 /// [`VISIBLE_RATIO`] times the healthy twin's), else only against the twin.
 fn shows_in(l: &GalleryLine) -> String {
-    match (&l.fault_line, l.residual_share_pct) {
-        (Some(f), _) if f.ratio() >= VISIBLE_RATIO => {
+    let Some(f) = &l.fault_line else {
+        return "—".into();
+    };
+    match (f.ratio(), l.residual_share_pct) {
+        (Some(r), _) if r >= VISIBLE_RATIO => {
             format!(
                 "the envelope spectrum: {} ×{} the twin's",
                 f.label,
-                times(f.ratio())
+                times(r)
             )
         }
-        (Some(f), Some(share)) => format!(
+        (Some(r), Some(share)) => format!(
             "not the envelope ({} ×{} the twin's): the residual against the healthy twin, {share:.2} % of the RMS (the explorer's residual view)",
             f.label,
-            times(f.ratio())
+            times(r)
         ),
-        _ => "—".into(),
+        (None, _) => format!("unresolved: {} too near another line (below)", f.label),
+        (Some(_), None) => "—".into(),
+    }
+}
+
+/// A line's value as the table prints it.
+fn value(v: &LineValue) -> String {
+    match v {
+        LineValue::Resolved { amplitude } => amp(*amplitude),
+        LineValue::Unresolved { .. } => "unresolved".into(),
     }
 }
 
@@ -64,8 +77,8 @@ pub fn markdown(lines: &[GalleryLine], quick: bool) -> String {
                 "{} = {:.2} Hz: {} / {}",
                 f.label,
                 f.hz,
-                amp(f.amplitude),
-                amp(f.healthy_amplitude)
+                value(&f.amplitude),
+                value(&f.healthy_amplitude)
             )
         });
         md.push_str(&format!(
@@ -88,6 +101,15 @@ pub fn markdown(lines: &[GalleryLine], quick: bool) -> String {
     for l in lines {
         for r in &l.reasons {
             notes.push(format!("{} is {}: {r}", l.title, l.verdict.name()));
+        }
+    }
+    for l in lines {
+        if let Some(w) = l
+            .fault_line
+            .as_ref()
+            .and_then(|f| f.amplitude.warning(&f.label))
+        {
+            notes.push(format!("{}: {w}", l.title));
         }
     }
     for w in lines.iter().flat_map(|l| &l.model_warnings) {
