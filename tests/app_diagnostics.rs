@@ -46,7 +46,11 @@ fn orders_and_tsa_views_analyse_the_newest_revolutions() {
     let mut e = explorer_with_angle_views(1.6);
     e.set_running(true);
     finish(&mut e);
-    let o = e.latest_outcome().expect("an analysis of the final window");
+    let o = e
+        .state()
+        .outcome
+        .as_ref()
+        .expect("an analysis of the final window");
     let d = o
         .run
         .diagnostics
@@ -125,13 +129,13 @@ fn a_measured_record_is_analysed_beside_a_run_at_its_speed() {
     e.set_measured(Some(m));
     // The simulation was set to the record's mean speed and restarted.
     assert!(
-        (e.set_speed_rpm() - 180.0).abs() < 1e-6,
+        (e.state().applied.set_speed_rpm - 180.0).abs() < 1e-6,
         "{}",
-        e.set_speed_rpm()
+        e.state().applied.set_speed_rpm
     );
     e.set_running(true);
     finish(&mut e);
-    let o = e.latest_outcome().unwrap();
+    let o = e.state().outcome.as_ref().unwrap();
     let measured = o.measured.as_ref().expect("the record was analysed");
     let an = measured.analysis.as_ref().unwrap();
     // The record's window ends at the run's final instant, 1.8 s: 0.5 s of it.

@@ -68,7 +68,7 @@ fn plots_windows_and_data_leave_the_window() {
         .collect();
     // 20 ms at 40 kHz: 800 samples, give or take the window's two ends.
     assert!((799..=801).contains(&rows.len()), "{}", rows.len());
-    let hist = h.state().history();
+    let hist = &h.state().state().history;
     let last = hist.times_s.len() - 1;
     let row = rows.last().unwrap();
     assert_eq!(row[0], hist.times_s[last]);

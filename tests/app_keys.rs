@@ -26,7 +26,7 @@ fn the_keys_do_what_help_lists() {
         .with_size([1280.0, 800.0])
         .build_ui_state(|ui, e: &mut Explorer| e.ui(ui), e);
     h.run_steps(2);
-    let tm = h.state().mesh_period_s();
+    let tm = h.state().state().mesh_period_s();
     // One mesh period at the run's mean speed (a 0.1-s run is start-up, slower than the
     // set speed: longer than the 2.66 ms at 237 rpm).
     assert!(tm > 2.6e-3 && tm < 0.05, "{tm}");
@@ -34,31 +34,31 @@ fn the_keys_do_what_help_lists() {
     h.run_steps(1);
     // 1e-12: the playhead is moved by one addition (and not rounded by the scrub bar).
     assert!(
-        (h.state().playhead_s() - (0.05 + tm)).abs() < 1e-12,
+        (h.state().state().playback.time_s - (0.05 + tm)).abs() < 1e-12,
         "{} {tm}",
-        h.state().playhead_s()
+        h.state().state().playback.time_s
     );
     h.key_press(egui::Key::ArrowLeft);
     h.key_press(egui::Key::ArrowLeft);
     h.run_steps(1);
-    assert!((h.state().playhead_s() - (0.05 - tm)).abs() < 1e-12);
+    assert!((h.state().state().playback.time_s - (0.05 - tm)).abs() < 1e-12);
     h.key_press(egui::Key::Home);
     h.run_steps(1);
-    let start = h.state().playhead_s();
+    let start = h.state().state().playback.time_s;
     assert!(start < 0.01, "Home: the history's first pose, got {start}");
     // Space runs the (finished) simulation's thread again, and pauses it.
-    let running = h.state().is_running();
+    let running = h.state().state().running;
     h.key_press(egui::Key::Space);
     h.run_steps(1);
-    assert_eq!(h.state().is_running(), !running);
+    assert_eq!(h.state().state().running, !running);
     h.key_press(egui::Key::Space);
     h.run_steps(1);
-    assert_eq!(h.state().is_running(), running);
+    assert_eq!(h.state().state().running, running);
     // H: the Help window with the first steps and every key.
-    assert!(!h.state().help_is_open());
+    assert!(!h.state().state().help_open);
     h.key_press(egui::Key::H);
     h.run_steps(2);
-    assert!(h.state().help_is_open());
+    assert!(h.state().state().help_open);
     h.get_by_label("First steps");
     for (_, _, key, what) in gearscope::app::keys::KEYS {
         h.get_by_label(key);
@@ -66,5 +66,5 @@ fn the_keys_do_what_help_lists() {
     }
     h.key_press(egui::Key::H);
     h.run_steps(1);
-    assert!(!h.state().help_is_open());
+    assert!(!h.state().state().help_open);
 }

@@ -26,21 +26,21 @@ fn every_step_of_every_lesson_applies() {
         let n = lesson.steps.len();
         for k in (0..n).chain([0]) {
             if k > 0 {
-                assert!(e.go_to_step(k), "{name} step {}: {:?}", k + 1, e.error());
-            } else if e.lesson().unwrap().step != 0 {
+                assert!(
+                    e.go_to_step(k),
+                    "{name} step {}: {:?}",
+                    k + 1,
+                    e.state().error.as_deref()
+                );
+            } else if e.state().lesson.as_ref().unwrap().step != 0 {
                 assert!(e.go_to_step(0));
             }
             let step = &lesson.steps[k];
-            assert_eq!(e.error(), None, "{name} step {}", k + 1);
-            assert_eq!(e.lesson().unwrap().step, k);
-            assert_eq!(
-                e.applied_settings(),
-                &step.settings,
-                "{name} step {}",
-                k + 1
-            );
-            assert!(e.is_running(), "a step runs its run");
-            let live = e.live_options();
+            assert_eq!(e.state().error.as_deref(), None, "{name} step {}", k + 1);
+            assert_eq!(e.state().lesson.as_ref().unwrap().step, k);
+            assert_eq!(&e.state().applied, &step.settings, "{name} step {}", k + 1);
+            assert!(e.state().running, "a step runs its run");
+            let live = e.state().live;
             let v = &step.view;
             assert_eq!(
                 (live.orders, live.tsa, live.residual, live.time_span_s),
@@ -49,14 +49,14 @@ fn every_step_of_every_lesson_applies() {
                 k + 1
             );
             assert_eq!(live.spectrogram, v.spectrogram || step.settings.run_up);
-            assert_eq!(e.highlight(), step.highlight.as_ref());
+            assert_eq!(e.state().highlight.as_ref(), step.highlight.as_ref());
             // Let the thread take the reset before the next one (its channel is bounded).
             e.pump();
         }
         assert!(e.go_to_step(n - 1));
         e.pump();
         assert!(!e.next_step(), "no step after the last");
-        assert_eq!(e.lesson().unwrap().step, n - 1);
+        assert_eq!(e.state().lesson.as_ref().unwrap().step, n - 1);
     }
 }
 
@@ -76,7 +76,11 @@ fn a_steps_playhead_is_placed_once_the_run_reaches_it() {
     e.pump();
     // The playhead is the pose nearest to 0.3 s within the history's poses (seek clamps
     // only to the span): exactly 0.3.
-    assert!((e.playhead_s() - at).abs() < 1e-12, "{}", e.playhead_s());
+    assert!(
+        (e.state().playback.time_s - at).abs() < 1e-12,
+        "{}",
+        e.state().playback.time_s
+    );
 }
 
 /// The panel shows the lesson and its step; Next (and L), Previous and Close do what
@@ -102,25 +106,28 @@ fn the_panel_and_the_l_key_move_through_the_steps() {
     ));
     h.get_by_label("Next").click();
     h.run_steps(2);
-    assert_eq!(h.state().lesson().unwrap().step, 1);
+    assert_eq!(h.state().state().lesson.as_ref().unwrap().step, 1);
     assert_eq!(
-        h.state().applied_settings().sampling,
+        h.state().state().applied.sampling,
         Some(gearscope::gearset::Sampling::Antialiased)
     );
     h.key_press(egui::Key::L);
     h.run_steps(2);
-    assert_eq!(h.state().lesson().unwrap().step, 2);
-    assert_eq!(h.state().applied_settings().breakage_size, 1.0);
+    assert_eq!(h.state().state().lesson.as_ref().unwrap().step, 2);
+    assert_eq!(h.state().state().applied.breakage_size, 1.0);
     // At the last step L does nothing.
     h.key_press(egui::Key::L);
     h.run_steps(2);
-    assert_eq!(h.state().lesson().unwrap().step, 2);
+    assert_eq!(h.state().state().lesson.as_ref().unwrap().step, 2);
     h.get_by_label("Previous").click();
     h.run_steps(2);
-    assert_eq!(h.state().lesson().unwrap().step, 1);
+    assert_eq!(h.state().state().lesson.as_ref().unwrap().step, 1);
     h.get_by_label("Close lesson").click();
     h.run_steps(2);
-    assert!(h.state().lesson().is_none() && h.state().highlight().is_none());
+    assert!(
+        h.state().state().lesson.as_ref().is_none()
+            && h.state().state().highlight.as_ref().is_none()
+    );
     h.get_by_label("Lessons").click();
     h.run_steps(2);
     for (name, _) in BUILTIN {
@@ -130,7 +137,12 @@ fn the_panel_and_the_l_key_move_through_the_steps() {
     h.get_by_label(&format!("{} (crack)", Lesson::load("crack").unwrap().title))
         .click();
     h.run_steps(2);
-    let p = h.state().lesson().expect("opened from the menu");
+    let p = h
+        .state()
+        .state()
+        .lesson
+        .as_ref()
+        .expect("opened from the menu");
     assert_eq!((p.lesson.name.as_str(), p.step), ("crack", 0));
 }
 

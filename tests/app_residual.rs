@@ -31,7 +31,7 @@ fn the_residual_is_the_run_minus_its_twin_and_its_spectra_are_shown() {
     e.live_options_mut().residual = true;
     e.set_running(true);
     common::finish_run(&mut e, Duration::from_secs(120));
-    let h = e.history();
+    let h = &e.state().history;
     let n = h.signal_m_per_s2.len();
     assert_eq!(h.residual_m_per_s2.len(), n);
     // Each residual sample is the difference of the two runs' samples (taken in f64,
@@ -49,10 +49,10 @@ fn the_residual_is_the_run_minus_its_twin_and_its_spectra_are_shown() {
     }
     // The analysis thread's residual spectra are of the newest window of that series
     // (the same Stats of the same samples: to the bit).
-    let o = e.latest_outcome().expect("analysed");
+    let o = e.state().outcome.as_ref().expect("analysed");
     let res = o.residual.as_ref().expect("the residual was analysed");
     let an = res.analysis.as_ref().unwrap();
-    let window = e.history().last_residual(an.n_samples);
+    let window = e.state().history.last_residual(an.n_samples);
     assert_eq!(an.stats.rms, Stats::of(&window).rms);
     // A crack changes the signal by a small part of its RMS.
     let run_rms = o.run.analysis.as_ref().unwrap().stats.rms;

@@ -241,7 +241,7 @@ fn hovering_or_clicking_a_time_plot_moves_the_gear_view() {
     h.get_by_label_contains("shown t = 0.080000 s");
     // The stiffness plot spans t = 0.07 … 0.09 s (20 ms around the playhead); a point a
     // fifth of the way in is an instant in [0.07, 0.08).
-    let plot = h.get_by_label_contains("Mesh stiffness").rect();
+    let plot = h.get_by_label_contains("Mesh stiffness (Fig. 3)").rect();
     let at = egui::pos2(plot.left() + 90.0 + 0.2 * 470.0, plot.bottom() + 60.0);
     h.hover_at(at);
     h.run_steps(2);

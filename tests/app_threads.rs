@@ -31,14 +31,14 @@ fn a_panicking_thread_is_reported_and_reset_restarts_it() {
         ..Settings::default()
     };
     let mut e = Explorer::new(settings, true, || {}).unwrap();
-    pump_until(&mut e, |e| e.simulated_s() > 0.002);
+    pump_until(&mut e, |e| e.state().simulated_s() > 0.002);
     e.inject_panic(Thread::Simulation, "injected failure 42");
-    pump_until(&mut e, |e| !e.thread_failures().is_empty());
-    let f = e.thread_failures()[0].clone();
+    pump_until(&mut e, |e| !e.state().failures.is_empty());
+    let f = e.state().failures[0].clone();
     assert_eq!(f.thread, Thread::Simulation);
     assert_eq!(f.message, "injected failure 42");
     assert!(f.settings.contains("197 rpm"), "{}", f.settings);
-    let stopped_at = e.simulated_s();
+    let stopped_at = e.state().simulated_s();
 
     let mut h = Harness::builder()
         .with_size([1280.0, 800.0])
@@ -54,23 +54,23 @@ fn a_panicking_thread_is_reported_and_reset_restarts_it() {
     h.get_by_label("Reset").click();
     h.run_steps(1);
     let e = h.state_mut();
-    assert!(e.thread_failures().is_empty());
+    assert!(e.state().failures.is_empty());
     assert!(
-        e.simulated_s() < stopped_at,
+        e.state().simulated_s() < stopped_at,
         "the history starts again from t = 0"
     );
     e.set_running(true);
-    pump_until(e, |e| e.simulated_s() > 0.002);
+    pump_until(e, |e| e.state().simulated_s() > 0.002);
 
     // The analysis thread: the same.
     e.inject_panic(Thread::Analysis, "analysis broke");
-    pump_until(e, |e| !e.thread_failures().is_empty());
-    assert_eq!(e.thread_failures()[0].thread, Thread::Analysis);
+    pump_until(e, |e| !e.state().failures.is_empty());
+    assert_eq!(e.state().failures[0].thread, Thread::Analysis);
     h.run_steps(2);
     h.get_by_label_contains("The analysis thread failed: analysis broke");
     h.get_by_label("Reset").click();
     h.run_steps(1);
-    assert!(h.state().thread_failures().is_empty());
+    assert!(h.state().state().failures.is_empty());
 }
 
 /// A run that overflows stops with the time and step, as the CLI says it.
@@ -115,7 +115,9 @@ fn the_convergence_button_checks_the_applied_run() {
     let start = Instant::now();
     let status = loop {
         assert!(start.elapsed() < Duration::from_secs(120), "timed out");
-        match h.state_mut().convergence_status() {
+        let e = h.state_mut();
+        e.pump();
+        match e.state().convergence.clone() {
             Some(Status::Done(r)) => break r,
             Some(Status::Running(_)) => std::thread::sleep(Duration::from_millis(20)),
             None => panic!("the button did not start a check"),

@@ -6,7 +6,8 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
-use gearscope::app::worker::{Batch, Command, Halt, RunSetup, Worker};
+use gearscope::app::settings::RunSetup;
+use gearscope::app::worker::{Batch, Command, Halt, Worker};
 use gearscope::dynamics::RunConfig;
 use gearscope::gearset::GearSet;
 

@@ -119,8 +119,6 @@ const DEFAULT_BACKLASH_UM: f64 = 50.0;
 /// Manufacturing errors, tooth friction and the sensor's noise (the guide's
 /// "Manufacturing errors", "Tooth friction" and "Sensors and sampling" pages).
 pub(super) fn realism_controls(ui: &mut egui::Ui, s: &mut Settings) {
-    ui.separator();
-    ui.heading("Realism");
     spec_list(
         ui,
         "Manufacturing errors:",

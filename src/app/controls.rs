@@ -1,11 +1,11 @@
-//! The control panel: preset, breakage, speed, model options, analysis options, the
-//! realism section (errors, friction, noise) and view options, each with a tooltip. Run settings take effect on "Apply & reset"; view and
-//! analysis options at once.
+//! The control panel's widgets, in collapsible sections, each with a tooltip. Run
+//! settings take effect on "Apply & reset"; view and analysis options at once.
 
 use egui::{DragValue, RichText, Slider};
 
 use super::control_widgets::{contact_controls, optional, realism_controls, spec_list};
 use super::gear_view::GearViewOptions;
+use super::live::LiveOptions;
 use super::settings::{PAPER_SPEEDS_RPM, Settings};
 use crate::gearset::{BUILTIN, MassMatrixVariant, Sampling, SensorModel, StiffnessModel};
 
@@ -20,57 +20,6 @@ pub struct ControlAction {
     pub close_measured: bool,
 }
 
-/// Analysis and view options that apply immediately.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LiveOptions {
-    /// Time plots' span, s.
-    pub time_span_s: f64,
-    /// Spectrum shown from, Hz (a zoom onto the mesh lines' sidebands).
-    pub spectrum_min_hz: f64,
-    /// Spectrum shown up to, Hz.
-    pub spectrum_max_hz: f64,
-    /// Envelope spectrum up to, Hz.
-    pub envelope_max_hz: f64,
-    /// Show the frame-time overlay (off by default: it covers part of the envelope
-    /// spectrum; the controls' checkbox turns it on).
-    pub debug_overlay: bool,
-    /// Draw the plots' legends (off by default: egui_plot draws them over the curves;
-    /// the captions name the colours).
-    pub legends: bool,
-    /// Show the spectrogram panel (switched on by a run-up).
-    pub spectrogram: bool,
-    /// The spectra in carrier orders (order-tracked).
-    pub orders: bool,
-    /// The TSA plot (and the planets' averages when separated).
-    pub tsa: bool,
-    /// Carrier revolutions the orders and TSA views take, newest first.
-    pub revolutions: f64,
-    /// With the healthy twin compared: the waveform and the Hz spectra show the residual
-    /// (the run minus the twin), the fault's signature alone.
-    pub residual: bool,
-    /// The simulation held to at most this many × real time (None: as fast as it goes).
-    pub pace_x: Option<f64>,
-}
-
-impl Default for LiveOptions {
-    fn default() -> Self {
-        Self {
-            time_span_s: 0.02,
-            spectrum_min_hz: 0.0,
-            spectrum_max_hz: 5000.0,
-            envelope_max_hz: 100.0,
-            debug_overlay: false,
-            legends: false,
-            spectrogram: false,
-            orders: false,
-            tsa: false,
-            revolutions: super::diagnostics::DEFAULT_REVOLUTIONS,
-            residual: false,
-            pace_x: None,
-        }
-    }
-}
-
 /// What the panel shows of the loaded gear set.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GearSetFacts {
@@ -82,23 +31,66 @@ pub struct GearSetFacts {
     pub damping: (f64, f64),
 }
 
-/// Draws the panel; `dirty` marks run settings not yet applied.
+/// One collapsible section of the panel (its open state is egui's, kept between
+/// sessions with the layout).
+fn section(ui: &mut egui::Ui, title: &str, open: bool, body: impl FnOnce(&mut egui::Ui)) {
+    egui::CollapsingHeader::new(RichText::new(title).heading())
+        .default_open(open)
+        .show(ui, body);
+}
+
+/// Draws the panel: *Apply & reset* (marked while `dirty`: run settings not yet
+/// applied), then the sections, the most used first and open: the run (preset, fault,
+/// speed), the views, then closed the analysis, more faults, the sensor, the model, a
+/// measured record, realism and the display.
 pub fn show(
     ui: &mut egui::Ui,
-    s: &mut Settings,
-    live: &mut LiveOptions,
-    view: &mut GearViewOptions,
+    (s, live, view): (&mut Settings, &mut LiveOptions, &mut GearViewOptions),
     facts: GearSetFacts,
     dirty: bool,
     measured: Option<&str>,
 ) -> ControlAction {
-    let GearSetFacts {
-        planets,
-        planet_teeth,
-        damping,
-    } = facts;
     let mut action = ControlAction::default();
-    ui.heading("Gear set");
+    let label = if dirty {
+        RichText::new("Apply & reset ●").strong()
+    } else {
+        RichText::new("Apply & reset")
+    };
+    if ui
+        .button(label)
+        .on_hover_text("Restart from t = 0 with these settings (● : run settings changed since).")
+        .clicked()
+    {
+        action.apply = true;
+    }
+    section(ui, "Run", true, |ui| run_controls(ui, s, facts));
+    section(ui, "Views", true, |ui| view_controls(ui, live));
+    section(ui, "Analysis", false, |ui| analysis_controls(ui, s));
+    section(ui, "More faults", false, |ui| {
+        spec_list(
+            ui,
+            "Faults on any gear:",
+            crate::mesh::faults::SPEC_HELP,
+            "crack@planet1#3,depth=0.5",
+            &mut s.faults,
+        );
+    });
+    section(ui, "Sensor", false, |ui| sensor_controls(ui, s));
+    section(ui, "Model", false, |ui| {
+        model_controls(ui, s, facts.damping)
+    });
+    // Open while a record is: a dropped file shows what was read.
+    egui::CollapsingHeader::new(RichText::new("Measured record").heading())
+        .id_salt(("measured record", measured.is_some()))
+        .default_open(measured.is_some())
+        .show(ui, |ui| measured_controls(ui, measured, &mut action));
+    section(ui, "Realism", false, |ui| realism_controls(ui, s));
+    section(ui, "Display", false, |ui| display_controls(ui, live, view));
+    action
+}
+
+/// The preset, the broken tooth, the speed, the run-up and the healthy twin.
+fn run_controls(ui: &mut egui::Ui, s: &mut Settings, facts: GearSetFacts) {
     egui::ComboBox::from_label("preset")
         .selected_text(s.preset.clone())
         .show_ui(ui, |ui| {
@@ -113,33 +105,10 @@ pub fn show(
         ui.text_edit_singleline(&mut s.preset)
             .on_hover_text("A path to a preset file (see assets/presets/ for the schema).");
     });
-
-    egui::ComboBox::from_label("stiffness model")
-        .selected_text(s.stiffness_model.map_or("preset's", StiffnessModel::name))
-        .show_ui(ui, |ui| {
-            ui.selectable_value(&mut s.stiffness_model, None, "preset's");
-            ui.selectable_value(&mut s.stiffness_model, Some(StiffnessModel::Paper), "paper");
-            ui.selectable_value(&mut s.stiffness_model, Some(StiffnessModel::Energy), "energy");
-        })
-        .response
-        .on_hover_text("Mesh stiffness: paper (Eqs. 2–4, a parabola per pair) or energy (potential-energy method from the preset's [tooth] geometry, e.g. energy-demo).");
-
-    ui.separator();
-    ui.heading("Tooth breakage");
-    ui.add(Slider::new(&mut s.breakage_size, 0.0..=1.0).text("size p"))
-        .on_hover_text("p: the fraction of the tooth's contact arc that is lost (Eq. 13). 0 is healthy, 1 the whole tooth.");
-    ui.add(Slider::new(&mut s.faulty_planet, 1..=planets.max(1)).text("planet"));
-    ui.add(Slider::new(&mut s.faulty_tooth, 1..=planet_teeth.max(1)).text("tooth"));
-    spec_list(
-        ui,
-        "More faults (any gear):",
-        crate::mesh::faults::SPEC_HELP,
-        "crack@planet1#3,depth=0.5",
-        &mut s.faults,
-    );
-
-    ui.separator();
-    ui.heading("Speed and model");
+    ui.add(Slider::new(&mut s.breakage_size, 0.0..=1.0).text("breakage p"))
+        .on_hover_text("p: the fraction of the tooth's contact arc that is lost (Eq. 13). 0 is healthy, 1 the whole tooth. Cracks, spalls and faults on any gear: More faults.");
+    ui.add(Slider::new(&mut s.faulty_planet, 1..=facts.planets.max(1)).text("planet"));
+    ui.add(Slider::new(&mut s.faulty_tooth, 1..=facts.planet_teeth.max(1)).text("tooth"));
     ui.add(
         DragValue::new(&mut s.set_speed_rpm)
             .range(1.0..=3000.0)
@@ -161,8 +130,23 @@ pub fn show(
     .on_hover_text("The paper's seven speeds.");
     ui.checkbox(&mut s.run_up, "run-up 77 to 317 rpm in 20 s")
         .on_hover_text("The paper's speed range as one run-up (set speed 0:77,20:317, held at 317 rpm after 20 s): the loads of Eqs. 15–16 follow it; the spectrogram shows the mesh orders crossing the modes.");
+    ui.checkbox(&mut s.compare_healthy, "compare with healthy")
+        .on_hover_text("Also simulate p = 0 and overlay it in grey in every plot (halves the simulation speed).");
+}
+
+/// The stiffness model, the contact law, damping, the step, the mass matrix, the
+/// history and the stop time.
+fn model_controls(ui: &mut egui::Ui, s: &mut Settings, damping: (f64, f64)) {
+    egui::ComboBox::from_label("stiffness model")
+        .selected_text(s.stiffness_model.map_or("preset's", StiffnessModel::name))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut s.stiffness_model, None, "preset's");
+            ui.selectable_value(&mut s.stiffness_model, Some(StiffnessModel::Paper), "paper");
+            ui.selectable_value(&mut s.stiffness_model, Some(StiffnessModel::Energy), "energy");
+        })
+        .response
+        .on_hover_text("Mesh stiffness: paper (Eqs. 2–4, a parabola per pair) or energy (potential-energy method from the preset's [tooth] geometry, e.g. energy-demo).");
     contact_controls(ui, s);
-    sensor_controls(ui, s);
     optional(
         ui,
         "α (1/s)",
@@ -198,8 +182,6 @@ pub fn show(
         })
         .response
         .on_hover_text("diagonal: the paper's mass matrix, which reproduces Table 2; consistent: with the frame-transport cross terms (readings §3).");
-    ui.checkbox(&mut s.compare_healthy, "compare with healthy")
-        .on_hover_text("Also simulate p = 0 and overlay it in grey in every plot (halves the simulation speed).");
     ui.horizontal(|ui| {
         ui.label("history");
         ui.add(DragValue::new(&mut s.history_s).range(0.1..=600.0).suffix(" s").speed(0.5));
@@ -208,21 +190,10 @@ pub fn show(
     })
     .response
     .on_hover_text("history: the ring buffer kept for scrubbing and plots (about 60 MB per 10 s with 3 planets and the healthy twin). stop at: 0 runs until paused.");
-    let label = if dirty {
-        RichText::new("Apply & reset ●").strong()
-    } else {
-        RichText::new("Apply & reset")
-    };
-    if ui
-        .button(label)
-        .on_hover_text("Restart from t = 0 with these settings.")
-        .clicked()
-    {
-        action.apply = true;
-    }
+}
 
-    ui.separator();
-    ui.heading("Analysis");
+/// The demodulation band and the analysis window.
+fn analysis_controls(ui: &mut egui::Ui, s: &mut Settings) {
     let mut auto = s.band_hz.is_none();
     ui.checkbox(&mut auto, "automatic band (kurtogram)")
         .on_hover_text("Pick the demodulation band where the spectral kurtosis is largest; otherwise the band below (the paper: 1700–2500 Hz).");
@@ -252,6 +223,16 @@ pub fn show(
             .text("window (s)"),
     )
     .on_hover_text("The sliding window of the spectra: the newest this-many seconds.");
+}
+
+/// What the plots span and which views are on.
+fn view_controls(ui: &mut egui::Ui, live: &mut LiveOptions) {
+    ui.add(
+        Slider::new(&mut live.time_span_s, 0.001..=2.0)
+            .logarithmic(true)
+            .text("time span (s)"),
+    )
+    .on_hover_text("Width of the stiffness and waveform plots.");
     ui.add(
         Slider::new(&mut live.spectrum_max_hz, 100.0..=20_000.0)
             .logarithmic(true)
@@ -266,21 +247,13 @@ pub fn show(
             .logarithmic(true)
             .text("envelope to (Hz)"),
     );
-    ui.add(
-        Slider::new(&mut live.time_span_s, 0.001..=2.0)
-            .logarithmic(true)
-            .text("time span (s)"),
-    )
-    .on_hover_text("Width of the stiffness and waveform plots.");
     ui.checkbox(&mut live.spectrogram, "spectrogram")
         .on_hover_text("The short-time spectrum of the newest 4 s (0–4 kHz, dB), scrolling with the simulation; against carrier speed, with the mesh orders, during a run-up.");
     angle_controls(ui, live);
+}
 
-    measured_controls(ui, measured, &mut action);
-    realism_controls(ui, s);
-
-    ui.separator();
-    ui.heading("View");
+/// The gear view's overlays and zoom, the simulation's pace, the legends, the overlay.
+fn display_controls(ui: &mut egui::Ui, live: &mut LiveOptions, view: &mut GearViewOptions) {
     ui.checkbox(&mut view.line_of_action, "lines of action");
     ui.checkbox(&mut view.labels, "labels");
     ui.add(
@@ -300,7 +273,6 @@ pub fn show(
     ui.checkbox(&mut live.legends, "legends in the plots")
         .on_hover_text("Drawn inside the plots, over the right of the curves; the captions above the plots name the colours either way.");
     ui.checkbox(&mut live.debug_overlay, "frame-time overlay");
-    action
 }
 
 /// Sensor model, sampling and the housing sensor's angle.
@@ -362,8 +334,6 @@ fn angle_controls(ui: &mut egui::Ui, live: &mut LiveOptions) {
 
 /// The measured record: what is open, a path to open, close.
 fn measured_controls(ui: &mut egui::Ui, measured: Option<&str>, action: &mut ControlAction) {
-    ui.separator();
-    ui.heading("Measured record");
     match measured {
         Some(about) => {
             ui.label(about);

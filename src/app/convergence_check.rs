@@ -9,7 +9,8 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc::{self, Receiver, TryRecvError};
 use std::thread::{self, JoinHandle};
 
-use super::worker::{JUDGE_FROM_S, RunSetup};
+use super::settings::RunSetup;
+use super::worker::JUDGE_FROM_S;
 use crate::dynamics::convergence::{self, Convergence};
 
 /// The compared window's length after [`JUDGE_FROM_S`], s (the CLI's default window for

@@ -7,6 +7,10 @@
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
+/// Where the *Export* menu writes unless told otherwise (`--export-dir`), relative to the
+/// working directory.
+pub const DEFAULT_EXPORT_DIR: &str = "gearscope-exports";
+
 /// A plot that can be exported.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PlotId {
@@ -121,8 +125,8 @@ impl Exports {
         &self.dir
     }
 
-    /// The newest outcome: the path written, or why nothing was.
-    pub fn last(&mut self) -> Option<&Outcome> {
+    /// Takes the outcomes of the screenshots the renderer has taken since.
+    pub fn poll(&mut self) {
         let done = self
             .pending
             .lock()
@@ -132,7 +136,18 @@ impl Exports {
         if done.is_some() {
             self.last = done;
         }
+    }
+
+    /// The newest outcome as of the last [`Self::poll`]: the path written, or why
+    /// nothing was.
+    pub fn newest(&self) -> Option<&Outcome> {
         self.last.as_ref()
+    }
+
+    /// The newest outcome now ([`Self::poll`], then [`Self::newest`]).
+    pub fn last(&mut self) -> Option<&Outcome> {
+        self.poll();
+        self.newest()
     }
 
     /// Writes `text` as `STEM-N.EXT`.

@@ -1,12 +1,10 @@
 //! A background thread that failed: its panic message, and the banner that reports it
 //! with the run's settings while the rest of the window keeps working (Reset starts a
-//! fresh thread: [`super::Explorer`]).
+//! fresh thread).
 
 use std::thread::JoinHandle;
 
 use super::settings::Settings;
-use super::worker::{Command, RunSetup, Worker};
-use super::{Explorer, analysis};
 
 /// The text of a panic payload (`panic!` with a literal or a formatted message).
 pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
@@ -99,75 +97,6 @@ pub fn banners(ui: &mut egui::Ui, failures: &[ThreadFailure]) {
             .show(ui, |ui| {
                 ui.colored_label(egui::Color32::from_rgb(255, 200, 200), f.text());
             });
-    }
-}
-
-impl Explorer {
-    /// Notes the threads that have failed since the last frame (their banners).
-    pub(super) fn note_failed_threads(&mut self) {
-        if let Some(why) = self.worker.failure() {
-            self.running = false;
-            let f = ThreadFailure::new(Thread::Simulation, why, &self.applied);
-            self.failures.push(f);
-        }
-        if let Some(why) = self.analysis.failure() {
-            let f = ThreadFailure::new(Thread::Analysis, why, &self.applied);
-            self.failures.push(f);
-        }
-    }
-
-    /// Starts fresh threads in place of failed ones (Reset does this); the error, if a
-    /// thread cannot be started, is shown.
-    pub(super) fn restart_failed_threads(&mut self, setup: &RunSetup) {
-        let failed = |t| self.failures.iter().any(|f| f.thread == t);
-        let (sim, analysis) = (failed(Thread::Simulation), failed(Thread::Analysis));
-        // Only the failed ones: a fresh simulation thread computes the stage's stability
-        // before anything else, and a spare one would be joined (waited for) on drop.
-        if sim {
-            match Worker::spawn(setup.clone(), (self.notify)()) {
-                Ok(w) => {
-                    self.worker = w;
-                    // The fresh thread runs unpaced until told.
-                    self.sent_pace = None;
-                }
-                Err(e) => {
-                    self.error = Some(format!("cannot start a fresh simulation thread: {e}"));
-                    return;
-                }
-            }
-            self.failures.retain(|f| f.thread != Thread::Simulation);
-        }
-        if analysis {
-            match analysis::AnalysisWorker::spawn((self.notify)()) {
-                Ok(a) => self.analysis = a,
-                Err(e) => {
-                    self.error = Some(format!("cannot start a fresh analysis thread: {e}"));
-                    return;
-                }
-            }
-            self.failures.retain(|f| f.thread != Thread::Analysis);
-        }
-    }
-
-    /// The threads that failed, as their banners say (until Reset).
-    pub fn thread_failures(&self) -> &[ThreadFailure] {
-        &self.failures
-    }
-
-    /// Makes a background thread panic with `message`: the failure path (a test-only
-    /// command; nothing in the window calls it).
-    pub fn inject_panic(&mut self, thread: Thread, message: &str) {
-        match thread {
-            Thread::Simulation => {
-                self.worker.send(Command::InjectPanic(message.to_string()));
-            }
-            Thread::Analysis => self.analysis.inject_panic(message),
-        }
-    }
-
-    /// Reset: the panel's settings applied, from t = 0, on fresh threads where one failed.
-    pub fn reset(&mut self) {
-        self.apply();
     }
 }
 

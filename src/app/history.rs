@@ -5,8 +5,8 @@
 use std::collections::VecDeque;
 use std::ops::Range;
 
+use super::settings::RunSetup;
 use super::settings::Settings;
-use super::worker::RunSetup;
 use crate::dynamics::{Pose, Sample};
 use crate::gearset::SensorModel;
 

@@ -21,11 +21,13 @@ pub enum Shortcut {
     Help,
     /// The open lesson's next step.
     NextStep,
+    /// Back to the tiles from an enlarged view.
+    Restore,
 }
 
 /// The keys, as the Help window lists them (in words: egui's default fonts have no
 /// arrow glyphs).
-pub const KEYS: [(Key, Shortcut, &str, &str); 7] = [
+pub const KEYS: [(Key, Shortcut, &str, &str); 8] = [
     (
         Key::Space,
         Shortcut::RunPause,
@@ -62,6 +64,12 @@ pub const KEYS: [(Key, Shortcut, &str, &str); 7] = [
         "L",
         "the lesson's next step (Lessons, in the toolbar)",
     ),
+    (
+        Key::Escape,
+        Shortcut::Restore,
+        "Esc",
+        "an enlarged view back to the tiles",
+    ),
     (Key::H, Shortcut::Help, "H", "this help"),
 ];
 
@@ -91,7 +99,10 @@ the impulse in the waveform and the sidebands in the spectrum with the healthy t
 (\"compare with healthy\").\n\
 4. Lessons (in the toolbar) lead through the model one step at a time, each step one \
 change and what to notice in it; L goes to the next step.\n\
-5. Hover any name for what it means; the guide's Explorer page has the rest.";
+5. Every plot is a tile: drag its tab to move it, its edge to resize it; enlarge shows \
+it alone (Esc restores), close hides it and the View menu brings it back or resets the \
+layout. The control panel's sections fold; the layout is kept for the next start.\n\
+6. Hover any name for what it means; the guide's Explorer page has the rest.";
 
 /// The Help window: the first steps and the keys; `open` is cleared by its close button.
 pub fn help_window(ctx: &egui::Context, open: &mut bool) {

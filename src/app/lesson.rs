@@ -16,8 +16,8 @@
 
 use serde::Deserialize;
 
-use super::controls::LiveOptions;
 use super::diagnostics::MIN_REVOLUTIONS;
+use super::live::LiveOptions;
 use super::settings::Settings;
 use crate::signal::{Cursor, cursors};
 

@@ -2,8 +2,9 @@
 //! of the plot at full resolution over what the plot spans — the samples of the time
 //! window, the bins up to the spectrum's right end — not the decimated points drawn.
 
-use super::export::Table;
+use super::export::{PlotId, Table};
 use super::history::History;
+use super::state::State;
 use crate::signal::Spectrum;
 
 /// The mesh stiffness over `window` (s): `time_s`, then `k_spN_n_per_m` for every sun
@@ -80,6 +81,51 @@ pub fn spectra(traces: &[(&str, &Spectrum)], (min_hz, max_hz): (f64, f64)) -> (T
         Table { header, rows },
         left.iter().map(|(n, _)| (*n).to_string()).collect(),
     )
+}
+
+/// What plot `p` shows, as a table, and what it leaves out.
+pub fn table(state: &State, p: PlotId) -> Result<(Table, Option<String>), String> {
+    let window = state.time_window();
+    let (pick, span): (fn(&crate::signal::Analysis) -> &crate::signal::Spectrum, _) = match p {
+        PlotId::Stiffness => return Ok((stiffness(&state.history, window), None)),
+        PlotId::Waveform => return Ok((waveform(&state.history, window), None)),
+        PlotId::Spectrum => (
+            |a| &a.spectrum,
+            (state.live.spectrum_min_hz, state.live.spectrum_max_hz),
+        ),
+        PlotId::Envelope => (|a| &a.envelope, (0.0, state.live.envelope_max_hz)),
+    };
+    let o = state
+        .outcome
+        .as_ref()
+        .ok_or("no spectrum yet: the analysis starts once a tenth of its window is simulated")?;
+    let shown = o
+        .hz_traces(state.live.residual)
+        .map_err(|e| format!("analysis: {e}"))?;
+    let main = if shown.residual {
+        "residual_amplitude_m_per_s2"
+    } else {
+        "amplitude_m_per_s2"
+    };
+    let mut traces = vec![(main, pick(shown.main))];
+    traces.extend(
+        shown
+            .healthy
+            .map(|a| ("healthy_amplitude_m_per_s2", pick(a))),
+    );
+    traces.extend(
+        shown
+            .measured
+            .map(|a| ("measured_amplitude_m_per_s2", pick(a))),
+    );
+    let (table, left) = spectra(&traces, span);
+    let note = (!left.is_empty()).then(|| {
+        format!(
+            "{} left out: its bins differ from the run's (another rate or window)",
+            left.join(", ")
+        )
+    });
+    Ok((table, note))
 }
 
 #[cfg(test)]

@@ -1,7 +1,6 @@
 //! What the user sets in the control panel, and how it becomes a run: every value is
 //! checked by the core's validation, whose message (option, value, allowed range) is shown.
 
-use crate::app::worker::RunSetup;
 use crate::dynamics::{PAPER_RUN_UP, RunConfig, SpeedProfile};
 use crate::gearset::{
     ContactModel, GearSet, MassMatrixVariant, Sampling, SensorModel, StiffnessModel,
@@ -348,6 +347,21 @@ impl Settings {
             None => BandChoice::Auto,
         }
     }
+}
+
+/// What a run simulates.
+#[derive(Debug, Clone)]
+pub struct RunSetup {
+    /// The gear set, faults applied.
+    pub gear_set: GearSet,
+    /// The run configuration (speed, dt, sensors, contact law …).
+    pub config: RunConfig,
+    /// Also simulate the same run with p = 0 ("compare with healthy").
+    pub with_healthy: bool,
+    /// Stop after this much simulated time, s (None: until paused or reset).
+    pub duration_s: Option<f64>,
+    /// One pose (animation frame) every this many samples.
+    pub pose_every: u32,
 }
 
 #[cfg(test)]

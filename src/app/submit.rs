@@ -2,20 +2,14 @@
 //! of the healthy twin and of the measured record; the newest carrier revolutions of
 //! each when the orders or TSA views are on; the spectrogram's seconds.
 
-use std::time::Instant;
-
 use super::analysis::{Request, Trace};
-use super::{ANALYSIS_EVERY_S, Explorer, diagnostics, spectrogram};
+use super::state::State;
+use super::{diagnostics, spectrogram};
 
-impl Explorer {
-    /// Sends the newest window to the analysis thread when one is due.
-    pub(super) fn submit_analysis(&mut self) {
-        let due = self
-            .last_analysis_at
-            .is_none_or(|t| t.elapsed().as_secs_f64() >= ANALYSIS_EVERY_S);
-        if !due || self.analysis.busy() {
-            return;
-        }
+impl State {
+    /// What the analysis thread is to analyse now: the newest window of the run (None:
+    /// not a tenth of the window simulated yet).
+    pub fn analysis_request(&self) -> Option<Request> {
         let fs = self.applied.sample_rate_hz;
         let window_s = self.settings.analysis_window_s;
         let n = (window_s * fs) as usize;
@@ -23,7 +17,7 @@ impl Explorer {
         // At least a tenth of the window. Paused runs are re-analysed too, so that a new
         // band or window shows without new samples.
         if have < (n / 10).max(256) {
-            return;
+            return None;
         }
         let rpm = self
             .history
@@ -92,7 +86,7 @@ impl Explorer {
                 t0_s: h.times_s.get(first).copied().unwrap_or(0.0),
             }
         });
-        let request = Request {
+        Some(Request {
             run,
             healthy,
             residual,
@@ -100,9 +94,6 @@ impl Explorer {
             options,
             diagnostics,
             spectrogram,
-        };
-        if self.analysis.submit(request) {
-            self.last_analysis_at = Some(Instant::now());
-        }
+        })
     }
 }

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
-use super::Explorer;
+use super::explorer::Explorer;
 use crate::app::settings::Settings;
 use crate::render::{AdapterChoice, AdapterSwitch, GearPipeline, Msaa, adapter};
 
@@ -18,8 +18,15 @@ pub struct AppOptions {
     pub settings: Settings,
     /// Start the simulation at once.
     pub run: bool,
-    /// Open the Help window (first steps, keys) at the start.
+    /// Open the Help window (first steps, keys) at the first start (no layout saved yet,
+    /// or `reset_layout`).
     pub help: bool,
+    /// Load the layout (tiles, the control panel's sections and width, the window's
+    /// size) saved by the last session and save it on exit (eframe's persistence). Off
+    /// for a scripted run: its screenshot and frame rate are of the default layout.
+    pub persist: bool,
+    /// Start from the default layout (and save from there on when `persist`).
+    pub reset_layout: bool,
     /// Close the window after this many seconds (wall time).
     pub exit_after_s: Option<f64>,
     /// Save a PNG of the window just before closing (needs `exit_after_s`).
@@ -97,7 +104,27 @@ impl Window {
     }
 }
 
+/// Where the window stores the tiles between sessions (eframe's storage, beside egui's
+/// memory: `eframe::storage_dir("gearscope")`).
+pub const LAYOUT_KEY: &str = "gearscope-layout";
+
+/// The layout `storage` holds from an earlier session, when it has a complete one (a
+/// layout of another version that lacks a view is not used).
+pub fn saved_layout(storage: &dyn eframe::Storage) -> Option<super::layout::Layout> {
+    eframe::get_value::<super::layout::Layout>(storage, LAYOUT_KEY).filter(|l| l.is_complete())
+}
+
 impl eframe::App for Window {
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        if self.options.persist {
+            eframe::set_value(storage, LAYOUT_KEY, self.explorer.layout());
+        }
+    }
+
+    fn persist_egui_memory(&self) -> bool {
+        self.options.persist
+    }
+
     /// The panels' own colour: the panels are drawn without a fill (see [`run`]).
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
         self.panel_fill[usize::from(!visuals.dark_mode)].to_normalized_gamma_f32()
@@ -143,7 +170,7 @@ impl eframe::App for Window {
             );
         }
         if let Some(path) = &self.options.stats_out {
-            let s = self.explorer.stats().session();
+            let s = self.explorer.state().stats.session();
             let json = serde_json::json!({
                 "frames": s.frames,
                 "ui_cpu_ms_per_frame": { "mean": s.cpu_ms_mean, "p95": s.cpu_ms_p95, "max": s.cpu_ms_max },
@@ -152,9 +179,9 @@ impl eframe::App for Window {
                 "frame_interval_ms_max_after_1s": s.interval_ms_max_after_1s,
                 "ui_wall_ms_max_after_1s": s.ui_wall_ms_max_after_1s,
                 "sim_speed_x_real_time_mean": s.sim_speed_x_mean,
-                "simulated_s": self.explorer.simulated_s(),
-                "set_speed_rpm": self.explorer.set_speed_rpm(),
-                "measured": self.explorer.measured_name(),
+                "simulated_s": self.explorer.state().simulated_s(),
+                "set_speed_rpm": self.explorer.state().applied.set_speed_rpm,
+                "measured": self.explorer.state().measured_name(),
                 "adapter": {
                     "name": self.adapter.name,
                     "kind": self.adapter.kind(),
@@ -163,7 +190,7 @@ impl eframe::App for Window {
                 "msaa_samples": self.adapter.msaa_samples,
                 "feathering": self.feathering,
                 "flat_shapes": self.flat_shapes,
-                "pace_x_real_time": self.explorer.pace_x(),
+                "pace_x_real_time": self.explorer.state().live.pace_x,
                 "heap": self.heap,
                 "plot_decimations": self.explorer.plot_decimations(),
                 "wall_s": self.started.elapsed().as_secs_f64(),
@@ -225,6 +252,7 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
             .with_title("gearscope — planetary gear with a broken tooth"),
         multisampling: samples as u16,
         renderer: eframe::Renderer::Wgpu,
+        persist_window: options.persist,
         ..Default::default()
     };
     eframe::run_native(
@@ -248,12 +276,24 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
                 cc.egui_ctx.all_styles_mut(flatten);
                 super::plots::set_backgrounds(&cc.egui_ctx, false);
             }
+            let saved = cc
+                .storage
+                .filter(|_| options.persist && !options.reset_layout)
+                .and_then(saved_layout);
+            if saved.is_none() {
+                // egui's memory (the sections, the panel's width) from the storage too.
+                cc.egui_ctx.memory_mut(|m| *m = egui::Memory::default());
+            }
+            let first_start = saved.is_none();
             let ctx = cc.egui_ctx.clone();
             let mut explorer = Explorer::new(options.settings.clone(), options.run, move || {
                 ctx.request_repaint()
             })?;
             explorer.set_measured(options.measured.clone());
-            explorer.set_help(options.help);
+            explorer.set_help(options.help && first_start);
+            if let Some(l) = saved {
+                explorer.set_layout(l);
+            }
             let live = explorer.live_options_mut();
             live.pace_x = pace_x;
             live.orders = options.orders;
@@ -287,5 +327,47 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
         Ok(())
     } else {
         Err(AppError::Output(errors.join("; ")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::HashMap;
+
+    use super::*;
+    use crate::app::layout::Layout;
+    use crate::app::pane::{LayoutChange, Pane};
+
+    /// eframe's storage, in memory.
+    struct Memory(HashMap<String, String>);
+
+    impl eframe::Storage for Memory {
+        fn get_string(&self, key: &str) -> Option<String> {
+            self.0.get(key).cloned()
+        }
+        fn set_string(&mut self, key: &str, value: String) {
+            self.0.insert(key.to_string(), value);
+        }
+        fn remove_string(&mut self, key: &str) {
+            self.0.remove(key);
+        }
+        fn flush(&mut self) {}
+    }
+
+    /// What `save` writes under [`LAYOUT_KEY`] is the layout the next start reads; an
+    /// empty storage is a first start (no layout), an unreadable one too.
+    #[test]
+    fn a_saved_layout_is_read_back_at_the_next_start() {
+        let mut m = Memory(HashMap::new());
+        assert!(saved_layout(&m).is_none());
+        let mut l = Layout::default();
+        l.apply(LayoutChange::Close(Pane::Waveform));
+        l.apply(LayoutChange::Enlarge(Pane::Envelope));
+        eframe::set_value(&mut m, LAYOUT_KEY, &l);
+        let back = saved_layout(&m).expect("the saved layout");
+        assert!(!back.is_open(Pane::Waveform));
+        assert_eq!(back.enlarged(), Some(Pane::Envelope));
+        eframe::Storage::set_string(&mut m, LAYOUT_KEY, "(not a layout)".into());
+        assert!(saved_layout(&m).is_none());
     }
 }

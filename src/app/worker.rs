@@ -8,11 +8,11 @@ use std::thread::{self, JoinHandle};
 use std::time::{Duration, Instant};
 
 use super::pace::Pace;
+use super::settings::RunSetup;
 use crate::dynamics::load_sharing::{LoadShare, LoadShareMeter};
 use crate::dynamics::{
     Pose, RunConfig, Sample, SimError, Simulation, Validity, resolve_snr, stability,
 };
-use crate::gearset::GearSet;
 
 /// Seconds of simulated samples the thread holds back while the UI is behind.
 pub const MAX_PENDING_S: f64 = 0.5;
@@ -28,21 +28,6 @@ pub const JUDGE_FROM_S: f64 = 1.0;
 /// A preset's `snr_db` is measured on the clean run's signal over this long from
 /// [`JUDGE_FROM_S`] on, s (the explorer's run has no fixed end).
 pub const SNR_WINDOW_S: f64 = 1.0;
-
-/// What a run simulates.
-#[derive(Debug, Clone)]
-pub struct RunSetup {
-    /// The gear set, faults applied.
-    pub gear_set: GearSet,
-    /// The run configuration (speed, dt, sensors, contact law …).
-    pub config: RunConfig,
-    /// Also simulate the same run with p = 0 ("compare with healthy").
-    pub with_healthy: bool,
-    /// Stop after this much simulated time, s (None: until paused or reset).
-    pub duration_s: Option<f64>,
-    /// One pose (animation frame) every this many samples.
-    pub pose_every: u32,
-}
 
 /// Commands to the thread.
 #[derive(Debug)]

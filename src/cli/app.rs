@@ -95,10 +95,14 @@ pub struct Args {
     /// Start with the simulation paused (press "Run simulation" or Space).
     #[arg(long)]
     pub paused: bool,
-    /// Do not open the Help window (first steps and keys) at the start (nor does a run
-    /// with --exit-after); H or the toolbar's Help opens it.
+    /// Do not open the Help window (first steps and keys) at the first start (nor does a
+    /// run with --exit-after); H or the toolbar's Help opens it.
     #[arg(long)]
     pub no_help: bool,
+    /// Start from the default layout (tiles, the control panel's sections and width), not
+    /// the one the last session saved; the View menu's Reset layout does the same.
+    #[arg(long)]
+    pub reset_layout: bool,
     /// Open a guided lesson (`gearscope lessons` lists them; or a lesson .toml file): its
     /// step applies the run and the views, replacing the run options given here.
     #[arg(long, value_name = "NAME")]
@@ -347,6 +351,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         run: !a.paused && lesson.is_none(),
         // A scripted run (closed after a time, e.g. for a screenshot) shows the data only.
         help: !a.no_help && a.exit_after.is_none(),
+        // A scripted run shows, and measures, the default layout, and leaves the saved one.
+        persist: a.exit_after.is_none(),
+        reset_layout: a.reset_layout,
         exit_after_s: a.exit_after,
         screenshot: a.screenshot,
         stats_out: a.stats_out,
