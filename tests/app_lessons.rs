@@ -177,3 +177,33 @@ fn gearscope_lessons_lists_them_and_app_refuses_an_unknown_one() {
     let o = common::gearscope(&["lessons", "gears"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// Every lesson's first step renders in the window (1280×800, the tiles, the lesson's
+/// panel over them): the step's run simulated to its stop time, its playhead placed, its
+/// views drawn; one snapshot a lesson (`tests/snapshots/lesson_NAME.png`).
+#[test]
+fn every_lessons_first_step_renders() {
+    use common::snapshots::{renderer, snap_options};
+    // One result for all (kittest: snapshots updated together, failures reported at once).
+    let mut results = egui_kittest::SnapshotResults::new();
+    for (name, _) in BUILTIN {
+        let lesson = Lesson::load(name).unwrap_or_else(|e| panic!("{e}"));
+        let mut e = Explorer::new(lesson.steps[0].settings.clone(), false, || {}).unwrap();
+        e.open_lesson(lesson.clone(), 0);
+        e.live_options_mut().debug_overlay = false;
+        common::finish_run(&mut e, Duration::from_secs(300));
+        // The step's playhead, once the run is past it.
+        e.pump();
+        if let Some(t) = lesson.steps[0].view.playhead_s {
+            assert_eq!(e.state().playback.time_s, t, "{name}");
+        }
+        let mut h = Harness::builder()
+            .with_size([1280.0, 800.0])
+            .renderer(renderer())
+            .build_ui(move |ui| e.ui(ui));
+        h.run_steps(4);
+        h.get_by_label_contains(&lesson.title);
+        results
+            .add(h.try_snapshot_options(format!("lesson_{name}"), &snap_options([1280.0, 800.0])));
+    }
+}

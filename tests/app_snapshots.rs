@@ -9,9 +9,9 @@ mod common;
 use std::sync::Arc;
 use std::time::Duration;
 
+use common::snapshots::{renderer, snap_options};
+use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
-use egui_kittest::{Harness, SnapshotOptions};
 use gearscope::app::Explorer;
 use gearscope::app::gear_view::{self, FaultLabel, GearViewInput, GearViewOptions, SensorMark};
 use gearscope::app::settings::Settings;
@@ -19,29 +19,7 @@ use gearscope::dynamics::{Pose, RunConfig, Simulation};
 use gearscope::gearset::geometry::GearShapes;
 use gearscope::gearset::{GearSet, SensorModel};
 use gearscope::mesh::{Fault, MeshModel};
-use gearscope::render::{GearPipeline, Scene, View};
-
-/// A renderer whose device has the gear pipeline registered (single-sampled, as
-/// kittest's render pass is).
-fn renderer() -> WgpuTestRenderer {
-    let rs = create_render_state(
-        default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    GearPipeline::register(&rs, 1);
-    WgpuTestRenderer::from_render_state(rs)
-}
-
-/// Software rasterisers can differ in the last bit of edge pixels between CPUs (SIMD
-/// widths): up to 0.1 % of the pixels may differ; a missing or misplaced body or plot
-/// line changes far more (a planet alone covers ~2 % of the main window), a relabelled
-/// cursor about as much (one 10-pt label is ~0.05 %).
-fn snap_options(size: [f32; 2]) -> SnapshotOptions {
-    let pixels = (size[0] * size[1] * 0.001) as usize;
-    SnapshotOptions::new()
-        .threshold(1.0)
-        .max_failed_pixels(pixels)
-}
+use gearscope::render::{Scene, View};
 
 /// An explorer on `settings` that has run to its stop time (and finished there).
 fn run_to_its_end(settings: Settings) -> Explorer {

@@ -4,9 +4,9 @@
 //! overlay.
 
 use super::controls::{self, GearSetFacts};
+use super::facts;
 use super::request::{Request, Requests, live_if_changed};
 use super::state::State;
-use super::{convergence_check, facts};
 
 /// Draws the panel's contents into `ui` and returns what the user asked for.
 pub fn show(ui: &mut egui::Ui, state: &State) -> Requests {
@@ -63,7 +63,7 @@ pub fn show(ui: &mut egui::Ui, state: &State) -> Requests {
             if gs.has_realism() {
                 facts::load_share_row(ui, state.load_share.as_ref(), state.run_is_invalid());
             }
-            if convergence_check::row(ui, state.convergence.as_ref()) {
+            if facts::convergence_row(ui, state.convergence.as_ref()) {
                 out.push(Request::CheckConvergence);
             }
         });

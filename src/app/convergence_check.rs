@@ -109,50 +109,6 @@ impl Drop for Check {
     }
 }
 
-/// The facts panel's row: a button while no check was asked for, the progress while it
-/// runs, its outcome after (hover: what it compares). True when the button was clicked.
-pub fn row(ui: &mut egui::Ui, status: Option<&Status>) -> bool {
-    let help = format!(
-        "Convergence in the step: the run from 0 to {} s again at half the time step, its signal over the last {WINDOW_S} s against the run's: the RMS and the five strongest spectrum lines within {} % is converged (simulate --check-convergence; the guide's Validity page). A run that is not converged changes with dt: try a smaller one.",
-        JUDGE_FROM_S + WINDOW_S,
-        100.0 * convergence::TOLERANCE
-    );
-    let mut clicked = false;
-    ui.horizontal(|ui| {
-        ui.label("convergence").on_hover_text(&help);
-        match status {
-            None => {
-                clicked = ui.button("check (dt/2)").on_hover_text(&help).clicked();
-            }
-            Some(Status::Running(f)) => {
-                // No batch comes from this thread: the bar asks for its own frames.
-                ui.ctx()
-                    .request_repaint_after(std::time::Duration::from_millis(100));
-                ui.add(egui::ProgressBar::new(*f as f32).show_percentage())
-                    .on_hover_text(&help);
-            }
-            Some(Status::Done(Ok(c))) => {
-                ui.monospace(format!(
-                    "{}: RMS {:+.2} %, lines ≤ {:.2} %",
-                    if c.converged {
-                        "converged"
-                    } else {
-                        "NOT converged"
-                    },
-                    100.0 * c.rms_change,
-                    100.0 * c.lines_change_max
-                ))
-                .on_hover_text(&help);
-            }
-            Some(Status::Done(Err(e))) => {
-                ui.monospace(format!("not checked: {e}"))
-                    .on_hover_text(&help);
-            }
-        }
-    });
-    clicked
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

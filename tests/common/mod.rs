@@ -4,6 +4,8 @@
 #![allow(dead_code)]
 
 pub mod display;
+#[cfg(feature = "gui")]
+pub mod snapshots;
 
 use std::process::{Command, Output};
 
