@@ -7,6 +7,7 @@ mod common;
 
 use std::time::Duration;
 
+use common::kit::click_at;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use gearscope::app::Explorer;
@@ -40,19 +41,6 @@ fn tab_button(h: &Harness<'_, Explorer>, tab: &str, label: &str) -> egui::Pos2 {
         .min_by(|a, b| a.left().total_cmp(&b.left()))
         .unwrap_or_else(|| panic!("no {label} button beside the {tab} tab"))
         .center()
-}
-
-fn click_at(h: &mut Harness<'_, Explorer>, at: egui::Pos2) {
-    h.hover_at(at);
-    for pressed in [true, false] {
-        h.event(egui::Event::PointerButton {
-            pos: at,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: egui::Modifiers::NONE,
-        });
-    }
-    h.run_steps(2);
 }
 
 const STIFFNESS: &str = "Mesh stiffness (Fig. 3)";

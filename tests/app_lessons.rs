@@ -183,7 +183,7 @@ fn gearscope_lessons_lists_them_and_app_refuses_an_unknown_one() {
 /// views drawn; one snapshot a lesson (`tests/snapshots/lesson_NAME.png`).
 #[test]
 fn every_lessons_first_step_renders() {
-    use common::snapshots::{renderer, snap_options};
+    use common::kit::{renderer, snap_options};
     // One result for all (kittest: snapshots updated together, failures reported at once).
     let mut results = egui_kittest::SnapshotResults::new();
     for (name, _) in BUILTIN {

@@ -9,7 +9,7 @@ mod common;
 use std::sync::Arc;
 use std::time::Duration;
 
-use common::snapshots::{renderer, snap_options};
+use common::kit::{renderer, snap_options};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use gearscope::app::Explorer;
@@ -229,15 +229,7 @@ fn hovering_or_clicking_a_time_plot_moves_the_gear_view() {
     h.hover_at(egui::pos2(5.0, 790.0));
     h.run_steps(2);
     h.get_by_label_contains("shown t = 0.080000 s");
-    for pressed in [true, false] {
-        h.event(egui::Event::PointerButton {
-            pos: at,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: egui::Modifiers::NONE,
-        });
-        h.run_steps(1);
-    }
+    common::kit::click_at(&mut h, at);
     h.hover_at(egui::pos2(5.0, 790.0));
     h.run_steps(2);
     h.get_by_label_contains("shown t = 0.07");

@@ -33,17 +33,12 @@ impl Default for Layout {
             tiles.insert_tab_tile(vec![pane])
         };
         let gear = tab(&mut tiles, Pane::Gear);
-        let stack: Vec<TileId> = [
-            Pane::Stiffness,
-            Pane::Waveform,
-            Pane::Spectrogram,
-            Pane::Spectrum,
-            Pane::Envelope,
-            Pane::Tsa,
-        ]
-        .into_iter()
-        .map(|p| tab(&mut tiles, p))
-        .collect();
+        // The plots in the View menu's order (the TSA last).
+        let stack: Vec<TileId> = Pane::ALL
+            .into_iter()
+            .filter(|&p| p != Pane::Gear)
+            .map(|p| tab(&mut tiles, p))
+            .collect();
         // The TSA's tile holds two plots (the carrier's and the planets'): twice the height.
         let tsa = *stack.last().expect("the stack's views");
         let mut column = Linear::new(LinearDir::Vertical, stack);

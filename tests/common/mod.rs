@@ -5,7 +5,7 @@
 
 pub mod display;
 #[cfg(feature = "gui")]
-pub mod snapshots;
+pub mod kit;
 
 use std::process::{Command, Output};
 

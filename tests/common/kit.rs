@@ -1,4 +1,4 @@
-//! The kittest snapshots' renderer and tolerance (the explorer's snapshot tests).
+//! The explorer's kittest helpers: the snapshots' renderer and tolerance, a click.
 
 use egui_kittest::SnapshotOptions;
 use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
@@ -24,4 +24,19 @@ pub fn snap_options(size: [f32; 2]) -> SnapshotOptions {
     SnapshotOptions::new()
         .threshold(1.0)
         .max_failed_pixels(pixels)
+}
+
+/// A click of the primary button at `at` (pressed and released in one frame), then two
+/// frames for what it does to show.
+pub fn click_at<S>(h: &mut egui_kittest::Harness<'_, S>, at: egui::Pos2) {
+    h.hover_at(at);
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+    }
+    h.run_steps(2);
 }
