@@ -216,10 +216,13 @@ impl Explorer {
         if change == LayoutChange::Reset {
             let live = LiveOptions::default();
             (self.state.live.spectrogram, self.state.live.tsa) = (live.spectrogram, live.tsa);
+            // The window's choice of plot backgrounds is kept there too.
+            let backgrounds = super::plots::backgrounds(ctx);
             ctx.memory_mut(|m| {
                 m.data.clear();
                 m.reset_areas();
             });
+            super::plots::set_backgrounds(ctx, backgrounds);
         }
         self.layout.apply(change);
         self.layout.sync(&self.state.live);

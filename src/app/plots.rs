@@ -51,7 +51,7 @@ fn backgrounds_id() -> egui::Id {
 /// Whether the plots of `ctx` fill their backgrounds (egui_plot's dark rectangle under
 /// the traces): yes unless [`set_backgrounds`] said no (flat shapes, on a CPU adapter,
 /// where those rectangles are the largest opaque areas a frame shades).
-fn backgrounds(ctx: &egui::Context) -> bool {
+pub fn backgrounds(ctx: &egui::Context) -> bool {
     ctx.data(|d| d.get_temp(backgrounds_id())).unwrap_or(true)
 }
 

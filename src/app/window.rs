@@ -263,6 +263,19 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
                 return Err("the wgpu renderer did not start (no adapter: install mesa-vulkan-drivers, see scripts/setup.sh)".into());
             };
             GearPipeline::register(rs, samples);
+            let saved = cc
+                .storage
+                .filter(|_| options.persist && !options.reset_layout)
+                .and_then(saved_layout);
+            // egui's memory as eframe read it from the storage: its sections' states and
+            // the panel's width go with the saved layout (none without one); its options
+            // (styles, tessellation) are set for this adapter below, whatever they were.
+            cc.egui_ctx.memory_mut(|m| {
+                if saved.is_none() {
+                    *m = egui::Memory::default();
+                }
+                m.options = egui::Options::default();
+            });
             // The panels tile the window: their fill is painted by clearing it instead of
             // as quads over it (on a CPU adapter each full-window layer costs as much as
             // the plots: 6.8 → 10.1 frames/s at 1280×800 under lavapipe).
@@ -275,14 +288,6 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
             if flat_shapes {
                 cc.egui_ctx.all_styles_mut(flatten);
                 super::plots::set_backgrounds(&cc.egui_ctx, false);
-            }
-            let saved = cc
-                .storage
-                .filter(|_| options.persist && !options.reset_layout)
-                .and_then(saved_layout);
-            if saved.is_none() {
-                // egui's memory (the sections, the panel's width) from the storage too.
-                cc.egui_ctx.memory_mut(|m| *m = egui::Memory::default());
             }
             let first_start = saved.is_none();
             let ctx = cc.egui_ctx.clone();
