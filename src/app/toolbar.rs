@@ -104,10 +104,18 @@ fn status(ui: &mut egui::Ui, state: &State) {
         Some(Halt::Paused) | None if !state.running => "paused".to_string(),
         _ => format!("{:.2}× real time", state.stats.sim_speed_x),
     };
-    ui.monospace(format!(
-        "shown t = {:.6} s · simulated {sim:.3} s · {status}",
-        state.shown_time_s()
-    ));
+    // Kept in one piece: where the toolbar is too narrow it moves to a row of its own
+    // rather than breaking inside a number.
+    ui.add(
+        egui::Label::new(
+            egui::RichText::new(format!(
+                "shown t = {:.6} s · simulated {sim:.3} s · {status}",
+                state.shown_time_s()
+            ))
+            .monospace(),
+        )
+        .wrap_mode(egui::TextWrapMode::Extend),
+    );
     match state.exports.newest() {
         Some(Ok(s)) => {
             let note = s.note.as_ref().map_or(String::new(), |n| format!(" ({n})"));
