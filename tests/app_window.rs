@@ -186,3 +186,36 @@ fn a_screenshot_that_cannot_be_written_fails_the_run() {
         stderr(&out)
     );
 }
+
+/// `--paused` holds a lesson's step too: the step's run (the stiffness lesson's, 0.6 s)
+/// is set up and not run. Paused a frame after the step starts it, the thread may have
+/// stepped one batch (15 ms of wall time, about 25 ms simulated at 1.6× real time); a
+/// step left running would reach its 0.6 s within the 3-s window (1.5× real time).
+#[test]
+fn paused_holds_a_lessons_step() {
+    let display = Display::get();
+    let dir = tempfile::tempdir().unwrap();
+    let stats = dir.path().join("stats.json");
+    let xdg = dir.path().join("xdg");
+    std::fs::create_dir(&xdg).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_gearscope"))
+        .args([
+            "app",
+            "--lesson",
+            "stiffness",
+            "--paused",
+            "--size",
+            "1024x700",
+        ])
+        .args(["--exit-after", "3", "--stats-out"])
+        .arg(&stats)
+        .env("DISPLAY", &display.name)
+        .env("XDG_RUNTIME_DIR", &xdg)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&stats).unwrap()).unwrap();
+    let simulated = s["simulated_s"].as_f64().unwrap();
+    assert!(simulated < 0.2, "simulated {simulated} s while paused: {s}");
+}

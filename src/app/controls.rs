@@ -252,7 +252,8 @@ fn view_controls(ui: &mut egui::Ui, live: &mut LiveOptions) {
     angle_controls(ui, live);
 }
 
-/// The gear view's overlays and zoom, the simulation's pace, the legends, the overlay.
+/// The gear view's overlays and zoom, the simulation's pace (the legends and the
+/// frame-time overlay are in the *View* menu).
 fn display_controls(ui: &mut egui::Ui, live: &mut LiveOptions, view: &mut GearViewOptions) {
     ui.checkbox(&mut view.line_of_action, "lines of action");
     ui.checkbox(&mut view.labels, "labels");
@@ -270,9 +271,6 @@ fn display_controls(ui: &mut egui::Ui, live: &mut LiveOptions, view: &mut GearVi
         view.view = None;
     }
     pace_control(ui, &mut live.pace_x);
-    ui.checkbox(&mut live.legends, "legends in the plots")
-        .on_hover_text("Drawn inside the plots, over the right of the curves; the captions above the plots name the colours either way.");
-    ui.checkbox(&mut live.debug_overlay, "frame-time overlay");
 }
 
 /// Sensor model, sampling and the housing sensor's angle.

@@ -229,8 +229,9 @@ impl Behavior<Pane> for Tiling<'_> {
     }
 }
 
-/// The *View* menu: each view's checkbox (shown or hidden), *Reset layout*.
-pub fn menu(ui: &mut egui::Ui, layout: &Layout) -> Requests {
+/// The *View* menu: each view's checkbox (shown or hidden), the legends and the
+/// frame-time overlay (both off by default), *Reset layout*.
+pub fn menu(ui: &mut egui::Ui, layout: &Layout, live: &LiveOptions) -> Requests {
     let mut out = Requests::new();
     ui.menu_button("View", |ui| {
         for p in Pane::ALL {
@@ -244,6 +245,13 @@ pub fn menu(ui: &mut egui::Ui, layout: &Layout) -> Requests {
                 out.push(Request::Layout(change));
             }
         }
+        ui.separator();
+        let mut edited = *live;
+        ui.checkbox(&mut edited.legends, "legends in the plots")
+            .on_hover_text("Drawn inside the plots, over the right of the curves; the captions above the plots name the colours either way.");
+        ui.checkbox(&mut edited.debug_overlay, "frame-time overlay")
+            .on_hover_text("UI CPU and frames/s, the analysis' time, the history's size (bottom right, over the envelope spectrum).");
+        super::request::live_if_changed(&mut out, live, edited);
         ui.separator();
         if ui
             .button("Reset layout")

@@ -41,7 +41,7 @@ pub fn show(ui: &mut egui::Ui, state: &State, layout: &Layout) -> Requests {
             if let Some(a) = lesson_panel::menu(ui) {
                 out.push(Request::Lesson(a));
             }
-            out.extend(layout::menu(ui, layout));
+            out.extend(layout::menu(ui, layout, &state.live));
             if let Some(r) = export::menu(ui, state.exports.dir()) {
                 out.push(Request::Export(r));
             }

@@ -16,7 +16,7 @@ use crate::render::{AdapterChoice, AdapterSwitch, GearPipeline, Msaa, adapter};
 pub struct AppOptions {
     /// The run's settings (preset, speed, faults, dt …).
     pub settings: Settings,
-    /// Start the simulation at once.
+    /// Start the simulation at once (a lesson's step too; false: paused).
     pub run: bool,
     /// Open the Help window (first steps, keys) at the first start (no layout saved yet,
     /// or `reset_layout`).
@@ -291,9 +291,10 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
             }
             let first_start = saved.is_none();
             let ctx = cc.egui_ctx.clone();
-            let mut explorer = Explorer::new(options.settings.clone(), options.run, move || {
-                ctx.request_repaint()
-            })?;
+            // A lesson's step starts its run itself (then paused again if not `run`).
+            let run = options.run && options.lesson.is_none();
+            let mut explorer =
+                Explorer::new(options.settings.clone(), run, move || ctx.request_repaint())?;
             explorer.set_measured(options.measured.clone());
             explorer.set_help(options.help && first_start);
             if let Some(l) = saved {
@@ -307,6 +308,9 @@ pub fn run(options: AppOptions) -> Result<(), AppError> {
             explorer.set_export_dir(options.export_dir.clone());
             if let Some((lesson, step)) = options.lesson.clone() {
                 explorer.open_lesson(lesson, step);
+                if !options.run {
+                    explorer.set_running(false);
+                }
             }
             Ok(Box::new(Window {
                 explorer,

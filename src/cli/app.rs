@@ -347,8 +347,8 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     let options = AppOptions {
         settings,
-        // A lesson's step starts its own run when it opens.
-        run: !a.paused && lesson.is_none(),
+        // A lesson's step starts its own run when it opens (paused with --paused).
+        run: !a.paused,
         // A scripted run (closed after a time, e.g. for a screenshot) shows the data only.
         help: !a.no_help && a.exit_after.is_none(),
         // A scripted run shows, and measures, the default layout, and leaves the saved one.
