@@ -9,6 +9,13 @@ use serde::Serialize;
 use super::cursors::Cursor;
 use super::spectrum::Spectrum;
 
+/// Lines closer than this are one frequency (a ring fault's f_rf = N f_c is the planets'
+/// own passing line), Hz: no window resolves them, and the warning says so rather than
+/// asking for an infinite one. Far above the rounding of a sum of cursor frequencies
+/// (≈ 1e-13 Hz), far below any resolution an analysed window has (a 1000-s window:
+/// 1e-3 Hz).
+const COINCIDENT_HZ: f64 = 1e-9;
+
 /// Lines closer than this many analysis bins (fs / window length) are not resolved.
 pub const RESOLVED_BINS: f64 = 2.0;
 
@@ -58,6 +65,15 @@ impl LineValue {
     pub fn warning(&self, label: &str) -> Option<String> {
         match self {
             Self::Resolved { .. } => None,
+            Self::Unresolved {
+                neighbour,
+                spacing_hz,
+                resolution_hz,
+                needed_resolution_hz,
+            } if *spacing_hz <= COINCIDENT_HZ => Some(format!(
+                "{label} coincides with {neighbour} (the same frequency, {spacing_hz:.1e} Hz \
+                 apart): no analysed window separates them; reported as NaN"
+            )),
             Self::Unresolved {
                 neighbour,
                 spacing_hz,
@@ -188,6 +204,14 @@ mod tests {
                 v => panic!("{v:?}"),
             }
         }
+        // A line at another's frequency (a ring fault's f_rf = 3 f_c): no window resolves
+        // it, and the warning says so, not "a window of at least inf s".
+        let same = [cursor(30.0, "f_rf"), cursor(30.0, "3f_c")];
+        let w = line_value(&s, 30.0, "f_rf", &same).warning("f_rf").unwrap();
+        assert!(
+            w.contains("coincides with 3f_c") && !w.contains("inf"),
+            "{w}"
+        );
         // 40 Hz is 28.7 Hz from its neighbour: resolved, the ±1-bin maximum (bin 32).
         assert_eq!(line_value(&s, 40.0, "f_s", &cs).or_nan(), 0.1);
         assert_eq!(amplitude_at(&s, 9.0), 2.0);
