@@ -69,3 +69,29 @@ fn the_residual_is_the_run_minus_its_twin_and_its_spectra_are_shown() {
     h.get_by_label_contains("Residual: the run minus its healthy twin");
     h.get_by_label_contains("Spectrum of the residual");
 }
+
+/// A run whose fault changes nothing (a break of size 0) against its healthy twin: the
+/// two runs are the same computation, so the residual is exactly zero at every sample,
+/// and so is its spectrum (nothing is left over from the differencing itself).
+#[test]
+fn a_healthy_run_against_its_twin_leaves_exactly_zero() {
+    let settings = Settings {
+        breakage_size: 0.0,
+        faults: vec!["break@planet1#1,size=0".into()],
+        compare_healthy: true,
+        duration_s: 0.1,
+        analysis_window_s: 0.05,
+        ..Settings::default()
+    };
+    settings.setup().expect("a size-0 break is a valid fault");
+    let mut e = Explorer::new(settings, false, || {}).unwrap();
+    e.live_options_mut().residual = true;
+    e.set_running(true);
+    common::finish_run(&mut e, Duration::from_secs(120));
+    let h = &e.state().history;
+    assert!(!h.residual_m_per_s2.is_empty(), "the twin ran");
+    assert!(h.residual_m_per_s2.iter().all(|&r| r == 0.0));
+    let o = e.state().outcome.as_ref().expect("analysed");
+    let an = o.residual.as_ref().unwrap().analysis.as_ref().unwrap();
+    assert_eq!(an.stats.rms, 0.0);
+}
