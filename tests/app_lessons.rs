@@ -50,6 +50,13 @@ fn every_step_of_every_lesson_applies() {
             );
             assert_eq!(live.spectrogram, v.spectrogram || step.settings.run_up);
             assert_eq!(e.state().highlight.as_ref(), step.highlight.as_ref());
+            // The step's enlarged view, or the tiles.
+            assert_eq!(
+                e.layout().enlarged(),
+                step.view.enlarge,
+                "{name} step {}",
+                k + 1
+            );
             // Let the thread take the reset before the next one (its channel is bounded).
             e.pump();
         }

@@ -430,6 +430,13 @@ impl Explorer {
         };
         s.pending_playhead_s = step.view.playhead_s;
         s.highlight = step.highlight;
+        // The step's enlarged view, or the tiles (a step looks the same whatever came
+        // before it).
+        self.layout.apply(match step.view.enlarge {
+            Some(p) => LayoutChange::Enlarge(p),
+            None => LayoutChange::Restore,
+        });
+        let s = &mut self.state;
         if let Some(p) = s.lesson.as_mut() {
             p.step = k;
         }

@@ -18,6 +18,7 @@ use serde::Deserialize;
 
 use super::diagnostics::MIN_REVOLUTIONS;
 use super::live::LiveOptions;
+use super::pane::Pane;
 use super::settings::Settings;
 use crate::signal::{Cursor, cursors};
 
@@ -106,6 +107,10 @@ pub struct View {
     /// A cursor's label (`f_m`, `2f_p`, `f_sf`, `f_m+f_c`, as the spectra name them),
     /// drawn bold in the Hz spectra; it must lie within one of their spans.
     pub highlight: Option<String>,
+    /// The view shown alone over the whole area (`gear`, `stiffness`, `waveform`,
+    /// `spectrogram`, `spectrum`, `envelope`, `tsa`); none: the tiles. The spectrogram
+    /// needs `spectrogram = true` (or a run-up), the TSA `tsa = true`.
+    pub enlarge: Option<Pane>,
 }
 
 impl Default for View {
@@ -124,6 +129,7 @@ impl Default for View {
             revolutions: l.revolutions,
             playhead_s: None,
             highlight: None,
+            enlarge: None,
         }
     }
 }
@@ -357,6 +363,17 @@ fn step(lesson: &RawLesson, raw: &RawStep) -> Result<Step, String> {
             "[0, duration_s] s (any time ≥ 0 with duration_s = 0)",
         )?;
     }
+    match view.enlarge {
+        Some(Pane::Tsa) if !view.tsa => {
+            return Err("[view] enlarge = \"tsa\" needs tsa = true in the step's [view]".into());
+        }
+        Some(Pane::Spectrogram) if !view.spectrogram && !settings.run_up => {
+            return Err(
+                "[view] enlarge = \"spectrogram\" needs spectrogram = true (or a run-up)".into(),
+            );
+        }
+        _ => {}
+    }
     if view.residual && !settings.compare_healthy {
         return Err("[view] residual = true needs [settings] compare_healthy = true".into());
     }
@@ -486,6 +503,29 @@ spectrum_max_hz = 1000
             e.contains("highlight = \"f_q\"") && e.contains("no such cursor"),
             "{e}"
         );
+        // A view enlarged must be one that is shown, by its name.
+        let e = bad(
+            "spectrum_max_hz = 1000",
+            "spectrum_max_hz = 1000\nenlarge = \"tsa\"",
+        );
+        assert!(e.contains("enlarge = \"tsa\" needs tsa = true"), "{e}");
+        let e = bad(
+            "spectrum_max_hz = 1000",
+            "spectrum_max_hz = 1000\nenlarge = \"fft\"",
+        );
+        assert!(
+            e.contains("unknown variant `fft`") && e.contains("`envelope`"),
+            "{e}"
+        );
+        let l = Lesson::parse(
+            &MINIMAL.replace(
+                "spectrum_max_hz = 1000",
+                "spectrum_max_hz = 1000\nenlarge = \"envelope\"",
+            ),
+            "m",
+        )
+        .unwrap();
+        assert_eq!(l.steps[1].view.enlarge, Some(Pane::Envelope));
         // 2 f_m = 960 Hz at 300 rpm lies in the 1000-Hz spectrum, 3 f_m does not.
         assert!(Lesson::parse(&MINIMAL.replace("\"f_m\"", "\"2f_m\""), "m").is_ok());
         let e = bad("\"f_m\"", "\"3f_m\"");

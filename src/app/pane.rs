@@ -6,8 +6,11 @@ use serde::{Deserialize, Serialize};
 
 use super::live::LiveOptions;
 
-/// A view the tiles can hold.
+/// A view the tiles can hold (in a lesson's `[view] enlarge` and the saved layout by
+/// its lower-case name: `gear`, `stiffness`, `waveform`, `spectrogram`, `spectrum`,
+/// `envelope`, `tsa`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Pane {
     /// The planetary stage at the shown instant (the gear pass).
     Gear,
