@@ -107,7 +107,7 @@ impl Explorer {
         if let Some(path) = dropped.into_iter().next() {
             self.open_dropped(path);
         }
-        for k in keys::pressed(ui.ctx()) {
+        for k in keys::pressed(ui.ctx(), self.layout.enlarged().is_some()) {
             self.shortcut(k);
         }
         let span = self.state.history.pose_span_s();

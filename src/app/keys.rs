@@ -75,13 +75,15 @@ pub const KEYS: [(Key, Shortcut, &str, &str); 8] = [
 
 /// The shortcuts pressed this frame, in [`KEYS`]' order; none while a text field has
 /// the keyboard. The keys are consumed (called before the widgets are drawn, a focused
-/// button does not take Space as a click as well).
-pub fn pressed(ctx: &egui::Context) -> Vec<Shortcut> {
+/// button does not take Space as a click as well) — Esc only while a view is `enlarged`,
+/// so that it still closes a menu otherwise.
+pub fn pressed(ctx: &egui::Context, enlarged: bool) -> Vec<Shortcut> {
     if ctx.egui_wants_keyboard_input() {
         return Vec::new();
     }
     ctx.input_mut(|i| {
         KEYS.iter()
+            .filter(|(_, s, ..)| enlarged || *s != Shortcut::Restore)
             .filter(|(key, ..)| i.consume_key(egui::Modifiers::NONE, *key))
             .map(|&(_, s, ..)| s)
             .collect()
