@@ -110,15 +110,20 @@ impl Spectrogram {
                     egui::vec2((x1 - x0) as f32, self.top_hz as f32),
                 ));
                 if self.by_speed {
-                    // Mesh orders k z_r C/60 across the speeds shown.
+                    // Mesh orders k z_r C/60 across the speeds shown, up to the image's
+                    // top (above it there is nothing for them to mark).
                     for k in 1..=10u32 {
                         let slope = f64::from(k * ring_teeth) / 60.0;
+                        let end = x1.min(self.top_hz / slope);
+                        if end <= x0 {
+                            continue;
+                        }
                         plot.line(
                             egui_plot::Line::new(
                                 "",
                                 egui_plot::PlotPoints::new(vec![
                                     [x0, slope * x0],
-                                    [x1, slope * x1],
+                                    [end, slope * end],
                                 ]),
                             )
                             .id(("order", k))
