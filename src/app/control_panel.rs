@@ -5,7 +5,7 @@
 
 use super::controls::{self, GearSetFacts};
 use super::facts;
-use super::request::{Request, Requests, live_if_changed};
+use super::request::{Request, Requests, if_edited};
 use super::state::State;
 
 /// Draws the panel's contents into `ui` and returns what the user asked for.
@@ -38,13 +38,11 @@ pub fn show(ui: &mut egui::Ui, state: &State) -> Requests {
         state.run_settings_dirty(),
         about.as_deref(),
     );
-    if settings != state.settings {
-        out.push(Request::Settings(Box::new(settings)));
-    }
-    live_if_changed(&mut out, &state.live, live);
-    if view != state.view {
-        out.push(Request::GearView(view));
-    }
+    if_edited(&mut out, &state.settings, settings, |s| {
+        Request::Settings(Box::new(s))
+    });
+    if_edited(&mut out, &state.live, live, Request::Live);
+    if_edited(&mut out, &state.view, view, Request::GearView);
     if action.apply {
         out.push(Request::Apply);
     }

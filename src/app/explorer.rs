@@ -118,10 +118,7 @@ impl Explorer {
         // Exports asked for this frame cut out where the plots were drawn last frame.
         let mut drawn = [None; 4];
         for r in asked {
-            match r {
-                Request::PlotDrawn(p, rect) => drawn[p as usize] = Some(rect),
-                r => self.handle(ui.ctx(), r),
-            }
+            self.handle(ui.ctx(), r, &mut drawn);
         }
         self.plot_rects = drawn;
         // Only a playhead that moves by itself needs the next frame at once; new batches
@@ -179,8 +176,9 @@ impl Explorer {
         asked
     }
 
-    /// Does what a view asked for.
-    fn handle(&mut self, ctx: &egui::Context, r: Request) {
+    /// Does what a view asked for; where a plot was drawn goes into `drawn` (this
+    /// frame's, for the next frame's exports).
+    fn handle(&mut self, ctx: &egui::Context, r: Request, drawn: &mut [Option<egui::Rect>; 4]) {
         let span = self.state.history.pose_span_s();
         let s = &mut self.state;
         match r {
@@ -200,7 +198,7 @@ impl Explorer {
             Request::Help(open) => s.help_open = open,
             Request::Lesson(a) => self.lesson_action(a),
             Request::Export(e) => self.export(ctx, e),
-            Request::PlotDrawn(p, rect) => self.plot_rects[p as usize] = Some(rect),
+            Request::PlotDrawn(p, rect) => drawn[p as usize] = Some(rect),
             Request::Layout(change) => self.change_layout(ctx, change),
         }
     }
@@ -387,6 +385,7 @@ impl Explorer {
             },
         }
     }
+
     /// How many times a time-plot series was decimated (the rest came from the cache).
     pub fn plot_decimations(&self) -> u64 {
         self.caches.plots.decimations()

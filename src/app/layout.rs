@@ -94,10 +94,11 @@ impl Layout {
                 _ => true,
             };
             tiles.set_visible(parent, shown);
+            // A tab on the way up is brought to the front: the one that holds `p`.
             if let Some(Tile::Container(Container::Tabs(t))) = tiles.get_mut(parent)
                 && open
             {
-                t.set_active(id);
+                t.set_active(child);
             }
             child = parent;
         }
@@ -251,7 +252,7 @@ pub fn menu(ui: &mut egui::Ui, layout: &Layout, live: &LiveOptions) -> Requests 
             .on_hover_text("Drawn inside the plots, over the right of the curves; the captions above the plots name the colours either way.");
         ui.checkbox(&mut edited.debug_overlay, "frame-time overlay")
             .on_hover_text("UI CPU and frames/s, the analysis' time, the history's size (bottom right, over the envelope spectrum).");
-        super::request::live_if_changed(&mut out, live, edited);
+        super::request::if_edited(&mut out, live, edited, Request::Live);
         ui.separator();
         if ui
             .button("Reset layout")

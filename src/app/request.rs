@@ -52,9 +52,15 @@ pub enum Request {
 /// The requests a view returns, in the order it made them.
 pub type Requests = Vec<Request>;
 
-/// Pushes `Request::Live` if `edited` differs from `before` (a view edits a copy).
-pub fn live_if_changed(out: &mut Requests, before: &LiveOptions, edited: LiveOptions) {
+/// Pushes `request(edited)` if `edited` differs from `before`: a view edits a copy of
+/// the state's value and asks for the edited one.
+pub fn if_edited<T: PartialEq>(
+    out: &mut Requests,
+    before: &T,
+    edited: T,
+    request: impl FnOnce(T) -> Request,
+) {
     if edited != *before {
-        out.push(Request::Live(edited));
+        out.push(request(edited));
     }
 }

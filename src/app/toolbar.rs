@@ -90,9 +90,7 @@ fn animation(ui: &mut egui::Ui, state: &State, out: &mut Requests) {
             .text("× real time"),
     )
     .on_hover_text("Playback speed of the animation (slow motion).");
-    if p != state.playback {
-        out.push(Request::Playback(p));
-    }
+    super::request::if_edited(out, &state.playback, p, Request::Playback);
 }
 
 /// The shown and simulated times, the simulation's state, the newest export.

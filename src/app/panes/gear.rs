@@ -2,7 +2,7 @@
 //! the history, and what the colours mean.
 
 use super::super::gear_view::{self, GearViewInput};
-use super::super::request::{Request, Requests};
+use super::super::request::{Request, Requests, if_edited};
 use super::super::state::State;
 
 /// Points under the gears for the scrub slider and the colours' caption.
@@ -30,9 +30,7 @@ pub fn show(ui: &mut egui::Ui, state: &State) -> Requests {
             };
             let mut view = state.view;
             gear_view::show(ui, &mut view, &input, egui::vec2(side, side));
-            if view != state.view {
-                out.push(Request::GearView(view));
-            }
+            if_edited(&mut out, &state.view, view, Request::GearView);
         }
         None => {
             ui.allocate_ui(egui::vec2(side, side), |ui| ui.label("No state yet."));

@@ -64,15 +64,21 @@ fn diag(t: Option<&TraceOutcome>) -> Option<&Diagnostics> {
     t?.diagnostics.as_ref()?.as_ref().ok()
 }
 
-/// The time plots' pointer as requests: the hovered instant, and a click moves the
-/// playhead there.
-fn pointer_requests(p: super::plots::TimePointer) -> Requests {
+/// Draws time plot `id` filling the rest of the pane (`plot` given its height) and
+/// returns the pointer as requests — the hovered instant, a click moving the playhead
+/// there — and where the plot was drawn.
+fn time_plot(
+    ui: &mut egui::Ui,
+    id: super::export::PlotId,
+    plot: impl FnOnce(&mut egui::Ui, f32) -> super::plots::TimePointer,
+) -> Requests {
+    use super::request::Request;
+    let top = ui.cursor().min.y;
+    let h = plot_height(ui);
+    let p = plot(ui, h);
     let mut out = Requests::new();
-    if let Some(t) = p.hover_s {
-        out.push(super::request::Request::Hover(t));
-    }
-    if let Some(t) = p.clicked_s {
-        out.push(super::request::Request::Seek(t));
-    }
+    out.extend(p.hover_s.map(Request::Hover));
+    out.extend(p.clicked_s.map(Request::Seek));
+    out.push(Request::PlotDrawn(id, drawn(ui, top)));
     out
 }

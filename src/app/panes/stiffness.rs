@@ -4,7 +4,7 @@
 use super::super::export::PlotId;
 use super::super::plot_cache::PlotCache;
 use super::super::plots;
-use super::super::request::{Request, Requests};
+use super::super::request::Requests;
 use super::super::state::State;
 use crate::mesh::MeshKind;
 
@@ -33,18 +33,15 @@ pub fn show(ui: &mut egui::Ui, state: &State, cache: &mut PlotCache) -> Requests
         .flat_map(|k| (0..n).map(move |p| (k, p)))
         .map(|(k, p)| loaded.mesh.is_faulted(k, p))
         .collect();
-    let top = ui.cursor().min.y;
-    let h = super::plot_height(ui);
-    let p = plots::stiffness(
-        ui,
-        (&state.history, cache),
-        state.time_window(),
-        state.shown_time_s(),
-        faulty.filter(|_| compare),
-        &affected,
-        h,
-    );
-    let mut out = super::pointer_requests(p);
-    out.push(Request::PlotDrawn(PlotId::Stiffness, super::drawn(ui, top)));
-    out
+    super::time_plot(ui, PlotId::Stiffness, |ui, h| {
+        plots::stiffness(
+            ui,
+            (&state.history, cache),
+            state.time_window(),
+            state.shown_time_s(),
+            faulty.filter(|_| compare),
+            &affected,
+            h,
+        )
+    })
 }

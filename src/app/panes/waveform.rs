@@ -4,7 +4,7 @@
 use super::super::export::PlotId;
 use super::super::plot_cache::PlotCache;
 use super::super::plots;
-use super::super::request::{Request, Requests};
+use super::super::request::Requests;
 use super::super::state::State;
 
 /// Draws the pane.
@@ -24,18 +24,15 @@ pub fn show(ui: &mut egui::Ui, state: &State, cache: &mut PlotCache) -> Requests
         _ => "",
     };
     ui.label(format!("{sensor}{key}; the playhead red"));
-    let top = ui.cursor().min.y;
-    let h = super::plot_height(ui);
-    let p = plots::waveform(
-        ui,
-        (&state.history, cache),
-        state.time_window(),
-        state.shown_time_s(),
-        (compare, residual),
-        state.measured.as_ref(),
-        h,
-    );
-    let mut out = super::pointer_requests(p);
-    out.push(Request::PlotDrawn(PlotId::Waveform, super::drawn(ui, top)));
-    out
+    super::time_plot(ui, PlotId::Waveform, |ui, h| {
+        plots::waveform(
+            ui,
+            (&state.history, cache),
+            state.time_window(),
+            state.shown_time_s(),
+            (compare, residual),
+            state.measured.as_ref(),
+            h,
+        )
+    })
 }
